@@ -1,0 +1,113 @@
+//! A leg at one configuration `q`, with the sines and cosines of `q` computed once.
+
+use nalgebra::Vector3;
+
+use crate::leg::Leg;
+use crate::scalar::Real;
+
+/// Sines and cosines of a configuration: `sᵢ = sin qᵢ`, `cᵢ = cos qᵢ`,
+/// `s23 = sin(q2 + q3)`, `c23 = cos(q2 + q3)` (the last two by the angle-sum identities,
+/// without further trigonometric calls).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointTrig<T> {
+    /// `sin q1`.
+    pub s1: T,
+    /// `cos q1`.
+    pub c1: T,
+    /// `sin q2`.
+    pub s2: T,
+    /// `cos q2`.
+    pub c2: T,
+    /// `sin q3`.
+    pub s3: T,
+    /// `cos q3`.
+    pub c3: T,
+    /// `sin(q2 + q3)`.
+    pub s23: T,
+    /// `cos(q2 + q3)`.
+    pub c23: T,
+}
+
+impl<T: Real> JointTrig<T> {
+    /// Evaluates the sines and cosines of `q` (rad): three `sin_cos` sharing one range
+    /// reduction ([`Real::sin_cos3`]).
+    #[inline]
+    pub fn new(q: &Vector3<T>) -> Self {
+        let ([s1, s2, s3], [c1, c2, c3]) = T::sin_cos3([q.x, q.y, q.z]);
+        Self {
+            s1,
+            c1,
+            s2,
+            c2,
+            s3,
+            c3,
+            s23: s2 * c3 + c2 * s3,
+            c23: c2 * c3 - s2 * s3,
+        }
+    }
+}
+
+/// A [`Leg`] at the configuration `q`: every quantity of the model at `q` (kinematics, D, C,
+/// G, dynamics, energy) from one evaluation of the trigonometry.
+///
+/// Made by [`Leg::at`]; cheap to copy, holds a reference to the leg.
+#[derive(Debug, Clone, Copy)]
+pub struct Configuration<'a, T> {
+    pub(crate) leg: &'a Leg<T>,
+    pub(crate) q: Vector3<T>,
+    pub(crate) trig: JointTrig<T>,
+}
+
+impl<'a, T: Real> Configuration<'a, T> {
+    /// The leg at `q` (rad).
+    #[inline]
+    pub fn new(leg: &'a Leg<T>, q: &Vector3<T>) -> Self {
+        Self {
+            leg,
+            q: *q,
+            trig: JointTrig::new(q),
+        }
+    }
+
+    /// The joint angles `q` (rad).
+    pub fn q(&self) -> &Vector3<T> {
+        &self.q
+    }
+
+    /// The sines and cosines of `q`.
+    pub fn trig(&self) -> &JointTrig<T> {
+        &self.trig
+    }
+
+    /// The leg.
+    pub fn leg(&self) -> &'a Leg<T> {
+        self.leg
+    }
+
+    /// `ρ3 = a2 c2 + r3 c23`: horizontal distance of link 3's centre of mass from the yaw
+    /// axis (m).
+    #[inline(always)]
+    pub(crate) fn rho3(&self) -> T {
+        let p = &self.leg.params;
+        p.a2 * self.trig.c2 + p.r3 * self.trig.c23
+    }
+
+    /// `ζ3 = a2 s2 + r3 s23`: depth of link 3's centre of mass below joint 2 (m).
+    #[inline(always)]
+    pub(crate) fn zeta3(&self) -> T {
+        let p = &self.leg.params;
+        p.a2 * self.trig.s2 + p.r3 * self.trig.s23
+    }
+
+    /// `(m2 ρ2 + m3 ρ3, m2 ζ2 + m3 ζ3)`: first moments of links 2 and 3 about joint 2,
+    /// horizontal and vertical (kg m).
+    #[inline(always)]
+    pub(crate) fn first_moments(&self) -> (T, T) {
+        let k = &self.leg.k;
+        let t = &self.trig;
+        (
+            k.moment_thigh * t.c2 + k.moment_shank * t.c23,
+            k.moment_thigh * t.s2 + k.moment_shank * t.s23,
+        )
+    }
+}

@@ -1,0 +1,232 @@
+//! Joint controllers (SPEC §4): PD (Eq. 30) and the model-based laws beyond the paper.
+//!
+//! Every controller is a small `Copy` type whose [`Controller::torque`] step is
+//! allocation-free and cannot panic. Each step runs the same guard around its control law:
+//!
+//! 1. A measured state with a NaN or infinite component: fault [`Fault::NonFiniteState`];
+//!    the output is pure damping `−K_d q̇` if `q̇` is finite, else zero torque.
+//! 2. A reference with a NaN or infinite component: fault [`Fault::NonFiniteReference`];
+//!    the output is pure damping `−K_d q̇`.
+//! 3. A reference angle beyond the joint limits is clamped into them
+//!    ([`ControlOutput::reference_clamped`]).
+//! 4. A control law that yields a non-finite torque (an internal model overflowing): fault
+//!    [`Fault::NonFiniteTorque`]; the output is pure damping.
+//! 5. Each finite torque is saturated to `[−τ_max, τ_max]` ([`ControlOutput::saturated`]).
+//!
+//! So the output torque is always finite and within `±τ_max`.
+
+mod computed_torque;
+mod feedforward;
+mod pd;
+mod pd_gravity;
+
+pub use computed_torque::ComputedTorque;
+pub use feedforward::Feedforward;
+pub use pd::Pd;
+pub use pd_gravity::PdGravity;
+
+use nalgebra::Vector3;
+
+use crate::error::LegError;
+use crate::leg::Leg;
+use crate::scalar::{Real, lit};
+
+/// Measured joint state: angles `q` (rad) and velocities `qd` (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointState<T> {
+    /// Joint angles (rad).
+    pub q: Vector3<T>,
+    /// Joint velocities (rad/s).
+    pub qd: Vector3<T>,
+}
+
+/// Desired joint trajectory at one instant: `q_d` (rad), `q̇_d` (rad/s), `q̈_d` (rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointReference<T> {
+    /// Desired angles (rad).
+    pub q: Vector3<T>,
+    /// Desired velocities (rad/s).
+    pub qd: Vector3<T>,
+    /// Desired accelerations (rad/s²); used by the feed-forward and computed-torque laws.
+    pub qdd: Vector3<T>,
+}
+
+impl<T: Real> JointReference<T> {
+    /// Hold the angles `q` still (zero desired velocity and acceleration): the paper's steps.
+    pub fn hold(q: Vector3<T>) -> Self {
+        Self {
+            q,
+            qd: Vector3::zeros(),
+            qdd: Vector3::zeros(),
+        }
+    }
+}
+
+/// Diagonal PD gains (SPEC §4): `K_p` (N m/rad, positive) and `K_d` (N m s/rad,
+/// non-negative) per joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PdGains<T> {
+    kp: Vector3<T>,
+    kd: Vector3<T>,
+}
+
+impl<T: Real> PdGains<T> {
+    /// Validated gains.
+    ///
+    /// # Errors
+    /// [`LegError::InvalidGain`] for a non-finite gain, a `kp` that is not positive or a
+    /// negative `kd`.
+    pub fn new(kp: Vector3<T>, kd: Vector3<T>) -> Result<Self, LegError> {
+        for (name, gains, positive) in [("kp", &kp, true), ("kd", &kd, false)] {
+            for (joint, g) in gains.iter().enumerate() {
+                let value = g.to_f64();
+                let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+                if !ok {
+                    return Err(LegError::InvalidGain { name, joint, value });
+                }
+            }
+        }
+        Ok(Self { kp, kd })
+    }
+
+    /// The paper's gains (SPEC §5): `K_p = diag(30, 30, 10)` N m/rad,
+    /// `K_d = diag(0.7, 0.7, 0.12)` N m s/rad.
+    pub fn paper_default() -> Self {
+        Self {
+            kp: Vector3::new(lit(30.0), lit(30.0), lit(10.0)),
+            kd: Vector3::new(lit(0.7), lit(0.7), lit(0.12)),
+        }
+    }
+
+    /// `K_p` (diagonal).
+    pub fn kp(&self) -> &Vector3<T> {
+        &self.kp
+    }
+
+    /// `K_d` (diagonal).
+    pub fn kd(&self) -> &Vector3<T> {
+        &self.kd
+    }
+
+    /// `K_p (q_d − q) + K_d (q̇_d − q̇)` (N m).
+    #[inline(always)]
+    pub fn pd_torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> Vector3<T> {
+        self.kp.component_mul(&(reference.q - state.q))
+            + self.kd.component_mul(&(reference.qd - state.qd))
+    }
+}
+
+/// The actuator and joint limits a controller enforces, copied from [`crate::LegParams`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits<T> {
+    /// `τ_max` per joint (N m).
+    pub torque: Vector3<T>,
+    /// Lower joint limits (rad).
+    pub lower: Vector3<T>,
+    /// Upper joint limits (rad).
+    pub upper: Vector3<T>,
+}
+
+impl<T: Real> Limits<T> {
+    /// The torque and joint limits of `leg`.
+    pub fn of(leg: &Leg<T>) -> Self {
+        let p = leg.params();
+        Self {
+            torque: p.torque_limit,
+            lower: p.joint_lower,
+            upper: p.joint_upper,
+        }
+    }
+}
+
+/// What went wrong in a control step; the output torque is then the safe fallback of the
+/// module documentation.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Fault {
+    /// A measured angle or velocity is NaN or infinite.
+    NonFiniteState,
+    /// A reference angle, velocity or acceleration is NaN or infinite.
+    NonFiniteReference,
+    /// The control law produced a NaN or infinite torque.
+    NonFiniteTorque,
+}
+
+/// One control step's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput<T> {
+    /// Actuator torques (N m), finite and within `±τ_max`.
+    pub torque: Vector3<T>,
+    /// Why the safe fallback was used, if it was.
+    pub fault: Option<Fault>,
+    /// Whether any joint's torque was limited to `τ_max`.
+    pub saturated: bool,
+    /// Whether any reference angle was clamped into the joint limits.
+    pub reference_clamped: bool,
+}
+
+/// A joint-torque controller, stepped once per control tick.
+pub trait Controller<T: Real> {
+    /// The torques (N m) to apply for the measured `state` and the `reference`, guarded as in
+    /// the module documentation. Never panics, never allocates.
+    fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> ControlOutput<T>;
+}
+
+#[inline(always)]
+fn finite<T: Real>(v: &Vector3<T>) -> bool {
+    v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
+}
+
+/// The guard of the module documentation around a control `law`.
+#[inline(always)]
+pub(crate) fn guarded<T: Real>(
+    gains: &PdGains<T>,
+    limits: &Limits<T>,
+    state: &JointState<T>,
+    reference: &JointReference<T>,
+    law: impl FnOnce(&JointReference<T>) -> Vector3<T>,
+) -> ControlOutput<T> {
+    let damping = |fault| {
+        let torque = if finite(&state.qd) {
+            saturate(&(-gains.kd.component_mul(&state.qd)), &limits.torque).0
+        } else {
+            Vector3::zeros()
+        };
+        ControlOutput {
+            torque,
+            fault: Some(fault),
+            saturated: false,
+            reference_clamped: false,
+        }
+    };
+    if !(finite(&state.q) & finite(&state.qd)) {
+        return damping(Fault::NonFiniteState);
+    }
+    if !(finite(&reference.q) & finite(&reference.qd) & finite(&reference.qdd)) {
+        return damping(Fault::NonFiniteReference);
+    }
+    let clamped_q = reference.q.sup(&limits.lower).inf(&limits.upper);
+    let reference_clamped = clamped_q != reference.q;
+    let torque = law(&JointReference {
+        q: clamped_q,
+        ..*reference
+    });
+    if !finite(&torque) {
+        return damping(Fault::NonFiniteTorque);
+    }
+    let (torque, saturated) = saturate(&torque, &limits.torque);
+    ControlOutput {
+        torque,
+        fault: None,
+        saturated,
+        reference_clamped,
+    }
+}
+
+/// Clamps each component of a finite `torque` to `±limit`; tells whether any was clamped.
+#[inline(always)]
+fn saturate<T: Real>(torque: &Vector3<T>, limit: &Vector3<T>) -> (Vector3<T>, bool) {
+    let clamped = torque.sup(&(-limit)).inf(limit);
+    let saturated = clamped != *torque;
+    (clamped, saturated)
+}

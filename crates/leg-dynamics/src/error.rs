@@ -1,0 +1,176 @@
+//! The one error type of the crate.
+
+use core::fmt;
+
+/// Why a set of leg parameters or controller gains was rejected.
+///
+/// Every variant carries the name of the offending field (as in [`crate::LegParams`] and the
+/// Python keywords: `"m2"`, `"inertia3"`, …), the joint or component index where it applies,
+/// and the offending value, widened to `f64`.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LegError {
+    /// A link length or distance that must be positive and finite (m) is not.
+    NonPositiveLength {
+        /// Field name, e.g. `"a2"`.
+        name: &'static str,
+        /// The offending value (m).
+        value: f64,
+    },
+    /// A link mass (kg) is not positive and finite.
+    NonPositiveMass {
+        /// Field name, e.g. `"m3"`.
+        name: &'static str,
+        /// The offending value (kg).
+        value: f64,
+    },
+    /// A centre-of-mass distance lies outside `[0, link length]`.
+    ComBeyondLink {
+        /// Field name, `"r2"` or `"r3"`.
+        name: &'static str,
+        /// The offending distance (m).
+        value: f64,
+        /// The link length it must not exceed (m).
+        link_length: f64,
+    },
+    /// A principal moment of inertia (kg m²) is negative or not finite.
+    NegativeInertia {
+        /// Field name, e.g. `"inertia2"`.
+        name: &'static str,
+        /// Axis index: 0 = x (along the link), 1 = y (pitch axis), 2 = z.
+        axis: usize,
+        /// The offending value (kg m²).
+        value: f64,
+    },
+    /// Principal moments that no rigid body has: one exceeds the sum of the other two.
+    InertiaTriangle {
+        /// Field name, e.g. `"inertia2"`.
+        name: &'static str,
+        /// The axis whose moment is too large.
+        axis: usize,
+        /// Its moment (kg m²).
+        value: f64,
+        /// The sum of the other two moments (kg m²).
+        sum_of_others: f64,
+    },
+    /// A gravity component (m/s²) is not finite.
+    NonFiniteGravity {
+        /// Component index in the hip frame H (0 = x, 1 = y, 2 = z).
+        axis: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A per-joint actuator or friction coefficient is negative or not finite
+    /// (`armature`, `viscous`, `coulomb`).
+    NegativeCoefficient {
+        /// Field name.
+        name: &'static str,
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The Coulomb smoothing speed (rad/s) is not positive and finite.
+    NonPositiveSmoothing {
+        /// The offending value (rad/s).
+        value: f64,
+    },
+    /// A torque limit (N m) is not positive (it may be `+inf`) or is NaN.
+    NonPositiveTorqueLimit {
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// The offending value (N m).
+        value: f64,
+    },
+    /// A joint's limits are NaN or not ordered `lower < upper`.
+    InvalidJointLimits {
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// Lower limit (rad).
+        lower: f64,
+        /// Upper limit (rad).
+        upper: f64,
+    },
+    /// A controller gain is negative or not finite (`kp` must be positive).
+    InvalidGain {
+        /// `"kp"` or `"kd"`.
+        name: &'static str,
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+    },
+}
+
+impl fmt::Display for LegError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NonPositiveLength { name, value } => {
+                write!(
+                    f,
+                    "{name} must be a positive, finite length in m, got {value}"
+                )
+            }
+            Self::NonPositiveMass { name, value } => {
+                write!(
+                    f,
+                    "{name} must be a positive, finite mass in kg, got {value}"
+                )
+            }
+            Self::ComBeyondLink {
+                name,
+                value,
+                link_length,
+            } => write!(
+                f,
+                "{name} = {value} m puts the centre of mass beyond its link, which is {link_length} m long"
+            ),
+            Self::NegativeInertia { name, axis, value } => write!(
+                f,
+                "{name}[{axis}] must be a non-negative, finite moment of inertia in kg m^2, got {value}"
+            ),
+            Self::InertiaTriangle {
+                name,
+                axis,
+                value,
+                sum_of_others,
+            } => write!(
+                f,
+                "{name}[{axis}] = {value} kg m^2 exceeds the sum of the other two moments ({sum_of_others}): no rigid body has this inertia"
+            ),
+            Self::NonFiniteGravity { axis, value } => {
+                write!(f, "gravity[{axis}] must be finite, got {value}")
+            }
+            Self::NegativeCoefficient { name, joint, value } => {
+                write!(
+                    f,
+                    "{name}[{joint}] must be non-negative and finite, got {value}"
+                )
+            }
+            Self::NonPositiveSmoothing { value } => write!(
+                f,
+                "friction_smoothing must be a positive, finite speed in rad/s, got {value}"
+            ),
+            Self::NonPositiveTorqueLimit { joint, value } => {
+                write!(
+                    f,
+                    "torque_limit[{joint}] must be positive (inf allowed), got {value}"
+                )
+            }
+            Self::InvalidJointLimits {
+                joint,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "joint {joint} limits must satisfy lower < upper, got [{lower}, {upper}]"
+            ),
+            Self::InvalidGain { name, joint, value } => write!(
+                f,
+                "{name}[{joint}] must be finite and non-negative (kp positive), got {value}"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for LegError {}

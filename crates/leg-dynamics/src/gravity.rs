@@ -1,0 +1,43 @@
+//! The gravity torque G(q) = −Σᵢ mᵢ J_{L,i}(q)ᵀ g (SPEC §3, Eq. 16 corrected).
+
+use nalgebra::Vector3;
+
+use crate::configuration::Configuration;
+use crate::leg::Leg;
+use crate::scalar::Real;
+
+impl<T: Real> Configuration<'_, T> {
+    /// Components of gravity in the leg's vertical plane and across it (m/s²):
+    /// `g_r = c1 g_x + s1 g_y`, `g_t = c1 g_y − s1 g_x`.
+    #[inline(always)]
+    pub(crate) fn gravity_in_leg_plane(&self) -> (T, T) {
+        let g = &self.leg.params.gravity;
+        let t = &self.trig;
+        (t.c1 * g.x + t.s1 * g.y, t.c1 * g.y - t.s1 * g.x)
+    }
+
+    /// The gravity torque G(q) (N m, 3) for the gravity vector `g` of the parameters (in H):
+    /// with the first moments `P_c = (m2 r2 + m3 a2) c2 + m3 r3 c23` and
+    /// `P_s = (m2 r2 + m3 a2) s2 + m3 r3 s23`,
+    /// `G = (−P_c g_t, P_s g_r − P_c g_z, m3 r3 (s23 g_r − c23 g_z))`.
+    /// For level gravity `(0, 0, g_z)`: `G1 = 0`, `G2 = −g_z P_c`, `G3 = −g_z m3 r3 c23`.
+    #[inline]
+    pub fn gravity_torque(&self) -> Vector3<T> {
+        let (p_c, p_s) = self.first_moments();
+        let (g_r, g_t) = self.gravity_in_leg_plane();
+        let g_z = self.leg.params.gravity.z;
+        let t = &self.trig;
+        Vector3::new(
+            -p_c * g_t,
+            p_s * g_r - p_c * g_z,
+            self.leg.k.moment_shank * (t.s23 * g_r - t.c23 * g_z),
+        )
+    }
+}
+
+impl<T: Real> Leg<T> {
+    /// The gravity torque G(q) (N m) at `q` (rad); see [`Configuration::gravity_torque`].
+    pub fn gravity_torque(&self, q: &Vector3<T>) -> Vector3<T> {
+        self.at(q).gravity_torque()
+    }
+}

@@ -1,0 +1,104 @@
+//! Forward kinematics (Eq. 19), the foot Jacobian (Eq. 20, corrected) and the centre-of-mass
+//! Jacobians (Eq. 21, corrected).
+//!
+//! Every point of links 2 and 3 lies in the leg's vertical plane at horizontal distance
+//! `ρ = l2 c2 + l3 c23` from the yaw axis and depth `ζ = l2 s2 + l3 s23` below joint 2, so
+//! one function gives the position `(c1 ρ, s1 ρ, d1 + ζ)` and Jacobian of any of them.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::configuration::Configuration;
+use crate::leg::Leg;
+use crate::scalar::{Real, lit};
+
+impl<T: Real> Configuration<'_, T> {
+    /// Position in H (m) and linear Jacobian (m/rad, 3×3, column i = ∂p/∂qᵢ) of the point at
+    /// distance `l2` along link 2 from joint 2, then `l3` along link 3 (with `l3 > 0`
+    /// requiring `l2 = a2`).
+    #[inline(always)]
+    fn point_on_leg(&self, l2: T, l3: T) -> (Vector3<T>, Matrix3<T>) {
+        let t = &self.trig;
+        let rho = l2 * t.c2 + l3 * t.c23;
+        let zeta = l2 * t.s2 + l3 * t.s23;
+        let position = Vector3::new(t.c1 * rho, t.s1 * rho, self.leg.params.d1 + zeta);
+        #[rustfmt::skip]
+        let jacobian = Matrix3::new(
+            -t.s1 * rho, -t.c1 * zeta, -t.c1 * l3 * t.s23,
+             t.c1 * rho, -t.s1 * zeta, -t.s1 * l3 * t.s23,
+             T::zero(),   rho,          l3 * t.c23,
+        );
+        (position, jacobian)
+    }
+
+    /// Foot position in H (m), Eq. 19:
+    /// `(c1(a2 c2 + a3 c23), s1(a2 c2 + a3 c23), d1 + a2 s2 + a3 s23)`.
+    #[inline]
+    pub fn forward_kinematics(&self) -> Vector3<T> {
+        let p = &self.leg.params;
+        self.point_on_leg(p.a2, p.a3).0
+    }
+
+    /// Foot Jacobian `J = ∂foot/∂q` (m/rad, 3×3, rows x y z of H, columns joints 1–3), Eq. 20
+    /// corrected: `J12 = −c1 (a2 s2 + a3 s23)`, `J33 = a3 c23`.
+    #[inline]
+    pub fn jacobian(&self) -> Matrix3<T> {
+        let p = &self.leg.params;
+        self.point_on_leg(p.a2, p.a3).1
+    }
+
+    /// Joint torques `Jᵀ F` (N m, 3) of a force `F` (N) applied to the foot, in H.
+    #[inline]
+    pub fn foot_force_torque(&self, force: &Vector3<T>) -> Vector3<T> {
+        let p = &self.leg.params;
+        let t = &self.trig;
+        let rho = p.a2 * t.c2 + p.a3 * t.c23;
+        let zeta = p.a2 * t.s2 + p.a3 * t.s23;
+        // Components of F along the leg's plane (radial) and across it (tangential).
+        let radial = t.c1 * force.x + t.s1 * force.y;
+        let tangential = t.c1 * force.y - t.s1 * force.x;
+        Vector3::new(
+            rho * tangential,
+            rho * force.z - zeta * radial,
+            p.a3 * (t.c23 * force.z - t.s23 * radial),
+        )
+    }
+
+    /// Centre-of-mass positions `p1, p2, p3` of links 1–3 in H (m).
+    pub fn com_positions(&self) -> [Vector3<T>; 3] {
+        let p = &self.leg.params;
+        [
+            Vector3::new(T::zero(), T::zero(), p.d1 * lit(0.5)),
+            self.point_on_leg(p.r2, T::zero()).0,
+            self.point_on_leg(p.a2, p.r3).0,
+        ]
+    }
+
+    /// Linear Jacobians `J_{L,1}, J_{L,2}, J_{L,3}` of the centres of mass (m/rad, 3×3 each),
+    /// Eq. 21 corrected. Link 1's centre of mass is on the yaw axis: `J_{L,1} = 0`.
+    pub fn com_jacobians(&self) -> [Matrix3<T>; 3] {
+        let p = &self.leg.params;
+        [
+            Matrix3::zeros(),
+            self.point_on_leg(p.r2, T::zero()).1,
+            self.point_on_leg(p.a2, p.r3).1,
+        ]
+    }
+}
+
+impl<T: Real> Leg<T> {
+    /// Foot position in H (m) at `q` (rad); see [`Configuration::forward_kinematics`].
+    pub fn forward_kinematics(&self, q: &Vector3<T>) -> Vector3<T> {
+        self.at(q).forward_kinematics()
+    }
+
+    /// Foot Jacobian (m/rad, 3×3) at `q` (rad); see [`Configuration::jacobian`].
+    pub fn jacobian(&self, q: &Vector3<T>) -> Matrix3<T> {
+        self.at(q).jacobian()
+    }
+
+    /// Joint torques `Jᵀ(q) F` (N m) of a foot force `F` (N, in H); see
+    /// [`Configuration::foot_force_torque`].
+    pub fn foot_force_torque(&self, q: &Vector3<T>, force: &Vector3<T>) -> Vector3<T> {
+        self.at(q).foot_force_torque(force)
+    }
+}

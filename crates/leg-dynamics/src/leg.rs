@@ -1,0 +1,115 @@
+//! The validated leg model: parameters plus the constants the closed forms reuse.
+
+use nalgebra::Vector3;
+
+use crate::configuration::Configuration;
+use crate::error::LegError;
+use crate::params::LegParams;
+use crate::scalar::{Real, lit};
+
+/// Which model of the leg's dynamics (SPEC §3) a computation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Model {
+    /// `D q̈ + C q̇ + G = u + τ_f + Jᵀ F_e`.
+    #[default]
+    Full,
+    /// The paper's simplification: `D q̈ = u + τ_f + Jᵀ F_e` (C and G dropped; armature and
+    /// friction stay).
+    Simplified,
+}
+
+/// A leg: validated [`LegParams`] and the parameter combinations of the closed-form D, C
+/// and G, computed once.
+///
+/// Every quantity is available two ways: on the leg with the configuration `q` as argument
+/// (`leg.mass_matrix(&q)`), or on a [`Configuration`] from [`Leg::at`], which evaluates the
+/// sines and cosines of `q` once for all the quantities asked of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leg<T> {
+    pub(crate) params: LegParams<T>,
+    pub(crate) k: Coefficients<T>,
+}
+
+/// Parameter combinations of SPEC §3, with `ρ3 = a2 c2 + r3 c23`:
+/// `D11 = d11_0 + α2 c2² + α3 c23² + m3 ρ3²`, `D22 = d22_0 + 2 h0 c3`,
+/// `D23 = d23_0 + h0 c3`, `D33 = d33`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Coefficients<T> {
+    /// `I1zz + I2xx + I3xx + arm1`.
+    pub d11_0: T,
+    /// `I2zz + m2 r2² − I2xx`.
+    pub alpha2: T,
+    /// `I3zz − I3xx`.
+    pub alpha3: T,
+    /// `I2yy + I3yy + m2 r2² + m3 (a2² + r3²) + arm2`.
+    pub d22_0: T,
+    /// `I3yy + m3 r3²`.
+    pub d23_0: T,
+    /// `I3yy + m3 r3² + arm3`.
+    pub d33: T,
+    /// `m3 a2 r3`.
+    pub h0: T,
+    /// `m2 r2 + m3 a2`: first moment of the links beyond joint 2 along the thigh.
+    pub moment_thigh: T,
+    /// `m3 r3`: first moment of the shank about the knee.
+    pub moment_shank: T,
+    /// Potential energy of the configuration-independent heights:
+    /// `−g_z (m1 d1/2 + (m2 + m3) d1)`.
+    pub potential_0: T,
+    /// Whether any Coulomb coefficient is non-zero (skips three `tanh` otherwise).
+    pub has_coulomb: bool,
+    /// `1/ω_s`.
+    pub inv_smoothing: T,
+}
+
+impl<T: Real> Leg<T> {
+    /// Validates `params` and precomputes the model's constants.
+    ///
+    /// # Errors
+    /// The [`LegError`] of [`LegParams::validate`].
+    pub fn new(params: LegParams<T>) -> Result<Self, LegError> {
+        params.validate()?;
+        Ok(Self::from_validated(params))
+    }
+
+    /// The paper's leg, [`LegParams::paper_default`] (whose validity a test checks).
+    pub fn paper_default() -> Self {
+        Self::from_validated(LegParams::paper_default())
+    }
+
+    fn from_validated(params: LegParams<T>) -> Self {
+        let p = &params;
+        let half = lit::<T>(0.5);
+        let k = Coefficients {
+            d11_0: p.inertia1.z + p.inertia2.x + p.inertia3.x + p.armature.x,
+            alpha2: p.inertia2.z + p.m2 * p.r2 * p.r2 - p.inertia2.x,
+            alpha3: p.inertia3.z - p.inertia3.x,
+            d22_0: p.inertia2.y
+                + p.inertia3.y
+                + p.m2 * p.r2 * p.r2
+                + p.m3 * (p.a2 * p.a2 + p.r3 * p.r3)
+                + p.armature.y,
+            d23_0: p.inertia3.y + p.m3 * p.r3 * p.r3,
+            d33: p.inertia3.y + p.m3 * p.r3 * p.r3 + p.armature.z,
+            h0: p.m3 * p.a2 * p.r3,
+            moment_thigh: p.m2 * p.r2 + p.m3 * p.a2,
+            moment_shank: p.m3 * p.r3,
+            potential_0: -p.gravity.z * (p.m1 * p.d1 * half + (p.m2 + p.m3) * p.d1),
+            has_coulomb: p.coulomb.iter().any(|c| *c != T::zero()),
+            inv_smoothing: T::one() / p.friction_smoothing,
+        };
+        Self { params, k }
+    }
+
+    /// The parameters this leg was built from.
+    pub fn params(&self) -> &LegParams<T> {
+        &self.params
+    }
+
+    /// The sines and cosines of `q` (rad, joint order 1–3), evaluated once, for every
+    /// quantity of this leg at that configuration.
+    #[inline]
+    pub fn at(&self, q: &Vector3<T>) -> Configuration<'_, T> {
+        Configuration::new(self, q)
+    }
+}

@@ -1,0 +1,102 @@
+//! The joint-space mass matrix D(q) (SPEC §3, Eq. 23 corrected) and its structured solve.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::configuration::Configuration;
+use crate::leg::Leg;
+use crate::scalar::Real;
+
+/// The mass matrix in its block structure: yaw decouples from the pitch joints
+/// (`D12 = D13 = 0`), leaving a scalar and a symmetric 2×2 block (kg m²).
+///
+/// ```text
+///     [ d11   0    0  ]
+/// D = [  0   d22  d23 ]
+///     [  0   d23  d33 ]
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassMatrix<T> {
+    /// `D11`, the yaw inertia.
+    pub d11: T,
+    /// `D22`.
+    pub d22: T,
+    /// `D23 = D32`.
+    pub d23: T,
+    /// `D33`.
+    pub d33: T,
+}
+
+impl<T: Real> MassMatrix<T> {
+    /// The full 3×3 matrix.
+    #[inline]
+    pub fn matrix(&self) -> Matrix3<T> {
+        let z = T::zero();
+        #[rustfmt::skip]
+        let d = Matrix3::new(
+            self.d11, z,        z,
+            z,        self.d22, self.d23,
+            z,        self.d23, self.d33,
+        );
+        d
+    }
+
+    /// `D v`.
+    #[inline]
+    pub fn mul(&self, v: &Vector3<T>) -> Vector3<T> {
+        Vector3::new(
+            self.d11 * v.x,
+            self.d22 * v.y + self.d23 * v.z,
+            self.d23 * v.y + self.d33 * v.z,
+        )
+    }
+
+    /// Solves `D x = b`: the yaw row by one division, the pitch block by its LDLᵀ
+    /// factorisation `l = d23/d22`, `d3 = d33 − l d23` (three divisions, no inverse).
+    /// A D that is not positive definite gives non-finite components.
+    #[inline]
+    pub fn solve(&self, b: &Vector3<T>) -> Vector3<T> {
+        let inv22 = T::one() / self.d22;
+        let l = self.d23 * inv22;
+        let d3 = self.d33 - l * self.d23;
+        let x3 = (b.z - l * b.y) / d3;
+        Vector3::new(b.x / self.d11, b.y * inv22 - l * x3, x3)
+    }
+}
+
+impl<T: Real> Configuration<'_, T> {
+    /// The mass matrix in block form (kg m²):
+    /// `D11 = I1zz + I2xx s2² + I2zz c2² + I3xx s23² + I3zz c23² + m2 r2² c2² + m3 ρ3² + arm1`,
+    /// `D22 = I2yy + I3yy + m2 r2² + m3 (a2² + r3² + 2 a2 r3 c3) + arm2`,
+    /// `D23 = I3yy + m3 (r3² + a2 r3 c3)`, `D33 = I3yy + m3 r3² + arm3`,
+    /// with `ρ3 = a2 c2 + r3 c23`.
+    #[inline]
+    pub fn mass_matrix_structured(&self) -> MassMatrix<T> {
+        let k = &self.leg.k;
+        let t = &self.trig;
+        let rho3 = self.rho3();
+        let h = k.h0 * t.c3;
+        MassMatrix {
+            d11: k.d11_0
+                + k.alpha2 * t.c2 * t.c2
+                + k.alpha3 * t.c23 * t.c23
+                + self.leg.params.m3 * rho3 * rho3,
+            d22: k.d22_0 + h + h,
+            d23: k.d23_0 + h,
+            d33: k.d33,
+        }
+    }
+
+    /// The mass matrix D(q) (kg m², 3×3, symmetric positive definite); see
+    /// [`Configuration::mass_matrix_structured`] for its entries.
+    #[inline]
+    pub fn mass_matrix(&self) -> Matrix3<T> {
+        self.mass_matrix_structured().matrix()
+    }
+}
+
+impl<T: Real> Leg<T> {
+    /// The mass matrix D(q) (kg m², 3×3) at `q` (rad); see [`Configuration::mass_matrix`].
+    pub fn mass_matrix(&self, q: &Vector3<T>) -> Matrix3<T> {
+        self.at(q).mass_matrix()
+    }
+}

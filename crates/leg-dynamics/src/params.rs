@@ -1,0 +1,212 @@
+//! Leg parameters (SPEC §2, §3, §5) and their validation.
+
+use nalgebra::Vector3;
+
+use crate::error::LegError;
+use crate::scalar::{Real, lit};
+
+/// Physical parameters of one 3-joint leg, in SI units, as plain data.
+///
+/// Geometry (hip frame H, z toward the ground): joint 1 is a yaw joint about z_H at the
+/// origin; link 1 of length `d1` runs along z_H; joints 2 and 3 pitch about
+/// `a = (sin q1, −cos q1, 0)`; link 2 (`a2`) ends at the knee, link 3 (`a3`) at the foot.
+/// Each inertia is `(Ixx, Iyy, Izz)` about the link's centre of mass in its link frame
+/// (x along the link, y along `a`, z = x × y; link 1's x is `(cos q1, sin q1, 0)`).
+///
+/// Build a [`crate::Leg`] from it with [`crate::Leg::new`], which validates every field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegParams<T> {
+    /// Length of link 1 along z_H, hip yaw to hip pitch (m).
+    pub d1: T,
+    /// Length of link 2, the thigh (m).
+    pub a2: T,
+    /// Length of link 3, the shank (m).
+    pub a3: T,
+    /// Distance of link 2's centre of mass from joint 2 along the link (m), in `[0, a2]`.
+    pub r2: T,
+    /// Distance of link 3's centre of mass from joint 3 along the link (m), in `[0, a3]`.
+    pub r3: T,
+    /// Mass of link 1 (kg); its centre of mass is at `(0, 0, d1/2)`.
+    pub m1: T,
+    /// Mass of link 2 (kg).
+    pub m2: T,
+    /// Mass of link 3 (kg).
+    pub m3: T,
+    /// Principal moments `(Ixx, Iyy, Izz)` of link 1 about its centre of mass (kg m²).
+    pub inertia1: Vector3<T>,
+    /// Principal moments of link 2 about its centre of mass (kg m²).
+    pub inertia2: Vector3<T>,
+    /// Principal moments of link 3 about its centre of mass (kg m²).
+    pub inertia3: Vector3<T>,
+    /// Gravitational acceleration in H (m/s²); `(0, 0, 9.81)` for a level body.
+    pub gravity: Vector3<T>,
+    /// Reflected rotor inertia `N² J_m` per joint (kg m²), added to D's diagonal.
+    pub armature: Vector3<T>,
+    /// Viscous friction coefficient `b` per joint (N m s/rad).
+    pub viscous: Vector3<T>,
+    /// Coulomb friction torque `f_c` per joint (N m).
+    pub coulomb: Vector3<T>,
+    /// Speed `ω_s` (rad/s) of the smooth Coulomb model `f_c tanh(q̇/ω_s)`.
+    pub friction_smoothing: T,
+    /// Actuator torque limit `τ_max` per joint (N m); `+inf` for none.
+    pub torque_limit: Vector3<T>,
+    /// Lower joint limit per joint (rad).
+    pub joint_lower: Vector3<T>,
+    /// Upper joint limit per joint (rad).
+    pub joint_upper: Vector3<T>,
+}
+
+/// Principal moments `(Ixx, Iyy, Izz)` of a bar of mass `m`, length `l` along x and square
+/// cross-section `t × t`, about its centre (kg m²).
+pub fn bar_inertia<T: Real>(m: T, l: T, t: T) -> Vector3<T> {
+    let twelfth = lit::<T>(1.0 / 12.0);
+    let side = m * (l * l + t * t) * twelfth;
+    Vector3::new(m * t * t * lit(1.0 / 6.0), side, side)
+}
+
+impl<T: Real> LegParams<T> {
+    /// The paper's leg (SPEC §5, from Table 1): a 2.0 kg leg with a 0.12 m thigh and an
+    /// 0.08 m shank of 0.02 m square section, `d1 = 0.03` m, level gravity 9.81 m/s²,
+    /// no armature, no friction, no torque limit and joint limits of ±π.
+    pub fn paper_default() -> Self {
+        let t = lit::<T>(0.02);
+        let (a2, a3) = (lit::<T>(0.12), lit::<T>(0.08));
+        let (m2, m3) = (lit::<T>(0.9), lit::<T>(0.5));
+        let zero = Vector3::zeros();
+        let pi = lit::<T>(core::f64::consts::PI);
+        Self {
+            d1: lit(0.03),
+            a2,
+            a3,
+            r2: lit(0.06),
+            r3: lit(0.04),
+            m1: lit(0.6),
+            m2,
+            m3,
+            inertia1: Vector3::repeat(lit(1.6e-4)),
+            inertia2: bar_inertia(m2, a2, t),
+            inertia3: bar_inertia(m3, a3, t),
+            gravity: Vector3::new(T::zero(), T::zero(), lit(9.81)),
+            armature: zero,
+            viscous: zero,
+            coulomb: zero,
+            friction_smoothing: lit(0.01),
+            torque_limit: Vector3::repeat(lit(f64::INFINITY)),
+            joint_lower: Vector3::repeat(-pi),
+            joint_upper: Vector3::repeat(pi),
+        }
+    }
+
+    /// Checks every field; the first violation found is returned.
+    ///
+    /// # Errors
+    /// The [`LegError`] variant naming the offending field and value.
+    pub fn validate(&self) -> Result<(), LegError> {
+        let f = |x: T| x.to_f64();
+        for (name, v) in [("d1", self.d1), ("a2", self.a2), ("a3", self.a3)] {
+            if !(f(v) > 0.0 && f(v).is_finite()) {
+                return Err(LegError::NonPositiveLength { name, value: f(v) });
+            }
+        }
+        for (name, v) in [("m1", self.m1), ("m2", self.m2), ("m3", self.m3)] {
+            if !(f(v) > 0.0 && f(v).is_finite()) {
+                return Err(LegError::NonPositiveMass { name, value: f(v) });
+            }
+        }
+        for (name, r, l) in [("r2", self.r2, self.a2), ("r3", self.r3, self.a3)] {
+            if !(f(r) >= 0.0 && f(r) <= f(l)) {
+                return Err(LegError::ComBeyondLink {
+                    name,
+                    value: f(r),
+                    link_length: f(l),
+                });
+            }
+        }
+        for (name, inertia) in [
+            ("inertia1", self.inertia1),
+            ("inertia2", self.inertia2),
+            ("inertia3", self.inertia3),
+        ] {
+            check_inertia(name, &inertia)?;
+        }
+        for (axis, value) in widen(&self.gravity).into_iter().enumerate() {
+            if !value.is_finite() {
+                return Err(LegError::NonFiniteGravity { axis, value });
+            }
+        }
+        for (name, coeffs) in [
+            ("armature", self.armature),
+            ("viscous", self.viscous),
+            ("coulomb", self.coulomb),
+        ] {
+            for (joint, value) in widen(&coeffs).into_iter().enumerate() {
+                if !(value >= 0.0 && value.is_finite()) {
+                    return Err(LegError::NegativeCoefficient { name, joint, value });
+                }
+            }
+        }
+        let ws = f(self.friction_smoothing);
+        if !(ws > 0.0 && ws.is_finite()) {
+            return Err(LegError::NonPositiveSmoothing { value: ws });
+        }
+        let limits = widen(&self.joint_lower)
+            .into_iter()
+            .zip(widen(&self.joint_upper));
+        for (joint, (value, (lower, upper))) in widen(&self.torque_limit)
+            .into_iter()
+            .zip(limits)
+            .enumerate()
+        {
+            if !(value > 0.0) {
+                return Err(LegError::NonPositiveTorqueLimit { joint, value });
+            }
+            if !(lower < upper) {
+                return Err(LegError::InvalidJointLimits {
+                    joint,
+                    lower,
+                    upper,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The components of `v` as `f64`, for validation and error messages.
+fn widen<T: Real>(v: &Vector3<T>) -> [f64; 3] {
+    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+}
+
+fn check_inertia<T: Real>(name: &'static str, inertia: &Vector3<T>) -> Result<(), LegError> {
+    let i = [
+        inertia[0].to_f64(),
+        inertia[1].to_f64(),
+        inertia[2].to_f64(),
+    ];
+    for (axis, &value) in i.iter().enumerate() {
+        if !(value >= 0.0 && value.is_finite()) {
+            return Err(LegError::NegativeInertia { name, axis, value });
+        }
+    }
+    let total = i[0] + i[1] + i[2];
+    for (axis, &value) in i.iter().enumerate() {
+        let sum_of_others = total - value;
+        // A relative slack absorbs rounding in moments computed from shapes.
+        if value > sum_of_others * (1.0 + 1e-9) + f64::MIN_POSITIVE {
+            return Err(LegError::InertiaTriangle {
+                name,
+                axis,
+                value,
+                sum_of_others,
+            });
+        }
+    }
+    Ok(())
+}
+
+impl<T: Real> Default for LegParams<T> {
+    /// The paper's leg, [`LegParams::paper_default`].
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
