@@ -1,1 +1,132 @@
+//! leg-dynamics against Pinocchio (CRBA, Coriolis matrix, generalized gravity, frame
+//! kinematics, ABA, RNEA, energies) on the reference data of
+//! `tests/pinocchio/generate_reference.py`: 32 parameter sets within ±50 % of the paper's,
+//! with armature, friction and tilted gravity, 10 random states each.
 
+use leg_dynamics::{Leg, Model, Real};
+use quadleg_tests::{ReferenceState, load, matrix, relative_error, vector};
+
+/// Largest relative error over every state of every quantity, per quantity name.
+fn worst_errors<T: Real>() -> Vec<(&'static str, f64)> {
+    let reference = load();
+    assert!(reference.sets.len() >= 30, "too few parameter sets");
+    let states: usize = reference.sets.iter().map(|s| s.states.len()).sum();
+    assert!(states >= 300, "too few states: {states}");
+    let mut worst: Vec<(&'static str, f64)> = Vec::new();
+    let mut record = |name: &'static str, err: f64| match worst.iter_mut().find(|(n, _)| *n == name)
+    {
+        Some(entry) => entry.1 = entry.1.max(err),
+        None => worst.push((name, err)),
+    };
+    for set in &reference.sets {
+        let leg = Leg::<T>::new(set.params.to_params()).expect("reference parameters are valid");
+        for s in &set.states {
+            compare(&leg, s, &mut record);
+        }
+    }
+    worst
+}
+
+fn compare<T: Real>(leg: &Leg<T>, s: &ReferenceState, record: &mut impl FnMut(&'static str, f64)) {
+    let wide =
+        |v: leg_dynamics::nalgebra::Vector3<T>| v.iter().map(|x| x.as_f64()).collect::<Vec<_>>();
+    let wide_m =
+        |m: leg_dynamics::nalgebra::Matrix3<T>| m.iter().map(|x| x.as_f64()).collect::<Vec<_>>();
+    let (q, qd, tau, qdd, f) = (
+        vector::<T>(&s.q),
+        vector::<T>(&s.qd),
+        vector::<T>(&s.tau),
+        vector::<T>(&s.qdd),
+        vector::<T>(&s.f_ext),
+    );
+    let at = leg.at(&q);
+    let c_ref = matrix(&s.coriolis_matrix);
+    let coriolis_torque_ref = c_ref * vector::<f64>(&s.qd);
+    record(
+        "mass_matrix",
+        relative_error(
+            wide_m(at.mass_matrix()),
+            matrix(&s.mass_matrix).iter().copied(),
+        ),
+    );
+    record(
+        "coriolis_matrix",
+        relative_error(wide_m(at.coriolis_matrix(&qd)), c_ref.iter().copied()),
+    );
+    record(
+        "coriolis_torque",
+        relative_error(
+            wide(at.coriolis_torque(&qd)),
+            coriolis_torque_ref.iter().copied(),
+        ),
+    );
+    record(
+        "gravity_torque",
+        relative_error(wide(at.gravity_torque()), s.gravity_torque),
+    );
+    record(
+        "forward_kinematics",
+        relative_error(wide(at.forward_kinematics()), s.foot),
+    );
+    record(
+        "jacobian",
+        relative_error(wide_m(at.jacobian()), matrix(&s.jacobian).iter().copied()),
+    );
+    let fd = |model| wide(at.forward_dynamics(&qd, &tau, Some(&f), model));
+    let id = |model| wide(at.inverse_dynamics(&qd, &qdd, Some(&f), model));
+    record(
+        "forward_dynamics_full",
+        relative_error(fd(Model::Full), s.forward_dynamics_full),
+    );
+    record(
+        "forward_dynamics_simplified",
+        relative_error(fd(Model::Simplified), s.forward_dynamics_simplified),
+    );
+    record(
+        "inverse_dynamics_full",
+        relative_error(id(Model::Full), s.inverse_dynamics_full),
+    );
+    record(
+        "inverse_dynamics_simplified",
+        relative_error(id(Model::Simplified), s.inverse_dynamics_simplified),
+    );
+    // Energies are compared on the scale of the state's total mechanical energy terms.
+    let scale = s.kinetic_energy.abs() + s.potential_energy.abs();
+    let (kinetic, potential) = leg.energy(&q, &qd);
+    record(
+        "kinetic_energy",
+        (kinetic.as_f64() - s.kinetic_energy).abs() / scale,
+    );
+    record(
+        "potential_energy",
+        (potential.as_f64() - s.potential_energy).abs() / scale,
+    );
+}
+
+fn assert_within(worst: &[(&'static str, f64)], tolerance: f64, scalar: &str) {
+    let failures: Vec<_> = worst.iter().filter(|(_, e)| !(*e <= tolerance)).collect();
+    assert!(
+        failures.is_empty(),
+        "{scalar}: relative error above {tolerance:e} for {failures:?} (all: {worst:?})"
+    );
+    assert_eq!(worst.len(), 12, "every quantity was compared");
+}
+
+#[test]
+fn f64_agrees_with_pinocchio_to_1e_12() {
+    let worst = worst_errors::<f64>();
+    eprintln!("f64 worst relative errors: {worst:?}");
+    assert_within(&worst, 1e-12, "f64");
+}
+
+#[test]
+fn f32_agrees_with_pinocchio_to_1e_5() {
+    let worst = worst_errors::<f32>();
+    eprintln!("f32 worst relative errors: {worst:?}");
+    assert_within(&worst, 1e-5, "f32");
+}
+
+#[test]
+fn reference_file_names_its_generator_version() {
+    assert!(!load().pinocchio_version.is_empty());
+}

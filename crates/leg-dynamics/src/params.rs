@@ -102,7 +102,7 @@ impl<T: Real> LegParams<T> {
     /// # Errors
     /// The [`LegError`] variant naming the offending field and value.
     pub fn validate(&self) -> Result<(), LegError> {
-        let f = |x: T| x.to_f64();
+        let f = |x: T| x.as_f64();
         for (name, v) in [("d1", self.d1), ("a2", self.a2), ("a3", self.a3)] {
             if !(f(v) > 0.0 && f(v).is_finite()) {
                 return Err(LegError::NonPositiveLength { name, value: f(v) });
@@ -174,14 +174,14 @@ impl<T: Real> LegParams<T> {
 
 /// The components of `v` as `f64`, for validation and error messages.
 fn widen<T: Real>(v: &Vector3<T>) -> [f64; 3] {
-    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+    [v.x.as_f64(), v.y.as_f64(), v.z.as_f64()]
 }
 
 fn check_inertia<T: Real>(name: &'static str, inertia: &Vector3<T>) -> Result<(), LegError> {
     let i = [
-        inertia[0].to_f64(),
-        inertia[1].to_f64(),
-        inertia[2].to_f64(),
+        inertia[0].as_f64(),
+        inertia[1].as_f64(),
+        inertia[2].as_f64(),
     ];
     for (axis, &value) in i.iter().enumerate() {
         if !(value >= 0.0 && value.is_finite()) {

@@ -29,10 +29,10 @@ pub trait Real: RealField + Copy + sealed::Sealed {
     const FAST_TRIG_LIMIT: f64;
 
     /// Converts an `f64` constant or parameter (rounding to nearest for `f32`).
-    fn from_f64(x: f64) -> Self;
+    fn cast_f64(x: f64) -> Self;
 
     /// Converts to `f64` (exact).
-    fn to_f64(self) -> f64;
+    fn as_f64(self) -> f64;
 
     /// `(sin x, cos x)` of three angles at once (rad), accurate to about one ulp.
     fn sin_cos3(x: [Self; 3]) -> ([Self; 3], [Self; 3]);
@@ -47,7 +47,7 @@ pub trait Real: RealField + Copy + sealed::Sealed {
 /// Shorthand for converting a constant into the generic scalar.
 #[inline(always)]
 pub(crate) fn lit<T: Real>(x: f64) -> T {
-    <T as Real>::from_f64(x)
+    <T as Real>::cast_f64(x)
 }
 
 /// Applies the quadrant `n mod 4` to `(sin r, cos r)`.
@@ -71,12 +71,12 @@ impl Real for f64 {
     const FAST_TRIG_LIMIT: f64 = 1.0e5;
 
     #[inline(always)]
-    fn from_f64(x: f64) -> Self {
+    fn cast_f64(x: f64) -> Self {
         x
     }
 
     #[inline(always)]
-    fn to_f64(self) -> f64 {
+    fn as_f64(self) -> f64 {
         self
     }
 
@@ -143,12 +143,12 @@ impl Real for f32 {
     const FAST_TRIG_LIMIT: f64 = 8192.0;
 
     #[inline(always)]
-    fn from_f64(x: f64) -> Self {
+    fn cast_f64(x: f64) -> Self {
         x as f32
     }
 
     #[inline(always)]
-    fn to_f64(self) -> f64 {
+    fn as_f64(self) -> f64 {
         f64::from(self)
     }
 

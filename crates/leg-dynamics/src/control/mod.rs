@@ -79,7 +79,7 @@ impl<T: Real> PdGains<T> {
     pub fn new(kp: Vector3<T>, kd: Vector3<T>) -> Result<Self, LegError> {
         for (name, gains, positive) in [("kp", &kp, true), ("kd", &kd, false)] {
             for (joint, g) in gains.iter().enumerate() {
-                let value = g.to_f64();
+                let value = g.as_f64();
                 let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
                 if !ok {
                     return Err(LegError::InvalidGain { name, joint, value });
