@@ -1,0 +1,198 @@
+//! Bad parameters and gains give the typed error naming the field and value, never a panic.
+
+use leg_dynamics::control::PdGains;
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, LegError, LegParams};
+
+fn with(change: impl FnOnce(&mut LegParams<f64>)) -> Result<Leg<f64>, LegError> {
+    let mut p = LegParams::paper_default();
+    change(&mut p);
+    Leg::new(p)
+}
+
+#[test]
+fn paper_defaults_are_valid_and_match_spec_table() {
+    let p = LegParams::<f64>::paper_default();
+    assert!(Leg::new(p).is_ok());
+    assert!(Leg::new(LegParams::<f32>::paper_default()).is_ok());
+    assert_eq!(p.m1 + p.m2 + p.m3, 2.0);
+    // Bar of square section t = 0.02 m: (m t²/6, m (L² + t²)/12, same).
+    assert!((p.inertia2.x - 0.9 * 0.0004 / 6.0).abs() < 1e-18);
+    assert!((p.inertia3.y - 0.5 * (0.0064 + 0.0004) / 12.0).abs() < 1e-18);
+    assert_eq!(Leg::<f64>::paper_default(), Leg::new(p).unwrap());
+}
+
+#[test]
+fn non_positive_lengths() {
+    for (name, value) in [("d1", 0.0), ("a2", -0.1), ("a3", f64::NAN)] {
+        let err = with(|p| match name {
+            "d1" => p.d1 = value,
+            "a2" => p.a2 = value,
+            _ => p.a3 = value,
+        })
+        .unwrap_err();
+        match err {
+            LegError::NonPositiveLength { name: n, value: v } => {
+                assert_eq!(n, name);
+                assert!(v == value || v.is_nan());
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn non_positive_masses() {
+    assert_eq!(
+        with(|p| p.m2 = -0.9).unwrap_err(),
+        LegError::NonPositiveMass {
+            name: "m2",
+            value: -0.9
+        }
+    );
+    assert_eq!(
+        with(|p| p.m1 = 0.0).unwrap_err(),
+        LegError::NonPositiveMass {
+            name: "m1",
+            value: 0.0
+        }
+    );
+    assert!(matches!(
+        with(|p| p.m3 = f64::INFINITY),
+        Err(LegError::NonPositiveMass { name: "m3", .. })
+    ));
+}
+
+#[test]
+fn centre_of_mass_beyond_link() {
+    assert_eq!(
+        with(|p| p.r2 = 0.13).unwrap_err(),
+        LegError::ComBeyondLink {
+            name: "r2",
+            value: 0.13,
+            link_length: 0.12
+        }
+    );
+    assert!(matches!(
+        with(|p| p.r3 = -0.01),
+        Err(LegError::ComBeyondLink { name: "r3", .. })
+    ));
+    assert!(
+        with(|p| p.r3 = 0.08).is_ok(),
+        "at the link's end is allowed"
+    );
+}
+
+#[test]
+fn bad_inertias() {
+    assert_eq!(
+        with(|p| p.inertia2.y = -1e-5).unwrap_err(),
+        LegError::NegativeInertia {
+            name: "inertia2",
+            axis: 1,
+            value: -1e-5
+        }
+    );
+    assert!(matches!(
+        with(|p| p.inertia1.z = f64::NAN),
+        Err(LegError::NegativeInertia {
+            name: "inertia1",
+            axis: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        with(|p| p.inertia3 = Vector3::new(1.0, 0.1, 0.1)),
+        Err(LegError::InertiaTriangle {
+            name: "inertia3",
+            axis: 0,
+            ..
+        })
+    ));
+    assert!(
+        with(|p| p.inertia1 = Vector3::zeros()).is_ok(),
+        "point masses are allowed"
+    );
+}
+
+#[test]
+fn bad_gravity_friction_and_limits() {
+    assert!(matches!(
+        with(|p| p.gravity.x = f64::INFINITY),
+        Err(LegError::NonFiniteGravity { axis: 0, .. })
+    ));
+    assert_eq!(
+        with(|p| p.viscous.z = -0.1).unwrap_err(),
+        LegError::NegativeCoefficient {
+            name: "viscous",
+            joint: 2,
+            value: -0.1
+        }
+    );
+    assert!(matches!(
+        with(|p| p.armature.y = f64::NAN),
+        Err(LegError::NegativeCoefficient {
+            name: "armature",
+            joint: 1,
+            ..
+        })
+    ));
+    assert_eq!(
+        with(|p| p.friction_smoothing = 0.0).unwrap_err(),
+        LegError::NonPositiveSmoothing { value: 0.0 }
+    );
+    assert_eq!(
+        with(|p| p.torque_limit.x = 0.0).unwrap_err(),
+        LegError::NonPositiveTorqueLimit {
+            joint: 0,
+            value: 0.0
+        }
+    );
+    assert_eq!(
+        with(|p| p.joint_lower.y = 4.0).unwrap_err(),
+        LegError::InvalidJointLimits {
+            joint: 1,
+            lower: 4.0,
+            upper: core::f64::consts::PI
+        }
+    );
+}
+
+#[test]
+fn bad_gains() {
+    let ok = Vector3::new(30.0, 30.0, 10.0);
+    assert_eq!(
+        PdGains::new(Vector3::new(30.0, 0.0, 10.0), ok).unwrap_err(),
+        LegError::InvalidGain {
+            name: "kp",
+            joint: 1,
+            value: 0.0
+        }
+    );
+    assert!(matches!(
+        PdGains::new(ok, Vector3::new(0.7, 0.7, f64::NAN)),
+        Err(LegError::InvalidGain {
+            name: "kd",
+            joint: 2,
+            ..
+        })
+    ));
+    assert!(
+        PdGains::new(ok, Vector3::zeros()).is_ok(),
+        "zero damping is allowed"
+    );
+}
+
+#[test]
+fn errors_read_as_sentences_naming_the_field() {
+    let message = std::format!("{}", with(|p| p.m2 = -0.9).unwrap_err());
+    assert!(
+        message.contains("m2") && message.contains("-0.9"),
+        "{message}"
+    );
+    let message = std::format!("{}", with(|p| p.r2 = 0.2).unwrap_err());
+    assert!(
+        message.contains("r2") && message.contains("0.12"),
+        "{message}"
+    );
+}
