@@ -1,1 +1,131 @@
-fn main() {}
+//! Criterion benchmarks of leg-dynamics, in f64 and f32: each algorithm on one state of the
+//! paper's leg, the full against the simplified model, and each controller's step.
+//!
+//! `cargo bench -p quadleg-benches --bench dynamics`; results and their reading are in
+//! BENCHMARKS.md.
+
+use std::hint::black_box;
+
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use leg_dynamics::control::{
+    ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
+};
+use leg_dynamics::{Leg, Model, Real};
+use quadleg_benches::sample_state;
+
+fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
+    let leg = Leg::<T>::paper_default();
+    let [q, qd, tau, qdd] = sample_state::<T>();
+    let mut group = c.benchmark_group(format!("{scalar}/algorithms"));
+    group.bench_function("trig_fast_sin_cos3", |b| {
+        b.iter(|| T::sin_cos3(black_box([q.x, q.y, q.z])))
+    });
+    group.bench_function("trig_platform_sin_cos3", |b| {
+        b.iter(|| {
+            let x = black_box([q.x, q.y, q.z]);
+            x.map(|v| (v.sin(), v.cos()))
+        })
+    });
+    group.bench_function("forward_kinematics", |b| {
+        b.iter(|| leg.forward_kinematics(black_box(&q)))
+    });
+    group.bench_function("jacobian", |b| b.iter(|| leg.jacobian(black_box(&q))));
+    group.bench_function("mass_matrix", |b| b.iter(|| leg.mass_matrix(black_box(&q))));
+    group.bench_function("coriolis_matrix", |b| {
+        b.iter(|| leg.coriolis_matrix(black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("coriolis_torque", |b| {
+        b.iter(|| leg.coriolis_torque(black_box(&q), black_box(&qd)))
+    });
+    group.bench_function("gravity_torque", |b| {
+        b.iter(|| leg.gravity_torque(black_box(&q)))
+    });
+    for (name, model) in [("full", Model::Full), ("simplified", Model::Simplified)] {
+        group.bench_function(format!("forward_dynamics_{name}"), |b| {
+            b.iter(|| {
+                leg.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau), None, model)
+            })
+        });
+        group.bench_function(format!("inverse_dynamics_{name}"), |b| {
+            b.iter(|| {
+                leg.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd), None, model)
+            })
+        });
+    }
+    group.bench_function("all_of_d_c_g_j_one_configuration", |b| {
+        b.iter(|| {
+            let at = leg.at(black_box(&q));
+            (
+                at.mass_matrix(),
+                at.coriolis_matrix(&qd),
+                at.gravity_torque(),
+                at.jacobian(),
+            )
+        })
+    });
+    group.finish();
+}
+
+/// One controller's step, monomorphised so that the law inlines as it would in firmware.
+fn step<T: Real, C: Controller<T>>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    controller: &C,
+    state: &JointState<T>,
+    reference: &JointReference<T>,
+) {
+    group.bench_function(name, |b| {
+        b.iter(|| controller.torque(black_box(state), black_box(reference)))
+    });
+}
+
+fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
+    let leg = Leg::<T>::paper_default();
+    let gains = PdGains::<T>::paper_default();
+    let [q, qd, _, qdd] = sample_state::<T>();
+    let state = JointState { q, qd };
+    let reference = JointReference {
+        q: q * T::cast_f64(1.1),
+        qd: qd * T::cast_f64(0.5),
+        qdd,
+    };
+    let (s, r) = (&state, &reference);
+    let mut group = c.benchmark_group(format!("{scalar}/controllers"));
+    step(&mut group, "pd", &Pd::new(&leg, gains), s, r);
+    for (name, model) in [("full", Model::Full), ("simplified", Model::Simplified)] {
+        step(
+            &mut group,
+            &format!("pd_gravity_{name}"),
+            &PdGravity::new(leg, model, gains),
+            s,
+            r,
+        );
+        step(
+            &mut group,
+            &format!("feedforward_{name}"),
+            &Feedforward::new(leg, model, gains),
+            s,
+            r,
+        );
+        let computed = ComputedTorque::new(leg, model, gains);
+        step(
+            &mut group,
+            &format!("computed_torque_{name}"),
+            &computed,
+            s,
+            r,
+        );
+    }
+    group.finish();
+}
+
+fn all(c: &mut Criterion) {
+    algorithms::<f64>(c, "f64");
+    algorithms::<f32>(c, "f32");
+    controllers::<f64>(c, "f64");
+    controllers::<f32>(c, "f32");
+}
+
+criterion_group!(benches, all);
+criterion_main!(benches);

@@ -90,6 +90,36 @@ fn compare<T: Real>(leg: &Leg<T>, s: &ReferenceState, record: &mut impl FnMut(&'
         "inverse_dynamics_simplified",
         relative_error(id(Model::Simplified), s.inverse_dynamics_simplified),
     );
+    // The leg-level calls, which skip the yaw angle's trigonometry where it is not needed
+    // (level gravity, no foot force): the foot force enters as Pinocchio's Jᵀ F.
+    let tau_with_force = vector::<T>(
+        &(vector::<f64>(&s.tau) + matrix(&s.jacobian).transpose() * vector::<f64>(&s.f_ext)).into(),
+    );
+    record(
+        "leg_mass_matrix",
+        relative_error(
+            wide_m(leg.mass_matrix(&q)),
+            matrix(&s.mass_matrix).iter().copied(),
+        ),
+    );
+    record(
+        "leg_coriolis_torque",
+        relative_error(
+            wide(leg.coriolis_torque(&q, &qd)),
+            coriolis_torque_ref.iter().copied(),
+        ),
+    );
+    record(
+        "leg_gravity_torque",
+        relative_error(wide(leg.gravity_torque(&q)), s.gravity_torque),
+    );
+    record(
+        "leg_forward_dynamics_full",
+        relative_error(
+            wide(leg.forward_dynamics(&q, &qd, &tau_with_force, None, Model::Full)),
+            s.forward_dynamics_full,
+        ),
+    );
     // Energies are compared on the scale of the state's total mechanical energy terms.
     let scale = s.kinetic_energy.abs() + s.potential_energy.abs();
     let (kinetic, potential) = leg.energy(&q, &qd);
@@ -109,7 +139,7 @@ fn assert_within(worst: &[(&'static str, f64)], tolerance: f64, scalar: &str) {
         failures.is_empty(),
         "{scalar}: relative error above {tolerance:e} for {failures:?} (all: {worst:?})"
     );
-    assert_eq!(worst.len(), 12, "every quantity was compared");
+    assert_eq!(worst.len(), 16, "every quantity was compared");
 }
 
 #[test]

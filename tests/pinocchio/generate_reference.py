@@ -46,9 +46,9 @@ def physical(inertia):
     return i[2] <= i[0] + i[1]
 
 
-def random_params(rng):
+def random_params(rng, level):
     """Masses, lengths and inertias within ±50 % of the defaults; armature, friction and a
-    gravity vector tilted by up to 30°."""
+    gravity vector tilted by up to 30° (or along z_H, if `level`)."""
     p = paper_default()
     spread = lambda x: x * rng.uniform(0.5, 1.5)
     for key in ("d1", "a2", "a3", "m1", "m2", "m3"):
@@ -61,11 +61,11 @@ def random_params(rng):
             if physical(candidate):
                 p[key] = candidate
                 break
-    tilt = rng.uniform(0.0, math.radians(30.0))
+    tilt = 0.0 if level else rng.uniform(0.0, math.radians(30.0))
     heading = rng.uniform(-math.pi, math.pi)
     g = 9.81 * rng.uniform(0.9, 1.1)
-    p["gravity"] = [g * math.sin(tilt) * math.cos(heading), g * math.sin(tilt) * math.sin(heading),
-                    g * math.cos(tilt)]
+    p["gravity"] = [0.0, 0.0, g] if level else [
+        g * math.sin(tilt) * math.cos(heading), g * math.sin(tilt) * math.sin(heading), g * math.cos(tilt)]
     p["armature"] = list(rng.uniform(1e-5, 1e-3, 3))
     p["viscous"] = list(rng.uniform(0.0, 0.05, 3))
     p["coulomb"] = list(rng.uniform(0.0, 0.2, 3))
@@ -154,7 +154,8 @@ def main():
     rng = np.random.default_rng(SEED)
     sets = []
     for index in range(PARAMETER_SETS):
-        p = paper_default() if index == 0 else random_params(rng)
+        # A level body every fourth set: the code paths that skip the yaw trigonometry.
+        p = paper_default() if index == 0 else random_params(rng, level=index % 4 == 1)
         model = build_model(p)
         data = model.createData()
         states = [reference_state(model, data, p, rng) for _ in range(STATES_PER_SET)]

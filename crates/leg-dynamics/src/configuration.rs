@@ -29,11 +29,24 @@ pub struct JointTrig<T> {
 }
 
 impl<T: Real> JointTrig<T> {
-    /// Evaluates the sines and cosines of `q` (rad): three `sin_cos` sharing one range
-    /// reduction ([`Real::sin_cos3`]).
+    /// Evaluates the sines and cosines of `q` (rad): the pitch joints' in one two-lane
+    /// [`Real::sin_cos2`], the yaw joint's by [`Real::sin_cos_fast`].
     #[inline]
     pub fn new(q: &Vector3<T>) -> Self {
-        let ([s1, s2, s3], [c1, c2, c3]) = T::sin_cos3([q.x, q.y, q.z]);
+        Self::with_yaw(q, true)
+    }
+
+    /// As [`JointTrig::new`], but with `s1 = c1 = NaN` unless `yaw`, so that a use of the
+    /// yaw angle's sine or cosine where it was skipped would show.
+    #[inline(always)]
+    fn with_yaw(q: &Vector3<T>, yaw: bool) -> Self {
+        let ([s2, s3], [c2, c3]) = T::sin_cos2([q.y, q.z]);
+        let (s1, c1) = if yaw {
+            q.x.sin_cos_fast()
+        } else {
+            let nan = T::cast_f64(f64::NAN);
+            (nan, nan)
+        };
         Self {
             s1,
             c1,
@@ -67,6 +80,15 @@ impl<'a, T: Real> Configuration<'a, T> {
             q: *q,
             trig: JointTrig::new(q),
         }
+    }
+
+    /// The leg at `q` for quantities that need the yaw angle's sines and cosines only when
+    /// `yaw_needed`: D and C never do (D depends on q2 and q3 alone), G only for gravity with
+    /// a horizontal component, the dynamics also for a foot force.
+    #[inline]
+    pub(crate) fn for_pitch(leg: &'a Leg<T>, q: &Vector3<T>, yaw_needed: bool) -> Self {
+        let trig = JointTrig::with_yaw(q, yaw_needed);
+        Self { leg, q: *q, trig }
     }
 
     /// The joint angles `q` (rad).

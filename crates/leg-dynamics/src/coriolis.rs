@@ -64,11 +64,11 @@ impl<T: Real> Configuration<'_, T> {
 impl<T: Real> Leg<T> {
     /// The Coriolis matrix C(q, q̇) (N m s/rad, 3×3); see [`Configuration::coriolis_matrix`].
     pub fn coriolis_matrix(&self, q: &Vector3<T>, qd: &Vector3<T>) -> Matrix3<T> {
-        self.at(q).coriolis_matrix(qd)
+        Configuration::for_pitch(self, q, false).coriolis_matrix(qd)
     }
 
     /// The Coriolis torque C(q, q̇) q̇ (N m); see [`Configuration::coriolis_torque`].
     pub fn coriolis_torque(&self, q: &Vector3<T>, qd: &Vector3<T>) -> Vector3<T> {
-        self.at(q).coriolis_torque(qd)
+        Configuration::for_pitch(self, q, false).coriolis_torque(qd)
     }
 }

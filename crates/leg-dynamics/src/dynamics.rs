@@ -77,7 +77,8 @@ impl<T: Real> Leg<T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        self.at(q).forward_dynamics(qd, tau, f_ext, model)
+        self.at_pitch(q, f_ext.is_some())
+            .forward_dynamics(qd, tau, f_ext, model)
     }
 
     /// Actuator torques `u` (N m) for accelerations `qdd` (rad/s²) at `(q, q̇)`; see
@@ -90,11 +91,12 @@ impl<T: Real> Leg<T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        self.at(q).inverse_dynamics(qd, qdd, f_ext, model)
+        self.at_pitch(q, f_ext.is_some())
+            .inverse_dynamics(qd, qdd, f_ext, model)
     }
 
     /// The bias torque `C q̇ + G` (N m) at `(q, q̇)`; see [`Configuration::bias_torque`].
     pub fn bias_torque(&self, q: &Vector3<T>, qd: &Vector3<T>) -> Vector3<T> {
-        self.at(q).bias_torque(qd)
+        self.at_pitch(q, false).bias_torque(qd)
     }
 }

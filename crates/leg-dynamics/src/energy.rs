@@ -28,7 +28,7 @@ impl<T: Real> Leg<T> {
     /// `(K, V)` (J): kinetic and potential energy at `(q, q̇)` (rad, rad/s); see
     /// [`Configuration::kinetic_energy`] and [`Configuration::potential_energy`].
     pub fn energy(&self, q: &Vector3<T>, qd: &Vector3<T>) -> (T, T) {
-        let at = self.at(q);
+        let at = self.at_pitch(q, false);
         (at.kinetic_energy(qd), at.potential_energy())
     }
 }

@@ -11,6 +11,9 @@ impl<T: Real> Configuration<'_, T> {
     /// `g_r = c1 g_x + s1 g_y`, `g_t = c1 g_y − s1 g_x`.
     #[inline(always)]
     pub(crate) fn gravity_in_leg_plane(&self) -> (T, T) {
+        if self.leg.k.level_gravity {
+            return (T::zero(), T::zero());
+        }
         let g = &self.leg.params.gravity;
         let t = &self.trig;
         (t.c1 * g.x + t.s1 * g.y, t.c1 * g.y - t.s1 * g.x)
@@ -38,6 +41,6 @@ impl<T: Real> Configuration<'_, T> {
 impl<T: Real> Leg<T> {
     /// The gravity torque G(q) (N m) at `q` (rad); see [`Configuration::gravity_torque`].
     pub fn gravity_torque(&self, q: &Vector3<T>) -> Vector3<T> {
-        self.at(q).gravity_torque()
+        self.at_pitch(q, false).gravity_torque()
     }
 }

@@ -56,6 +56,8 @@ pub(crate) struct Coefficients<T> {
     /// Potential energy of the configuration-independent heights:
     /// `−g_z (m1 d1/2 + (m2 + m3) d1)`.
     pub potential_0: T,
+    /// Whether gravity is along z_H, so that G does not depend on q1.
+    pub level_gravity: bool,
     /// Whether any Coulomb coefficient is non-zero (skips three `tanh` otherwise).
     pub has_coulomb: bool,
     /// `1/ω_s`.
@@ -95,6 +97,7 @@ impl<T: Real> Leg<T> {
             moment_thigh: p.m2 * p.r2 + p.m3 * p.a2,
             moment_shank: p.m3 * p.r3,
             potential_0: -p.gravity.z * (p.m1 * p.d1 * half + (p.m2 + p.m3) * p.d1),
+            level_gravity: p.gravity.x == T::zero() && p.gravity.y == T::zero(),
             has_coulomb: p.coulomb.iter().any(|c| *c != T::zero()),
             inv_smoothing: T::one() / p.friction_smoothing,
         };
@@ -104,6 +107,13 @@ impl<T: Real> Leg<T> {
     /// The parameters this leg was built from.
     pub fn params(&self) -> &LegParams<T> {
         &self.params
+    }
+
+    /// The leg at `q` for D, C, G and the dynamics without a foot force: the yaw angle's
+    /// trigonometry is skipped when gravity is level (see [`Configuration::for_pitch`]).
+    #[inline]
+    pub(crate) fn at_pitch(&self, q: &Vector3<T>, foot_force: bool) -> Configuration<'_, T> {
+        Configuration::for_pitch(self, q, foot_force || !self.k.level_gravity)
     }
 
     /// The sines and cosines of `q` (rad, joint order 1–3), evaluated once, for every

@@ -50,16 +50,22 @@ impl<T: Real> MassMatrix<T> {
         )
     }
 
-    /// Solves `D x = b`: the yaw row by one division, the pitch block by its LDLᵀ
-    /// factorisation `l = d23/d22`, `d3 = d33 − l d23` (three divisions, no inverse).
+    /// Solves `D x = b` by D's structure, without forming any inverse: the yaw row is
+    /// decoupled, and the pitch block's solution is `x2 = (d33 b2 − d23 b3)/Δ`,
+    /// `x3 = (d22 b3 − d23 b2)/Δ` with `Δ = d22 d33 − d23²`, the product of the block's LDLᵀ
+    /// pivots `d22` and `d33 − d23²/d22`. One division, of `d11 Δ`, serves both blocks: the
+    /// dependent divisions of a textbook LDLᵀ would double the latency of forward dynamics.
     /// A D that is not positive definite gives non-finite components.
     #[inline]
     pub fn solve(&self, b: &Vector3<T>) -> Vector3<T> {
-        let inv22 = T::one() / self.d22;
-        let l = self.d23 * inv22;
-        let d3 = self.d33 - l * self.d23;
-        let x3 = (b.z - l * b.y) / d3;
-        Vector3::new(b.x / self.d11, b.y * inv22 - l * x3, x3)
+        let det = self.d22 * self.d33 - self.d23 * self.d23;
+        let r = T::one() / (self.d11 * det);
+        let inv_det = self.d11 * r;
+        Vector3::new(
+            b.x * det * r,
+            (self.d33 * b.y - self.d23 * b.z) * inv_det,
+            (self.d22 * b.z - self.d23 * b.y) * inv_det,
+        )
     }
 }
 
@@ -97,6 +103,6 @@ impl<T: Real> Configuration<'_, T> {
 impl<T: Real> Leg<T> {
     /// The mass matrix D(q) (kg m², 3×3) at `q` (rad); see [`Configuration::mass_matrix`].
     pub fn mass_matrix(&self, q: &Vector3<T>) -> Matrix3<T> {
-        self.at(q).mass_matrix()
+        Configuration::for_pitch(self, q, false).mass_matrix()
     }
 }

@@ -37,9 +37,12 @@ pub trait Real: RealField + Copy + sealed::Sealed {
     /// `(sin x, cos x)` of three angles at once (rad), accurate to about one ulp.
     fn sin_cos3(x: [Self; 3]) -> ([Self; 3], [Self; 3]);
 
+    /// `(sin x, cos x)` of two angles at once (rad): one pass of two SIMD lanes.
+    fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]);
+
     /// `(sin x, cos x)` of one angle (rad), accurate to about one ulp.
     fn sin_cos_fast(self) -> (Self, Self) {
-        let (s, c) = Self::sin_cos3([self, self, self]);
+        let (s, c) = Self::sin_cos2([self, self]);
         (s[0], c[0])
     }
 }
@@ -80,13 +83,18 @@ impl Real for f64 {
         self
     }
 
-    #[inline]
+    #[inline(always)]
     fn sin_cos3(x: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-        if x.iter().all(|v| v.abs() <= Self::FAST_TRIG_LIMIT) {
-            let r0 = sin_cos_f64_reduced(x[0]);
-            let r1 = sin_cos_f64_reduced(x[1]);
-            let r2 = sin_cos_f64_reduced(x[2]);
-            ([r0.0, r1.0, r2.0], [r0.1, r1.1, r2.1])
+        let ([s1, s2], [c1, c2]) = Self::sin_cos2([x[0], x[1]]);
+        let ([s3, _], [c3, _]) = Self::sin_cos2([x[2], x[2]]);
+        ([s1, s2, s3], [c1, c2, c3])
+    }
+
+    #[inline(always)]
+    fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        if x[0].abs() <= Self::FAST_TRIG_LIMIT && x[1].abs() <= Self::FAST_TRIG_LIMIT {
+            let (a, b) = (sin_cos_f64_reduced(x[0]), sin_cos_f64_reduced(x[1]));
+            ([a.0, b.0], [a.1, b.1])
         } else {
             let f = |v: f64| {
                 (
@@ -94,8 +102,8 @@ impl Real for f64 {
                     <f64 as nalgebra::ComplexField>::cos(v),
                 )
             };
-            let (r0, r1, r2) = (f(x[0]), f(x[1]), f(x[2]));
-            ([r0.0, r1.0, r2.0], [r0.1, r1.1, r2.1])
+            let (a, b) = (f(x[0]), f(x[1]));
+            ([a.0, b.0], [a.1, b.1])
         }
     }
 }
@@ -126,15 +134,17 @@ fn sin_cos_f64_reduced(x: f64) -> (f64, f64) {
     let n = shifted.to_bits() as u32;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
-    let sr = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    let w = z * z;
+    // Estrin's scheme: the polynomials in z = r² evaluated as a tree, not Horner's chain,
+    // which halves the latency of the longest dependency chain.
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let sin_poly = (S1 + z * S2) + z2 * (S3 + z * S4) + z4 * (S5 + z * S6);
+    let cos_poly = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
+    let sr = r + r * z * sin_poly;
     let hz = 0.5 * z;
     let one_minus_hz = 1.0 - hz;
     // fdlibm's compensation keeps 1 − z/2 accurate to the last bit.
-    let cr = one_minus_hz
-        + (((1.0 - one_minus_hz) - hz)
-            + z * z * (C1 + z * (C2 + z * C3))
-            + w * w * z * (C4 + z * (C5 + z * C6)));
+    let cr = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z2 * cos_poly);
     quadrant!(n, sr, cr, f64, u64, 1u64 << 63)
 }
 
@@ -152,14 +162,19 @@ impl Real for f32 {
         f64::from(self)
     }
 
-    #[inline]
+    #[inline(always)]
     fn sin_cos3(x: [f32; 3]) -> ([f32; 3], [f32; 3]) {
-        let limit = Self::FAST_TRIG_LIMIT as f32;
-        if x.iter().all(|v| v.abs() <= limit) {
-            let r0 = sin_cos_f32_reduced(x[0]);
-            let r1 = sin_cos_f32_reduced(x[1]);
-            let r2 = sin_cos_f32_reduced(x[2]);
-            ([r0.0, r1.0, r2.0], [r0.1, r1.1, r2.1])
+        let ([s1, s2], [c1, c2]) = Self::sin_cos2([x[0], x[1]]);
+        let ([s3, _], [c3, _]) = Self::sin_cos2([x[2], x[2]]);
+        ([s1, s2, s3], [c1, c2, c3])
+    }
+
+    #[inline(always)]
+    fn sin_cos2(x: [f32; 2]) -> ([f32; 2], [f32; 2]) {
+        if x[0].abs() <= Self::FAST_TRIG_LIMIT as f32 && x[1].abs() <= Self::FAST_TRIG_LIMIT as f32
+        {
+            let (a, b) = (sin_cos_f32_reduced(x[0]), sin_cos_f32_reduced(x[1]));
+            ([a.0, b.0], [a.1, b.1])
         } else {
             let f = |v: f32| {
                 (
@@ -167,8 +182,8 @@ impl Real for f32 {
                     <f32 as nalgebra::ComplexField>::cos(v),
                 )
             };
-            let (r0, r1, r2) = (f(x[0]), f(x[1]), f(x[2]));
-            ([r0.0, r1.0, r2.0], [r0.1, r1.1, r2.1])
+            let (a, b) = (f(x[0]), f(x[1]));
+            ([a.0, b.0], [a.1, b.1])
         }
     }
 }

@@ -82,7 +82,7 @@ pub fn leg_with_friction() -> impl Strategy<Value = Leg<f64>> {
 
 /// Joint angles anywhere in (−π, π] (rad).
 pub fn angles() -> impl Strategy<Value = Vector3<f64>> {
-    vec3(-3.14159..3.14159)
+    vec3(-core::f64::consts::PI..core::f64::consts::PI)
 }
 
 /// Joint velocities (rad/s).
