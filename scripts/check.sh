@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Every check of the project, in the order a failure is cheapest to find. CI runs this.
+# Needs only the Rust toolchain (rustup), python3 and pip; installs the rest:
+# rustfmt, clippy, the thumbv7em-none-eabihf target, and Pinocchio in .venv.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain components and the Cortex-M4F target"
+rustup component add rustfmt clippy >/dev/null
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "leg-dynamics for thumbv7em-none-eabihf (no_std, libm)"
+cargo build -p leg-dynamics --no-default-features --features libm --target thumbv7em-none-eabihf
+cargo build -p leg-dynamics --no-default-features --features libm --target thumbv7em-none-eabihf --release
+
+step "cargo test"
+cargo test --workspace
+
+step "docs with warnings denied"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
+
+step "Pinocchio reference data is what Pinocchio computes now"
+if [ ! -x .venv/bin/python ]; then
+    python3 -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/pinocchio/requirements.txt
+fresh="$(mktemp -d)/pinocchio_reference.json"
+.venv/bin/python tests/pinocchio/generate_reference.py --out "$fresh"
+.venv/bin/python tests/pinocchio/compare_reference.py tests/data/pinocchio_reference.json "$fresh"
+
+step "all checks passed"
