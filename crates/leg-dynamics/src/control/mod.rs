@@ -17,13 +17,15 @@
 
 mod computed_torque;
 mod feedforward;
+mod model_based;
 mod pd;
 mod pd_gravity;
 
-pub use computed_torque::ComputedTorque;
-pub use feedforward::Feedforward;
+pub use computed_torque::{ComputedTorque, ComputedTorqueLaw};
+pub use feedforward::{Feedforward, InverseDynamicsFeedforward};
+pub use model_based::ModelBased;
 pub use pd::Pd;
-pub use pd_gravity::PdGravity;
+pub use pd_gravity::{GravityCompensation, PdGravity};
 
 use nalgebra::Vector3;
 

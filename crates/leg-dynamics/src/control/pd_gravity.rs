@@ -1,37 +1,18 @@
 //! PD with gravity compensation.
 
-use crate::control::{
-    ControlOutput, Controller, JointReference, JointState, Limits, PdGains, guarded,
-};
-use crate::leg::{Leg, Model};
+use crate::control::model_based::ModelBased;
+use crate::control::{ControlOutput, Controller, JointReference, JointState, guarded};
+use crate::leg::Model;
 use crate::scalar::Real;
+
+/// Marker of the law of [`PdGravity`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GravityCompensation;
 
 /// PD plus gravity compensation: `u = K_p (q_d − q) + K_d (q̇_d − q̇) + Ĝ(q)` (N m), with
 /// `Ĝ` the internal model's gravity torque (zero for [`Model::Simplified`], which then is
 /// plain PD). Removes the full model's steady-state sag `K_p (q_d − q) = G(q)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PdGravity<T> {
-    /// The internal model of the leg.
-    pub leg: Leg<T>,
-    /// Which of its models the law uses.
-    pub model: Model,
-    /// The gains.
-    pub gains: PdGains<T>,
-    /// The enforced limits (of `leg`).
-    pub limits: Limits<T>,
-}
-
-impl<T: Real> PdGravity<T> {
-    /// The law with internal model `leg` (whose limits it enforces) and `model`.
-    pub fn new(leg: Leg<T>, model: Model, gains: PdGains<T>) -> Self {
-        Self {
-            limits: Limits::of(&leg),
-            leg,
-            model,
-            gains,
-        }
-    }
-}
+pub type PdGravity<T> = ModelBased<T, GravityCompensation>;
 
 impl<T: Real> Controller<T> for PdGravity<T> {
     #[inline]
