@@ -9,7 +9,7 @@ use crate::scalar::Real;
 pub struct InverseDynamicsFeedforward;
 
 /// Feed-forward control: `u = ID(q_d, q̇_d, q̈_d) + K_p (q_d − q) + K_d (q̇_d − q̇)` (N m),
-/// with `ID` the internal model's inverse dynamics ([`Leg::inverse_dynamics`], full or
+/// with `ID` the internal model's inverse dynamics ([`crate::Leg::inverse_dynamics`], full or
 /// simplified, friction compensated, no foot force). The model term depends on the
 /// reference only, so it can be precomputed along a planned trajectory.
 pub type Feedforward<T> = ModelBased<T, InverseDynamicsFeedforward>;
