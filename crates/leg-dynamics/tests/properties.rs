@@ -141,8 +141,15 @@ proptest! {
         prop_assert!(drift <= 1e-9, "relative energy drift {:e}", drift);
     }
 
+    // The smoothed Coulomb term is stiff for |q̇| < ω_s (rate ≈ f_c / (ω_s D11)); ω_s of at
+    // least 0.5 rad/s keeps the 0.1 ms RK4 step accurate, so that what is tested is the
+    // dissipation, not the integrator's error on a stiff mode.
     #[test]
-    fn friction_makes_energy_decrease(leg in leg_with_friction(), q in angles(), qd in velocities()) {
+    fn friction_makes_energy_decrease(
+        leg in leg_with_friction(), smoothing in 0.5f64..2.0, q in angles(), qd in velocities(),
+    ) {
+        let leg = leg_dynamics::Leg::new(leg_dynamics::LegParams { friction_smoothing: smoothing, ..*leg.params() })
+            .expect("valid smoothing");
         let energy = |q: &Vector3<f64>, qd: &Vector3<f64>| { let (k, v) = leg.energy(q, qd); k + v };
         let (mut q, mut qd) = (q, qd);
         let h = 1e-4;
