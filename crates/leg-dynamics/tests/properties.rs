@@ -134,7 +134,7 @@ proptest! {
         let (mut q, mut qd) = (q, qd);
         let mut scale = scale0;
         for _ in 0..20_000 {
-            (q, qd) = rk4_free(&leg, &q, &qd, 1e-4);
+            (q, qd) = rk4_unactuated(&leg, &q, &qd, 1e-4);
             scale = scale.max(total(&q, &qd).1);
         }
         let drift = (total(&q, &qd).0 - e0).abs() / scale;
@@ -153,18 +153,10 @@ proptest! {
         let energy = |q: &Vector3<f64>, qd: &Vector3<f64>| { let (k, v) = leg.energy(q, qd); k + v };
         let (mut q, mut qd) = (q, qd);
         let h = 1e-4;
-        let zero = Vector3::zeros();
         let mut previous = energy(&q, &qd);
         let e0 = previous;
         for _ in 0..5_000 {
-            // RK4 on the friction-including dynamics.
-            let f = |q: &Vector3<f64>, qd: &Vector3<f64>| leg.forward_dynamics(q, qd, &zero, None, Model::Full);
-            let (k1q, k1v) = (qd, f(&q, &qd));
-            let (k2q, k2v) = (qd + k1v * (h / 2.0), f(&(q + k1q * (h / 2.0)), &(qd + k1v * (h / 2.0))));
-            let (k3q, k3v) = (qd + k2v * (h / 2.0), f(&(q + k2q * (h / 2.0)), &(qd + k2v * (h / 2.0))));
-            let (k4q, k4v) = (qd + k3v * h, f(&(q + k3q * h), &(qd + k3v * h)));
-            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-            qd += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+            (q, qd) = rk4_unactuated(&leg, &q, &qd, h);
             let now = energy(&q, &qd);
             prop_assert!(now <= previous + 1e-12 * e0.abs().max(1.0), "energy rose from {} to {}", previous, now);
             previous = now;

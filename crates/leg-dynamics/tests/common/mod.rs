@@ -111,8 +111,9 @@ pub fn mass_matrix_rate(leg: &Leg<f64>, q: &Vector3<f64>, qd: &Vector3<f64>) -> 
     (leg.mass_matrix(&(q + qd * h)) - leg.mass_matrix(&(q - qd * h))) / (2.0 * h)
 }
 
-/// One classical RK4 step of the unactuated leg `(q, q̇)` with zero torque.
-pub fn rk4_free(
+/// One classical RK4 step of the unactuated leg `(q, q̇)`: zero torque, the leg's own
+/// friction, full model.
+pub fn rk4_unactuated(
     leg: &Leg<f64>,
     q: &Vector3<f64>,
     qd: &Vector3<f64>,
