@@ -262,3 +262,19 @@ fn f32_controllers_are_safe_too() {
         (Some(Fault::NonFiniteState), Vector3::zeros())
     );
 }
+
+#[test]
+fn damping_fallback_that_overflows_gives_zero_torque() {
+    // No torque limit, Kd = 10 and |q̇| near the float range: −Kd q̇ is infinite.
+    let leg = Leg::paper_default();
+    let gains = PdGains::new(Vector3::repeat(30.0), Vector3::repeat(10.0)).unwrap();
+    let state = JointState {
+        q: Vector3::new(f64::NAN, 0.0, 0.0),
+        qd: Vector3::repeat(1e308),
+    };
+    let out = Pd::new(&leg, gains).torque(&state, &JointReference::hold(Vector3::zeros()));
+    assert_eq!(
+        (out.fault, out.torque),
+        (Some(Fault::NonFiniteState), Vector3::zeros())
+    );
+}

@@ -179,7 +179,38 @@ fn finite<T: Real>(v: &Vector3<T>) -> bool {
     v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
 }
 
+/// `x − x` is zero for every finite `x` and NaN otherwise: summed over vectors, one
+/// comparison tells whether all of them were finite, with no per-component classification.
+#[inline(always)]
+#[allow(clippy::eq_op)] // x − x is the point: 0 or NaN
+fn nan_probe<T: Real>(v: &Vector3<T>) -> Vector3<T> {
+    v - v
+}
+
+/// Clamps each component of `v` to `[lower, upper]` (finite inputs).
+#[inline(always)]
+fn clamp<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> Vector3<T> {
+    let one = |x: T, lo: T, hi: T| {
+        if x < lo {
+            lo
+        } else if x > hi {
+            hi
+        } else {
+            x
+        }
+    };
+    Vector3::new(
+        one(v.x, lower.x, upper.x),
+        one(v.y, lower.y, upper.y),
+        one(v.z, lower.z, upper.z),
+    )
+}
+
 /// The guard of the module documentation around a control `law`.
+///
+/// The nominal path is branch-free but for one test: the law runs on the clamped reference,
+/// and a single probe tells whether every input and the torque were finite. Only when not
+/// is the fault classified and the fallback computed.
 #[inline(always)]
 pub(crate) fn guarded<T: Real>(
     gains: &PdGains<T>,
@@ -188,47 +219,62 @@ pub(crate) fn guarded<T: Real>(
     reference: &JointReference<T>,
     law: impl FnOnce(&JointReference<T>) -> Vector3<T>,
 ) -> ControlOutput<T> {
-    let damping = |fault| {
-        let torque = if finite(&state.qd) {
-            saturate(&(-gains.kd.component_mul(&state.qd)), &limits.torque).0
-        } else {
-            Vector3::zeros()
-        };
-        ControlOutput {
-            torque,
-            fault: Some(fault),
-            saturated: false,
-            reference_clamped: false,
-        }
-    };
-    if !(finite(&state.q) & finite(&state.qd)) {
-        return damping(Fault::NonFiniteState);
-    }
-    if !(finite(&reference.q) & finite(&reference.qd) & finite(&reference.qdd)) {
-        return damping(Fault::NonFiniteReference);
-    }
-    let clamped_q = reference.q.sup(&limits.lower).inf(&limits.upper);
-    let reference_clamped = clamped_q != reference.q;
+    let inputs = nan_probe(&state.q)
+        + nan_probe(&state.qd)
+        + nan_probe(&reference.q)
+        + nan_probe(&reference.qd)
+        + nan_probe(&reference.qdd);
+    let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
     let torque = law(&JointReference {
         q: clamped_q,
         ..*reference
     });
-    if !finite(&torque) {
-        return damping(Fault::NonFiniteTorque);
+    let probe = inputs + nan_probe(&torque);
+    if !((probe.x == T::zero()) & (probe.y == T::zero()) & (probe.z == T::zero())) {
+        return fallback(gains, limits, state, reference);
     }
-    let (torque, saturated) = saturate(&torque, &limits.torque);
+    let limit = &limits.torque;
+    let saturated_torque = clamp(&torque, &(-limit), limit);
     ControlOutput {
-        torque,
+        saturated: saturated_torque != torque,
+        reference_clamped: clamped_q != reference.q,
+        torque: saturated_torque,
         fault: None,
-        saturated,
-        reference_clamped,
     }
 }
 
-/// Clamps each component of a finite `torque` to `±limit`; tells whether any was clamped.
-#[inline(always)]
-fn saturate<T: Real>(torque: &Vector3<T>, limit: &Vector3<T>) -> (Vector3<T>, bool) {
-    let clamped = torque.sup(&(-limit)).inf(limit);
-    let saturated = clamped != *torque;
-    (clamped, saturated)
+/// The safe output for a step whose inputs or torque were not all finite.
+#[cold]
+#[inline(never)]
+fn fallback<T: Real>(
+    gains: &PdGains<T>,
+    limits: &Limits<T>,
+    state: &JointState<T>,
+    reference: &JointReference<T>,
+) -> ControlOutput<T> {
+    let fault = if !(finite(&state.q) & finite(&state.qd)) {
+        Fault::NonFiniteState
+    } else if !(finite(&reference.q) & finite(&reference.qd) & finite(&reference.qdd)) {
+        Fault::NonFiniteReference
+    } else {
+        Fault::NonFiniteTorque
+    };
+    let torque = if finite(&state.qd) {
+        let limit = &limits.torque;
+        clamp(&(-gains.kd.component_mul(&state.qd)), &(-limit), limit)
+    } else {
+        Vector3::zeros()
+    };
+    // Pure damping can itself overflow (|Kd q̇| beyond the float range with no torque limit).
+    let torque = if finite(&torque) {
+        torque
+    } else {
+        Vector3::zeros()
+    };
+    ControlOutput {
+        torque,
+        fault: Some(fault),
+        saturated: false,
+        reference_clamped: false,
+    }
 }
