@@ -1,2 +1,14 @@
-//! Simulation of the leg under control (issue "leg-sim"): so far only the dependency on
-//! `leg-dynamics`; the integrators, the paper's study and the CLI are still to come.
+//! # leg-sim
+//!
+//! Simulation of the quadleg leg under control: a controller ticking at a fixed rate with
+//! zero-order hold, the plant (full or simplified model) integrated between ticks, and the
+//! paper's study (SPEC §5) end to end.
+
+pub mod integrate;
+pub mod report;
+pub mod simulate;
+pub mod study;
+
+pub use integrate::{Integrator, Plant, State};
+pub use simulate::{LoopConfig, Trajectory, simulate};
+pub use study::{PAPER_MANOEUVRES, Study, paper_study, pd_equilibrium};

@@ -1,0 +1,116 @@
+//! Integration of the plant between control ticks, under a torque held constant
+//! (zero-order hold).
+
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, Model};
+
+/// The leg's state `(q, q̇)` (rad, rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Joint angles (rad).
+    pub q: Vector3<f64>,
+    /// Joint velocities (rad/s).
+    pub qd: Vector3<f64>,
+}
+
+impl State {
+    /// At rest at `q`.
+    pub fn at_rest(q: Vector3<f64>) -> Self {
+        Self {
+            q,
+            qd: Vector3::zeros(),
+        }
+    }
+}
+
+/// How the plant is integrated over one control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classical fourth-order Runge–Kutta with this many equal substeps per period.
+    Rk4 {
+        /// Substeps per control period (≥ 1).
+        substeps: u32,
+    },
+    /// Semi-implicit (symplectic) Euler, `q̇ += h q̈(q, q̇); q += h q̇`: what firmware runs.
+    SemiImplicitEuler {
+        /// Substeps per control period (≥ 1).
+        substeps: u32,
+    },
+}
+
+impl Default for Integrator {
+    /// RK4 with 10 substeps.
+    fn default() -> Self {
+        Self::Rk4 { substeps: 10 }
+    }
+}
+
+/// The plant: a leg, the model its dynamics are integrated with, and a constant foot force.
+#[derive(Debug, Clone, Copy)]
+pub struct Plant<'a> {
+    /// The leg.
+    pub leg: &'a Leg<f64>,
+    /// Full or simplified dynamics.
+    pub model: Model,
+    /// Force on the foot (N, in H), if any.
+    pub foot_force: Option<Vector3<f64>>,
+}
+
+impl Plant<'_> {
+    /// `(q̇, q̈)` at `state` under the torque `tau` (N m).
+    pub fn derivative(&self, state: &State, tau: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let qdd = self.leg.forward_dynamics(
+            &state.q,
+            &state.qd,
+            tau,
+            self.foot_force.as_ref(),
+            self.model,
+        );
+        (state.qd, qdd)
+    }
+
+    /// Advances `state` by `period` (s) under the constant torque `tau`.
+    pub fn advance(
+        &self,
+        state: &State,
+        tau: &Vector3<f64>,
+        period: f64,
+        integrator: Integrator,
+    ) -> State {
+        match integrator {
+            Integrator::Rk4 { substeps } => {
+                let n = substeps.max(1);
+                let h = period / f64::from(n);
+                (0..n).fold(*state, |s, _| self.rk4_step(&s, tau, h))
+            }
+            Integrator::SemiImplicitEuler { substeps } => {
+                let n = substeps.max(1);
+                let h = period / f64::from(n);
+                (0..n).fold(*state, |s, _| {
+                    let (_, qdd) = self.derivative(&s, tau);
+                    let qd = s.qd + qdd * h;
+                    State {
+                        q: s.q + qd * h,
+                        qd,
+                    }
+                })
+            }
+        }
+    }
+
+    /// One classical RK4 step of length `h`.
+    pub fn rk4_step(&self, s: &State, tau: &Vector3<f64>, h: f64) -> State {
+        let shifted = |k: &(Vector3<f64>, Vector3<f64>), c: f64| State {
+            q: s.q + k.0 * c,
+            qd: s.qd + k.1 * c,
+        };
+        let k1 = self.derivative(s, tau);
+        let k2 = self.derivative(&shifted(&k1, h / 2.0), tau);
+        let k3 = self.derivative(&shifted(&k2, h / 2.0), tau);
+        let k4 = self.derivative(&shifted(&k3, h), tau);
+        State {
+            q: s.q + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0),
+            qd: s.qd + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0),
+        }
+    }
+}

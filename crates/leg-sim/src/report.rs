@@ -1,0 +1,149 @@
+//! Writing the study: one CSV per manoeuvre and step, `summary.json`, `summary.md`.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io;
+use std::path::Path;
+
+use leg_dynamics::LegParams;
+use serde_json::{Value, json};
+
+use crate::study::{StepResult, Study};
+
+/// The parameters as a JSON object with the `LegParams` field names.
+pub fn params_json(p: &LegParams<f64>) -> Value {
+    let v = |x: &leg_dynamics::nalgebra::Vector3<f64>| json!([x.x, x.y, x.z]);
+    json!({
+        "d1": p.d1, "a2": p.a2, "a3": p.a3, "r2": p.r2, "r3": p.r3,
+        "m1": p.m1, "m2": p.m2, "m3": p.m3,
+        "inertia1": v(&p.inertia1), "inertia2": v(&p.inertia2), "inertia3": v(&p.inertia3),
+        "gravity": v(&p.gravity), "armature": v(&p.armature),
+        "viscous": v(&p.viscous), "coulomb": v(&p.coulomb),
+        "friction_smoothing": p.friction_smoothing,
+        "torque_limit": p.torque_limit.iter().map(|t| if t.is_finite() { json!(t) } else { Value::Null }).collect::<Vec<_>>(),
+        "joint_lower": v(&p.joint_lower), "joint_upper": v(&p.joint_upper),
+    })
+}
+
+/// The `summary.json` document.
+pub fn summary_json(study: &Study) -> Value {
+    let g = &study.gains;
+    json!({
+        "params": params_json(study.leg.params()),
+        "kp": [g.kp().x, g.kp().y, g.kp().z],
+        "kd": [g.kd().x, g.kd().y, g.kd().z],
+        "control_rate_hz": study.config.rate,
+        "steps": study.steps.iter().map(|s| json!({
+            "manoeuvre": s.manoeuvre,
+            "step": s.step,
+            "from_deg": s.from_deg,
+            "to_deg": s.to_deg,
+            "steady_state_diff_deg": s.steady_state_diff_deg,
+            "predicted_steady_state_diff_deg": s.predicted_steady_state_diff_deg,
+            "max_abs_diff_deg": s.max_abs_diff_deg,
+            "lag_ms": s.lag_ms,
+        })).collect::<Vec<_>>(),
+        "timing": {
+            "full_ns": study.timing.full_ns,
+            "simplified_ns": study.timing.simplified_ns,
+            "saving_percent": study.timing.saving_percent,
+        },
+    })
+}
+
+fn triple(x: &[f64; 3], digits: usize) -> String {
+    format!("{:.digits$} / {:.digits$} / {:.digits$}", x[0], x[1], x[2])
+}
+
+/// The `summary.md` table.
+pub fn summary_markdown(study: &Study) -> String {
+    let mut md = String::from(
+        "# The paper's study: full against simplified model under PD\n\n\
+         Per joint (1 / 2 / 3). Steady state is `q_full − q_simplified` at the end of the 1 s step; \
+         the prediction solves `Kp (q_d − q) = G(q)`; lag is the full model's delay in reaching 90 % \
+         of the step (ms, – for a joint the step does not move).\n\n\
+         | manoeuvre | step | command (deg) | steady-state diff (deg) | predicted (deg) | max diff (deg) | lag (ms) |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for s in &study.steps {
+        let lag: Vec<String> = s
+            .lag_ms
+            .iter()
+            .map(|l| l.map_or("–".into(), |x| format!("{x:.1}")))
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:?} → {:?} | {} | {} | {} | {} |",
+            s.manoeuvre,
+            s.step,
+            s.from_deg,
+            s.to_deg,
+            triple(&s.steady_state_diff_deg, 3),
+            triple(&s.predicted_steady_state_diff_deg, 3),
+            triple(&s.max_abs_diff_deg, 3),
+            lag.join(" / ")
+        );
+    }
+    let t = &study.timing;
+    let _ = write!(
+        md,
+        "\nOne forward-dynamics evaluation, measured in this run: full {:.1} ns, simplified {:.1} ns, \
+         saving {:.0} % (the paper: about 9 %).\n",
+        t.full_ns, t.simplified_ns, t.saving_percent
+    );
+    md
+}
+
+/// Writes one step's CSV: time, both models' angles (deg), the command (deg), both torques.
+pub fn write_step_csv(path: &Path, step: &StepResult) -> Result<(), csv::Error> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record([
+        "t_s",
+        "q1_full_deg",
+        "q2_full_deg",
+        "q3_full_deg",
+        "q1_simplified_deg",
+        "q2_simplified_deg",
+        "q3_simplified_deg",
+        "q1_des_deg",
+        "q2_des_deg",
+        "q3_des_deg",
+        "tau1_full_nm",
+        "tau2_full_nm",
+        "tau3_full_nm",
+        "tau1_simplified_nm",
+        "tau2_simplified_nm",
+        "tau3_simplified_nm",
+    ])?;
+    let (f, s) = (&step.full, &step.simplified);
+    for i in 0..f.t.len().min(s.t.len()) {
+        let mut row = vec![f.t[i]];
+        row.extend(f.q[i].iter().map(|x| x.to_degrees()));
+        row.extend(s.q[i].iter().map(|x| x.to_degrees()));
+        row.extend(f.q_des[i].iter().map(|x| x.to_degrees()));
+        row.extend(f.tau[i].iter());
+        row.extend(s.tau[i].iter());
+        w.write_record(row.iter().map(|x| format!("{x:.9e}")))?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Writes the whole study into `dir` (created if missing).
+///
+/// # Errors
+/// The I/O or CSV error, with the file it concerns.
+pub fn write_study(dir: &Path, study: &Study) -> Result<(), String> {
+    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
+    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    for step in &study.steps {
+        let path = dir.join(format!("manoeuvre{}_step{}.csv", step.manoeuvre, step.step));
+        write_step_csv(&path, step).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    let json_path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&summary_json(study)).map_err(|e| e.to_string())?;
+    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
+    let md_path = dir.join("summary.md");
+    fs::write(&md_path, summary_markdown(study)).map_err(|e| io_err(&md_path, e))?;
+    Ok(())
+}

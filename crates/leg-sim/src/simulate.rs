@@ -1,0 +1,94 @@
+//! The closed loop: a controller ticking at a fixed rate, zero-order hold, the plant
+//! integrated between ticks.
+
+use leg_dynamics::control::{Controller, JointReference, JointState};
+use leg_dynamics::nalgebra::Vector3;
+
+use crate::integrate::{Integrator, Plant, State};
+
+/// Timing of the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopConfig {
+    /// Control rate (Hz).
+    pub rate: f64,
+    /// How the plant is integrated over each control period.
+    pub integrator: Integrator,
+}
+
+impl Default for LoopConfig {
+    /// 1 kHz, RK4 with 10 substeps (SPEC §4).
+    fn default() -> Self {
+        Self {
+            rate: 1000.0,
+            integrator: Integrator::default(),
+        }
+    }
+}
+
+/// Samples of a run, one per control tick including t = 0 (`ticks + 1` rows).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// Joint angles (rad).
+    pub q: Vec<Vector3<f64>>,
+    /// Joint velocities (rad/s).
+    pub qd: Vec<Vector3<f64>>,
+    /// The torque the controller commanded at that tick, held until the next (N m).
+    pub tau: Vec<Vector3<f64>>,
+    /// The reference angles at that tick (rad).
+    pub q_des: Vec<Vector3<f64>>,
+}
+
+impl Trajectory {
+    /// The state at the last sample.
+    pub fn final_state(&self) -> Option<State> {
+        Some(State {
+            q: *self.q.last()?,
+            qd: *self.qd.last()?,
+        })
+    }
+}
+
+/// Runs the loop for `ticks` control periods from `initial`, with the reference of tick `k`
+/// (time `k / rate`) given by `reference(k, t)`.
+pub fn simulate<C: Controller<f64>>(
+    plant: &Plant<'_>,
+    controller: &C,
+    reference: impl Fn(usize, f64) -> JointReference<f64>,
+    initial: State,
+    ticks: usize,
+    config: LoopConfig,
+) -> Trajectory {
+    let period = 1.0 / config.rate;
+    let mut out = Trajectory {
+        t: Vec::with_capacity(ticks + 1),
+        q: Vec::with_capacity(ticks + 1),
+        qd: Vec::with_capacity(ticks + 1),
+        tau: Vec::with_capacity(ticks + 1),
+        q_des: Vec::with_capacity(ticks + 1),
+    };
+    let mut state = initial;
+    for k in 0..=ticks {
+        let t = k as f64 * period;
+        let r = reference(k, t);
+        let tau = controller
+            .torque(
+                &JointState {
+                    q: state.q,
+                    qd: state.qd,
+                },
+                &r,
+            )
+            .torque;
+        out.t.push(t);
+        out.q.push(state.q);
+        out.qd.push(state.qd);
+        out.tau.push(tau);
+        out.q_des.push(r.q);
+        if k < ticks {
+            state = plant.advance(&state, &tau, period, config.integrator);
+        }
+    }
+    out
+}

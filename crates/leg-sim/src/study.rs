@@ -1,0 +1,304 @@
+//! The paper's study (SPEC §5): three manoeuvres, each settled on `from`, stepped to `to` for
+//! 1 s and back for 1 s, under PD, with the full and the simplified plant.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use leg_dynamics::control::{JointReference, Pd, PdGains};
+use leg_dynamics::nalgebra::{Matrix3, Vector3};
+use leg_dynamics::{Leg, Model};
+
+use crate::integrate::{Plant, State};
+use crate::simulate::{LoopConfig, Trajectory, simulate};
+
+/// One of the paper's manoeuvres, in degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Manoeuvre {
+    /// 1 to 3.
+    pub number: u32,
+    /// Initial configuration `[θ1 θ2 θ3]` (deg).
+    pub from_deg: [f64; 3],
+    /// Commanded configuration (deg).
+    pub to_deg: [f64; 3],
+}
+
+/// The three manoeuvres of Sect. 4 (Figs. 5–10).
+pub const PAPER_MANOEUVRES: [Manoeuvre; 3] = [
+    Manoeuvre {
+        number: 1,
+        from_deg: [0.0, 0.0, 90.0],
+        to_deg: [45.0, 0.0, 90.0],
+    },
+    Manoeuvre {
+        number: 2,
+        from_deg: [90.0, 0.0, 50.0],
+        to_deg: [90.0, 30.0, 50.0],
+    },
+    Manoeuvre {
+        number: 3,
+        from_deg: [90.0, 0.0, 90.0],
+        to_deg: [90.0, 30.0, 45.0],
+    },
+];
+
+/// Duration of each step (s).
+pub const STEP_DURATION: f64 = 1.0;
+
+/// One step of one manoeuvre, both plants, and its metrics per joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepResult {
+    /// Manoeuvre number.
+    pub manoeuvre: u32,
+    /// 1 (to `to`) or 2 (back to `from`).
+    pub step: u32,
+    /// Where the step starts from, as commanded (deg).
+    pub from_deg: [f64; 3],
+    /// What the step commands (deg).
+    pub to_deg: [f64; 3],
+    /// `q_full − q_simplified` at the end of the step (deg).
+    pub steady_state_diff_deg: [f64; 3],
+    /// The same predicted from the full model's equilibrium `K_p (q_d − q) = G(q)`
+    /// (the simplified plant settles on `q_d`) (deg).
+    pub predicted_steady_state_diff_deg: [f64; 3],
+    /// Largest `|q_full − q_simplified|` during the step (deg).
+    pub max_abs_diff_deg: [f64; 3],
+    /// Time to 90 % of the step, full minus simplified (ms); `None` for a joint the step
+    /// does not move.
+    pub lag_ms: [Option<f64>; 3],
+    /// The full plant's run.
+    pub full: Trajectory,
+    /// The simplified plant's run.
+    pub simplified: Trajectory,
+}
+
+/// Cost of one forward-dynamics evaluation of each model, measured in this run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Full model (ns).
+    pub full_ns: f64,
+    /// Simplified model (ns).
+    pub simplified_ns: f64,
+    /// `100 (full − simplified) / full`.
+    pub saving_percent: f64,
+}
+
+/// The whole study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// The leg.
+    pub leg: Leg<f64>,
+    /// The PD gains.
+    pub gains: PdGains<f64>,
+    /// The loop's rate and integrator.
+    pub config: LoopConfig,
+    /// Six entries: three manoeuvres, two steps each.
+    pub steps: Vec<StepResult>,
+    /// Measured cost of forward dynamics.
+    pub timing: Timing,
+}
+
+fn radians(deg: &[f64; 3]) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| deg[i].to_radians())
+}
+
+fn degrees(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x.to_degrees(), v.y.to_degrees(), v.z.to_degrees()]
+}
+
+/// The full model's rest point under PD toward `q_d`: the root of
+/// `K_p (q_d − q) − G(q) = 0`, by Newton's method with a central-difference Jacobian of G.
+/// Returns `None` if it does not converge to 1e-13 rad in 50 iterations.
+pub fn pd_equilibrium(
+    leg: &Leg<f64>,
+    gains: &PdGains<f64>,
+    q_d: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let kp = Matrix3::from_diagonal(gains.kp());
+    let residual = |q: &Vector3<f64>| kp * (q_d - q) - leg.gravity_torque(q);
+    let mut q = *q_d;
+    for _ in 0..50 {
+        let h = 1e-7;
+        let mut jacobian = Matrix3::zeros();
+        for i in 0..3 {
+            let dq = Vector3::ith(i, h);
+            jacobian.set_column(
+                i,
+                &((residual(&(q + dq)) - residual(&(q - dq))) / (2.0 * h)),
+            );
+        }
+        let step = jacobian.lu().solve(&residual(&q))?;
+        q -= step;
+        if step.amax() < 1e-13 {
+            return Some(q);
+        }
+    }
+    None
+}
+
+/// Runs PD toward `q_d` from rest at `q_d` until the leg is still (‖q̇‖∞ < 1e-10 rad/s and
+/// no angle moving by 1e-12 rad over a second), at most 30 s.
+pub fn settle(plant: &Plant<'_>, pd: &Pd<f64>, q_d: &Vector3<f64>, config: LoopConfig) -> State {
+    let mut state = State::at_rest(*q_d);
+    let ticks = config.rate.round() as usize;
+    for _ in 0..30 {
+        let run = simulate(
+            plant,
+            pd,
+            |_, _| JointReference::hold(*q_d),
+            state,
+            ticks,
+            config,
+        );
+        let Some(end) = run.final_state() else { break };
+        let still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
+        state = end;
+        if still {
+            break;
+        }
+    }
+    state
+}
+
+/// First time (s) at which `q` has gone `fraction` of the way from `start` to `target`,
+/// linearly interpolated between samples.
+fn time_to_fraction(t: &[f64], q: &[f64], start: f64, target: f64, fraction: f64) -> Option<f64> {
+    let progress = |x: f64| (x - start) / (target - start);
+    let mut previous: Option<(f64, f64)> = None;
+    for (&ti, &qi) in t.iter().zip(q) {
+        let p = progress(qi);
+        if p >= fraction {
+            return Some(match previous {
+                Some((t0, p0)) if p > p0 => t0 + (ti - t0) * (fraction - p0) / (p - p0),
+                _ => ti,
+            });
+        }
+        previous = Some((ti, p));
+    }
+    None
+}
+
+/// Runs the paper's study on `leg` with PD `gains` at `config`, and measures the cost of
+/// each model's forward dynamics.
+pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Study {
+    let pd = Pd::new(leg, *gains);
+    let plants = [Model::Full, Model::Simplified].map(|model| Plant {
+        leg,
+        model,
+        foot_force: None,
+    });
+    let ticks = (STEP_DURATION * config.rate).round() as usize;
+    let mut steps = Vec::new();
+    for m in PAPER_MANOEUVRES {
+        let (from, to) = (radians(&m.from_deg), radians(&m.to_deg));
+        let mut starts = plants.map(|plant| settle(&plant, &pd, &from, config));
+        for (step, start_cmd, target_deg, target) in [
+            (1u32, m.from_deg, m.to_deg, to),
+            (2, m.to_deg, m.from_deg, from),
+        ] {
+            let runs = [0, 1].map(|i| {
+                simulate(
+                    &plants[i],
+                    &pd,
+                    |_, _| JointReference::hold(target),
+                    starts[i],
+                    ticks,
+                    config,
+                )
+            });
+            let [full, simplified] = runs;
+            let diff = |a: &Vector3<f64>, b: &Vector3<f64>| degrees(&(a - b));
+            let end_diff = match (full.q.last(), simplified.q.last()) {
+                (Some(a), Some(b)) => diff(a, b),
+                _ => [f64::NAN; 3],
+            };
+            let predicted = pd_equilibrium(leg, gains, &target)
+                .map_or([f64::NAN; 3], |q_eq| degrees(&(q_eq - target)));
+            let mut max_abs = [0.0f64; 3];
+            for (a, b) in full.q.iter().zip(&simplified.q) {
+                for (j, d) in diff(a, b).iter().enumerate() {
+                    max_abs[j] = max_abs[j].max(d.abs());
+                }
+            }
+            let commanded_from = radians(&start_cmd);
+            let lag_ms = [0usize, 1, 2].map(|j| {
+                if (target[j] - commanded_from[j]).abs() < 1e-12 {
+                    return None;
+                }
+                let t90 = |run: &Trajectory, start: &State| {
+                    let qj: Vec<f64> = run.q.iter().map(|q| q[j]).collect();
+                    time_to_fraction(&run.t, &qj, start.q[j], target[j], 0.9)
+                };
+                Some((t90(&full, &starts[0])? - t90(&simplified, &starts[1])?) * 1e3)
+            });
+            let ends = [full.final_state(), simplified.final_state()];
+            steps.push(StepResult {
+                manoeuvre: m.number,
+                step,
+                from_deg: start_cmd,
+                to_deg: target_deg,
+                steady_state_diff_deg: end_diff,
+                predicted_steady_state_diff_deg: predicted,
+                max_abs_diff_deg: max_abs,
+                lag_ms,
+                full,
+                simplified,
+            });
+            for (start, end) in starts.iter_mut().zip(ends) {
+                if let Some(end) = end {
+                    *start = end;
+                }
+            }
+        }
+    }
+    Study {
+        leg: *leg,
+        gains: *gains,
+        config,
+        steps,
+        timing: measure_forward_dynamics(leg),
+    }
+}
+
+/// Median over 15 batches of the cost of one forward-dynamics evaluation of each model, on
+/// states cycling through the manoeuvres' range.
+pub fn measure_forward_dynamics(leg: &Leg<f64>) -> Timing {
+    let states: Vec<[Vector3<f64>; 3]> = (0..64)
+        .map(|i| {
+            let x = f64::from(i) / 64.0;
+            [
+                Vector3::new(1.6 * x, 0.5 * x, 0.8 + 0.8 * x),
+                Vector3::new(1.0 - x, x, 0.5),
+                Vector3::new(0.3, -1.0 + x, 0.2),
+            ]
+        })
+        .collect();
+    let measure = |model: Model| {
+        let mut batches: Vec<f64> = (0..15)
+            .map(|_| {
+                let begin = Instant::now();
+                let rounds = 2000;
+                for _ in 0..rounds {
+                    for [q, qd, tau] in &states {
+                        black_box(leg.forward_dynamics(
+                            black_box(q),
+                            black_box(qd),
+                            black_box(tau),
+                            None,
+                            model,
+                        ));
+                    }
+                }
+                begin.elapsed().as_secs_f64() * 1e9 / (rounds * states.len()) as f64
+            })
+            .collect();
+        batches.sort_by(f64::total_cmp);
+        batches[batches.len() / 2]
+    };
+    let full_ns = measure(Model::Full);
+    let simplified_ns = measure(Model::Simplified);
+    Timing {
+        full_ns,
+        simplified_ns,
+        saving_percent: 100.0 * (full_ns - simplified_ns) / full_ns,
+    }
+}

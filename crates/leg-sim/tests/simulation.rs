@@ -1,0 +1,236 @@
+//! The simulator against analytic solutions and the paper's study against its prediction.
+
+use leg_dynamics::control::{ControlOutput, Controller, JointReference, JointState, Pd, PdGains};
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, LegParams, Model};
+use leg_sim::{Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, paper_study, simulate};
+
+/// A leg with viscous friction on the yaw joint only.
+fn viscous_yaw_leg(b: f64) -> Leg<f64> {
+    Leg::new(LegParams {
+        viscous: Vector3::new(b, 0.0, 0.0),
+        ..LegParams::paper_default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn rk4_global_error_falls_as_h_to_the_fourth() {
+    // Simplified plant, constant yaw torque τ, viscous b: D11 q̈1 = τ − b q̇1 with D11 fixed
+    // (q2, q3 at rest), so q̇1(t) = τ/b + (q̇0 − τ/b) e^{−λt}, λ = b/D11.
+    let (b, tau, qd0) = (0.05, 0.2, -3.0);
+    let leg = viscous_yaw_leg(b);
+    let q0 = Vector3::new(0.1, 0.3, 1.2);
+    let d11 = leg.mass_matrix(&q0)[(0, 0)];
+    let lambda = b / d11;
+    let duration = 1.0;
+    let exact_q1 =
+        q0.x + tau / b * duration + (qd0 - tau / b) / lambda * (1.0 - (-lambda * duration).exp());
+    let plant = Plant {
+        leg: &leg,
+        model: Model::Simplified,
+        foot_force: None,
+    };
+    let torque = Vector3::new(tau, 0.0, 0.0);
+    let errors: Vec<(f64, f64)> = [40u32, 80, 160, 320]
+        .iter()
+        .map(|&n| {
+            let h = duration / f64::from(n);
+            let mut s = State {
+                q: q0,
+                qd: Vector3::new(qd0, 0.0, 0.0),
+            };
+            for _ in 0..n {
+                s = plant.rk4_step(&s, &torque, h);
+            }
+            (h, (s.q.x - exact_q1).abs())
+        })
+        .collect();
+    // Least-squares slope of log(error) against log(h).
+    let n = errors.len() as f64;
+    let (sx, sy) = errors
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (h, e)| (a + h.ln(), b + e.ln()));
+    let (sxx, sxy) = errors.iter().fold((0.0, 0.0), |(a, b), (h, e)| {
+        (a + h.ln() * h.ln(), b + h.ln() * e.ln())
+    });
+    let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    assert!(
+        (slope - 4.0).abs() <= 0.3,
+        "slope {slope}, errors {errors:?}"
+    );
+}
+
+#[test]
+fn yaw_step_of_simplified_model_matches_exact_zero_order_hold_solution() {
+    // Joints 2 and 3 held at rest: D is block-diagonal and the simplified model has no G, so
+    // yaw obeys D11 q̈1 = u_k between ticks. Exact ZOH discretisation:
+    // q1 += T q̇1 + T² u/(2 D11), q̇1 += T u / D11, u_k = Kp (q_d − q1) − Kd q̇1.
+    let leg = Leg::paper_default();
+    let gains = PdGains::paper_default();
+    let start = Vector3::new(0.0, 0.0, 90f64.to_radians());
+    let target = Vector3::new(45f64.to_radians(), 0.0, 90f64.to_radians());
+    let config = LoopConfig::default();
+    let plant = Plant {
+        leg: &leg,
+        model: Model::Simplified,
+        foot_force: None,
+    };
+    let run = simulate(
+        &plant,
+        &Pd::new(&leg, gains),
+        |_, _| JointReference::hold(target),
+        State::at_rest(start),
+        1000,
+        config,
+    );
+    let d11 = leg.mass_matrix(&start)[(0, 0)];
+    let period = 1.0 / config.rate;
+    let (kp, kd) = (gains.kp().x, gains.kd().x);
+    let (mut q1, mut qd1) = (start.x, 0.0);
+    let mut worst: f64 = 0.0;
+    for (k, q) in run.q.iter().enumerate() {
+        worst = worst
+            .max((q.x - q1).abs())
+            .max((q.y - start.y).abs())
+            .max((q.z - start.z).abs());
+        let u = kp * (target.x - q1) - kd * qd1;
+        assert!(
+            (run.tau[k].x - u).abs() < 1e-8,
+            "tick {k}: torque {} vs {u}",
+            run.tau[k].x
+        );
+        q1 += period * qd1 + period * period * u / (2.0 * d11);
+        qd1 += period * u / d11;
+    }
+    assert!(worst < 1e-9, "worst deviation {worst} rad");
+    assert!(
+        (run.q.last().unwrap().x - target.x).abs() < 1e-6,
+        "settles on the target"
+    );
+}
+
+#[test]
+fn paper_study_steady_state_matches_the_analytic_prediction() {
+    let study = paper_study(
+        &Leg::paper_default(),
+        &PdGains::paper_default(),
+        LoopConfig::default(),
+    );
+    assert_eq!(study.steps.len(), 2 * PAPER_MANOEUVRES.len());
+    for s in &study.steps {
+        for j in 0..3 {
+            let (sim, predicted) = (
+                s.steady_state_diff_deg[j],
+                s.predicted_steady_state_diff_deg[j],
+            );
+            assert!(
+                (sim - predicted).abs() < 0.01,
+                "manoeuvre {} step {} joint {}: {sim} vs {predicted}",
+                s.manoeuvre,
+                s.step,
+                j + 1
+            );
+            assert!(s.max_abs_diff_deg[j] >= sim.abs() - 1e-12);
+        }
+        // The paper's headline: a steady-state difference of about 2° on the hip pitch.
+        assert!(
+            (1.0..3.0).contains(&s.steady_state_diff_deg[1].abs()),
+            "{:?}",
+            s.steady_state_diff_deg
+        );
+        for (j, lag) in s.lag_ms.iter().enumerate() {
+            assert_eq!(
+                lag.is_some(),
+                s.from_deg[j] != s.to_deg[j],
+                "lag only for moved joints"
+            );
+        }
+    }
+    assert!(study.timing.full_ns > study.timing.simplified_ns);
+}
+
+/// Zero torque: the leg left to itself.
+struct Unactuated;
+
+impl Controller<f64> for Unactuated {
+    fn torque(&self, _: &JointState<f64>, _: &JointReference<f64>) -> ControlOutput<f64> {
+        ControlOutput {
+            torque: Vector3::zeros(),
+            fault: None,
+            saturated: false,
+            reference_clamped: false,
+        }
+    }
+}
+
+#[test]
+fn unactuated_frictionless_leg_conserves_energy_in_the_loop() {
+    let leg = Leg::paper_default();
+    let plant = Plant {
+        leg: &leg,
+        model: Model::Full,
+        foot_force: None,
+    };
+    let start = State {
+        q: Vector3::new(0.2, 0.4, 0.9),
+        qd: Vector3::new(1.5, -0.5, 2.0),
+    };
+    let run = simulate(
+        &plant,
+        &Unactuated,
+        |_, _| JointReference::hold(Vector3::zeros()),
+        start,
+        2000,
+        LoopConfig::default(),
+    );
+    let energy = |q: &Vector3<f64>, qd: &Vector3<f64>| {
+        let (k, v) = leg.energy(q, qd);
+        (k + v, k.abs() + v.abs())
+    };
+    let (e0, scale) = energy(&start.q, &start.qd);
+    let drift = run
+        .q
+        .iter()
+        .zip(&run.qd)
+        .map(|(q, qd)| (energy(q, qd).0 - e0).abs())
+        .fold(0.0, f64::max);
+    assert!(drift / scale < 1e-9, "relative drift {}", drift / scale);
+}
+
+#[test]
+fn semi_implicit_euler_is_first_order_but_close() {
+    let leg = Leg::paper_default();
+    let gains = PdGains::paper_default();
+    let target = Vector3::new(0.5, 0.3, 1.2);
+    let run = |integrator| {
+        let plant = Plant {
+            leg: &leg,
+            model: Model::Full,
+            foot_force: None,
+        };
+        let config = LoopConfig {
+            rate: 1000.0,
+            integrator,
+        };
+        simulate(
+            &plant,
+            &Pd::new(&leg, gains),
+            |_, _| JointReference::hold(target),
+            State::at_rest(Vector3::new(0.0, 0.0, 1.5)),
+            500,
+            config,
+        )
+    };
+    let reference = run(Integrator::Rk4 { substeps: 20 });
+    let coarse = run(Integrator::SemiImplicitEuler { substeps: 10 });
+    let fine = run(Integrator::SemiImplicitEuler { substeps: 40 });
+    let err = |r: &leg_sim::Trajectory| (r.q.last().unwrap() - reference.q.last().unwrap()).amax();
+    let (e_coarse, e_fine) = (err(&coarse), err(&fine));
+    assert!(e_coarse < 1e-3, "semi-implicit Euler error {e_coarse}");
+    let order = (e_coarse / e_fine).log2() / 2.0;
+    assert!(
+        (0.7..1.3).contains(&order),
+        "observed order {order} ({e_coarse} → {e_fine})"
+    );
+}
