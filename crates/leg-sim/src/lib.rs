@@ -5,6 +5,7 @@
 //! paper's study (SPEC §5) end to end.
 
 pub mod integrate;
+pub mod montecarlo;
 pub mod report;
 pub mod simulate;
 pub mod study;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use leg_dynamics::Leg;
 use leg_dynamics::control::PdGains;
+use leg_sim::montecarlo::{self, Spread};
 use leg_sim::{LoopConfig, paper_study, report};
 
 /// Simulate a quadruped robot's 3-joint leg under joint control, and reproduce the study of
@@ -26,6 +27,23 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Run the paper's study on legs drawn within Table 1's ± 10 % tolerances (lengths,
+    /// link thickness, masses) and report the mean and 5th/95th percentiles of each result.
+    /// Writes montecarlo.json and montecarlo.md.
+    Montecarlo {
+        /// Number of sampled legs.
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+        samples: u64,
+        /// Seed: the same seed gives the same results, bit for bit, on any number of threads.
+        #[arg(long, default_value_t = 2007)]
+        seed: u64,
+        /// Draw from a normal distribution (± 10 % as its 95 % range) instead of uniform.
+        #[arg(long)]
+        normal: bool,
+        /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -39,6 +57,33 @@ fn run(cli: Cli) -> Result<(), String> {
             );
             report::write_study(&out, &study)?;
             print!("{}", report::summary_markdown(&study));
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::Montecarlo {
+            samples,
+            seed,
+            normal,
+            out,
+        } => {
+            let spread = if normal {
+                Spread::Normal
+            } else {
+                Spread::Uniform
+            };
+            let samples = usize::try_from(samples)
+                .map_err(|_| format!("--samples {samples} is too large"))?;
+            let mc = montecarlo::run(
+                samples,
+                seed,
+                spread,
+                &PdGains::paper_default(),
+                LoopConfig::default(),
+                montecarlo::progress_bar(samples),
+            )
+            .map_err(|(i, e)| format!("sample {i} drew an invalid leg: {e}"))?;
+            report::write_monte_carlo(&out, &mc)?;
+            print!("{}", report::monte_carlo_markdown(&mc));
             eprintln!("wrote {}", out.display());
             Ok(())
         }

@@ -8,7 +8,8 @@ use std::path::Path;
 use leg_dynamics::LegParams;
 use serde_json::{Value, json};
 
-use crate::study::{StepResult, Study};
+use crate::montecarlo::{Distribution3, MonteCarlo, SampleMetrics, Spread};
+use crate::study::{PAPER_MANOEUVRES, StepResult, Study};
 
 /// The parameters as a JSON object with the `LegParams` field names.
 pub fn params_json(p: &LegParams<f64>) -> Value {
@@ -146,4 +147,101 @@ pub fn write_study(dir: &Path, study: &Study) -> Result<(), String> {
     let md_path = dir.join("summary.md");
     fs::write(&md_path, summary_markdown(study)).map_err(|e| io_err(&md_path, e))?;
     Ok(())
+}
+
+/// One metric of a sample at `(step, joint)`.
+type Metric = fn(&SampleMetrics, usize, usize) -> Option<f64>;
+
+/// The metrics a Monte Carlo run summarises, with their JSON names.
+const MONTE_CARLO_METRICS: [(&str, Metric); 3] = [
+    ("steady_state_diff_deg", |s, i, j| {
+        Some(s.steady_state_diff_deg[i][j])
+    }),
+    ("max_abs_diff_deg", |s, i, j| Some(s.max_abs_diff_deg[i][j])),
+    ("lag_ms", |s, i, j| s.lag_ms[i][j]),
+];
+
+fn distribution_json(d: Option<Distribution3>) -> Value {
+    d.map_or(
+        Value::Null,
+        |d| json!({"mean": d.mean, "p5": d.p5, "p95": d.p95}),
+    )
+}
+
+/// `(manoeuvre, step)` of each of the study's six steps, in order.
+fn step_labels() -> Vec<(u32, u32)> {
+    PAPER_MANOEUVRES
+        .iter()
+        .flat_map(|m| [(m.number, 1), (m.number, 2)])
+        .collect()
+}
+
+/// The `montecarlo.json` document: per step and metric, the distribution per joint.
+pub fn monte_carlo_json(mc: &MonteCarlo) -> Value {
+    let steps: Vec<Value> = step_labels()
+        .iter()
+        .enumerate()
+        .map(|(i, (manoeuvre, step))| {
+            let mut entry = json!({"manoeuvre": manoeuvre, "step": step});
+            for (name, metric) in MONTE_CARLO_METRICS {
+                entry[name] = Value::Array(
+                    (0..3)
+                        .map(|j| distribution_json(mc.distribution_of(i, j, metric)))
+                        .collect(),
+                );
+            }
+            entry
+        })
+        .collect();
+    json!({
+        "samples": mc.samples.len(),
+        "seed": mc.seed,
+        "spread": match mc.spread { Spread::Uniform => "uniform", Spread::Normal => "normal" },
+        "tolerance": crate::montecarlo::TABLE1_TOLERANCE,
+        "steps": steps,
+    })
+}
+
+/// The `montecarlo.md` table: mean [p5, p95] per step and joint.
+pub fn monte_carlo_markdown(mc: &MonteCarlo) -> String {
+    let mut md = format!(
+        "# Monte Carlo over Table 1's ± 10 % tolerances\n\n{} samples, seed {}, {:?} spread. \
+         Each cell: mean [5th, 95th percentile], joints 1 / 2 / 3.\n\n\
+         | manoeuvre | step | steady-state diff (deg) | max diff (deg) | lag (ms) |\n|---|---|---|---|---|\n",
+        mc.samples.len(),
+        mc.seed,
+        mc.spread
+    );
+    let cell = |d: Option<Distribution3>| {
+        d.map_or("–".to_string(), |d| {
+            format!("{:.2} [{:.2}, {:.2}]", d.mean, d.p5, d.p95)
+        })
+    };
+    for (i, (manoeuvre, step)) in step_labels().iter().enumerate() {
+        let columns: Vec<String> = MONTE_CARLO_METRICS
+            .iter()
+            .map(|(_, metric)| {
+                (0..3)
+                    .map(|j| cell(mc.distribution_of(i, j, metric)))
+                    .collect::<Vec<_>>()
+                    .join(" / ")
+            })
+            .collect();
+        let _ = writeln!(md, "| {manoeuvre} | {step} | {} |", columns.join(" | "));
+    }
+    md
+}
+
+/// Writes `montecarlo.json` and `montecarlo.md` into `dir` (created if missing).
+///
+/// # Errors
+/// The I/O error, with the file it concerns.
+pub fn write_monte_carlo(dir: &Path, mc: &MonteCarlo) -> Result<(), String> {
+    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
+    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let json_path = dir.join("montecarlo.json");
+    let text = serde_json::to_string_pretty(&monte_carlo_json(mc)).map_err(|e| e.to_string())?;
+    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
+    let md_path = dir.join("montecarlo.md");
+    fs::write(&md_path, monte_carlo_markdown(mc)).map_err(|e| io_err(&md_path, e))
 }

@@ -135,12 +135,19 @@ pub fn pd_equilibrium(
     None
 }
 
-/// Runs PD toward `q_d` from rest at `q_d` until the leg is still (‖q̇‖∞ < 1e-10 rad/s and
-/// no angle moving by 1e-12 rad over a second), at most 30 s.
+/// The leg at rest under PD toward `q_d`: started at the plant's analytic rest point (`q_d`
+/// for the simplified model, [`pd_equilibrium`] for the full one) and run in 0.1 s chunks
+/// until still (‖q̇‖∞ < 1e-10 rad/s, no angle moving by 1e-12 rad over a chunk), at most
+/// 30 s. Starting at the rest point only shortens the run: the state is where PD from any
+/// nearby start would settle.
 pub fn settle(plant: &Plant<'_>, pd: &Pd<f64>, q_d: &Vector3<f64>, config: LoopConfig) -> State {
-    let mut state = State::at_rest(*q_d);
-    let ticks = config.rate.round() as usize;
-    for _ in 0..30 {
+    let rest = match plant.model {
+        Model::Full => pd_equilibrium(plant.leg, &pd.gains, q_d).unwrap_or(*q_d),
+        Model::Simplified => *q_d,
+    };
+    let mut state = State::at_rest(rest);
+    let ticks = (0.1 * config.rate).round().max(1.0) as usize;
+    for _ in 0..300 {
         let run = simulate(
             plant,
             pd,
@@ -180,6 +187,17 @@ fn time_to_fraction(t: &[f64], q: &[f64], start: f64, target: f64, fraction: f64
 /// Runs the paper's study on `leg` with PD `gains` at `config`, and measures the cost of
 /// each model's forward dynamics.
 pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Study {
+    Study {
+        leg: *leg,
+        gains: *gains,
+        config,
+        steps: study_steps(leg, gains, config),
+        timing: measure_forward_dynamics(leg),
+    }
+}
+
+/// The six steps of the paper's study, without the timing.
+pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
     let pd = Pd::new(leg, *gains);
     let plants = [Model::Full, Model::Simplified].map(|model| Plant {
         leg,
@@ -250,13 +268,7 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
             }
         }
     }
-    Study {
-        leg: *leg,
-        gains: *gains,
-        config,
-        steps,
-        timing: measure_forward_dynamics(leg),
-    }
+    steps
 }
 
 /// Median over 15 batches of the cost of one forward-dynamics evaluation of each model, on
