@@ -15,7 +15,9 @@ use leg_dynamics::{Leg, Model, Real};
 use quadleg_benches::sample_state;
 
 fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
-    let leg = Leg::<T>::paper_default();
+    // Opaque to the optimiser, as a leg loaded from configuration would be: no parameter is
+    // folded into the code.
+    let leg = black_box(Leg::<T>::paper_default());
     let [q, qd, tau, qdd] = sample_state::<T>();
     let mut group = c.benchmark_group(format!("{scalar}/algorithms"));
     group.bench_function("trig_fast_sin_cos3", |b| {
@@ -81,8 +83,8 @@ fn step<T: Real, C: Controller<T>>(
 }
 
 fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
-    let leg = Leg::<T>::paper_default();
-    let gains = PdGains::<T>::paper_default();
+    let leg = black_box(Leg::<T>::paper_default());
+    let gains = black_box(PdGains::<T>::paper_default());
     let [q, qd, _, qdd] = sample_state::<T>();
     let state = JointState { q, qd };
     let reference = JointReference {
