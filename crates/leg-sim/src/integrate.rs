@@ -36,6 +36,14 @@ pub enum Integrator {
         /// Substeps per control period (≥ 1).
         substeps: u32,
     },
+    /// Dormand–Prince 5(4) with adaptive, error-controlled steps (the `ode_solvers` crate):
+    /// the reference against which the fixed-step integrators are judged.
+    DormandPrince {
+        /// Relative tolerance per step.
+        rtol: f64,
+        /// Absolute tolerance per step.
+        atol: f64,
+    },
 }
 
 impl Default for Integrator {
@@ -95,6 +103,76 @@ impl Plant<'_> {
                     }
                 })
             }
+            Integrator::DormandPrince { rtol, atol } => {
+                self.dormand_prince(state, tau, period, rtol, atol)
+            }
+        }
+    }
+
+    /// Dormand–Prince over `period` from `state`; on a solver failure (step size underflow,
+    /// too many steps) the state is returned as NaN, which the controller then faults on.
+    fn dormand_prince(
+        &self,
+        state: &State,
+        tau: &Vector3<f64>,
+        period: f64,
+        rtol: f64,
+        atol: f64,
+    ) -> State {
+        struct Ode<'p, 'l> {
+            plant: &'p Plant<'l>,
+            tau: Vector3<f64>,
+        }
+        impl ode_solvers::System<f64, ode_solvers::Vector6<f64>> for Ode<'_, '_> {
+            fn system(
+                &self,
+                _t: f64,
+                y: &ode_solvers::Vector6<f64>,
+                dy: &mut ode_solvers::Vector6<f64>,
+            ) {
+                let s = State {
+                    q: Vector3::new(y[0], y[1], y[2]),
+                    qd: Vector3::new(y[3], y[4], y[5]),
+                };
+                let (qd, qdd) = self.plant.derivative(&s, &self.tau);
+                *dy = ode_solvers::Vector6::new(qd.x, qd.y, qd.z, qdd.x, qdd.y, qdd.z);
+            }
+        }
+        let y0 = ode_solvers::Vector6::new(
+            state.q.x, state.q.y, state.q.z, state.qd.x, state.qd.y, state.qd.z,
+        );
+        // Sparse output: the solution at each accepted step, the last one exactly at `period`
+        // (dense output would interpolate it with the lower-order continuous extension).
+        let mut solver = ode_solvers::Dopri5::from_param(
+            Ode {
+                plant: self,
+                tau: *tau,
+            },
+            0.0,
+            period,
+            period,
+            y0,
+            rtol,
+            atol,
+            0.9,
+            0.04,
+            0.2,
+            10.0,
+            period,
+            0.0,
+            100_000,
+            1000,
+            ode_solvers::OutputType::Sparse,
+        );
+        match (solver.integrate(), solver.y_out().last()) {
+            (Ok(_), Some(y)) => State {
+                q: Vector3::new(y[0], y[1], y[2]),
+                qd: Vector3::new(y[3], y[4], y[5]),
+            },
+            _ => State {
+                q: Vector3::repeat(f64::NAN),
+                qd: Vector3::repeat(f64::NAN),
+            },
         }
     }
 

@@ -62,6 +62,44 @@ fn rk4_global_error_falls_as_h_to_the_fourth() {
 }
 
 #[test]
+fn dormand_prince_meets_its_tolerance() {
+    // The same exponential-decay problem as the RK4 test, over one 1 s "period".
+    let (b, tau, qd0) = (0.05, 0.2, -3.0);
+    let leg = viscous_yaw_leg(b);
+    let q0 = Vector3::new(0.1, 0.3, 1.2);
+    let lambda = b / leg.mass_matrix(&q0)[(0, 0)];
+    let exact =
+        |t: f64| q0.x + tau / b * t + (qd0 - tau / b) / lambda * (1.0 - (-lambda * t).exp());
+    let plant = Plant {
+        leg: &leg,
+        model: Model::Simplified,
+        foot_force: None,
+    };
+    let start = State {
+        q: q0,
+        qd: Vector3::new(qd0, 0.0, 0.0),
+    };
+    for tol in [1e-6, 1e-9, 1e-12] {
+        let end = plant.advance(
+            &start,
+            &Vector3::new(tau, 0.0, 0.0),
+            1.0,
+            Integrator::DormandPrince {
+                rtol: tol,
+                atol: tol,
+            },
+        );
+        let err = (end.q.x - exact(1.0)).abs();
+        // Local error control: the global error stays within a small multiple of the tolerance.
+        assert!(
+            err <= 10.0 * tol * exact(1.0).abs().max(1.0),
+            "tol {tol}: error {err}"
+        );
+        assert!(end.q.y == q0.y && end.q.z == q0.z);
+    }
+}
+
+#[test]
 fn yaw_step_of_simplified_model_matches_exact_zero_order_hold_solution() {
     // Joints 2 and 3 held at rest: D is block-diagonal and the simplified model has no G, so
     // yaw obeys D11 q̈1 = u_k between ticks. Exact ZOH discretisation:
