@@ -91,6 +91,16 @@ pub enum LegError {
         /// Upper limit (rad).
         upper: f64,
     },
+    /// A foot position the leg cannot reach: its distance from joint 2 lies outside
+    /// `[|a2 − a3|, a2 + a3]`, or it is not finite.
+    Unreachable {
+        /// Distance from joint 2 to the point (m).
+        distance: f64,
+        /// Shortest reachable distance `|a2 − a3|` (m).
+        min: f64,
+        /// Longest reachable distance `a2 + a3` (m).
+        max: f64,
+    },
     /// A controller gain is negative or not finite (`kp` must be positive).
     InvalidGain {
         /// `"kp"` or `"kd"`.
@@ -164,6 +174,10 @@ impl fmt::Display for LegError {
             } => write!(
                 f,
                 "joint {joint} limits must satisfy lower < upper, got [{lower}, {upper}]"
+            ),
+            Self::Unreachable { distance, min, max } => write!(
+                f,
+                "foot position unreachable: {distance} m from the hip pitch joint, outside [{min}, {max}] m"
             ),
             Self::InvalidGain { name, joint, value } => write!(
                 f,

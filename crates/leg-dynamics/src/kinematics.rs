@@ -85,7 +85,60 @@ impl<T: Real> Configuration<'_, T> {
     }
 }
 
+/// Which of the two knee solutions of inverse kinematics to take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum KneeBend {
+    /// `q3 ≥ 0`: the knee bends with positive `q3`, as at the paper's `q = (0, 0, 90°)`.
+    #[default]
+    Positive,
+    /// `q3 ≤ 0`.
+    Negative,
+}
+
 impl<T: Real> Leg<T> {
+    /// Joint angles (rad) that put the foot at `foot` (m, in H), Eq. 19 inverted in closed
+    /// form: `q1 = atan2(y, x)`; in the leg's plane, with `ρ = √(x² + y²)`, `ζ = z − d1`,
+    /// `c3 = (ρ² + ζ² − a2² − a3²) / (2 a2 a3)` and `q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3)`.
+    /// On the yaw axis (`ρ = 0`) `q1 = 0`.
+    ///
+    /// # Errors
+    /// [`crate::LegError::Unreachable`] if the point is out of reach or not finite.
+    pub fn inverse_kinematics(
+        &self,
+        foot: &Vector3<T>,
+        knee: KneeBend,
+    ) -> Result<Vector3<T>, crate::LegError> {
+        let p = &self.params;
+        let rho = (foot.x * foot.x + foot.y * foot.y).sqrt();
+        let zeta = foot.z - p.d1;
+        let distance_sq = rho * rho + zeta * zeta;
+        let (min, max) = ((p.a2 - p.a3).abs(), p.a2 + p.a3);
+        let distance = distance_sq.sqrt();
+        if !(distance >= min && distance <= max) {
+            return Err(crate::LegError::Unreachable {
+                distance: distance.as_f64(),
+                min: min.as_f64(),
+                max: max.as_f64(),
+            });
+        }
+        let two: T = lit(2.0);
+        let c3 = ((distance_sq - p.a2 * p.a2 - p.a3 * p.a3) / (two * p.a2 * p.a3))
+            .clamp(-T::one(), T::one());
+        let s3_abs = (T::one() - c3 * c3).max(T::zero()).sqrt();
+        let s3 = match knee {
+            KneeBend::Positive => s3_abs,
+            KneeBend::Negative => -s3_abs,
+        };
+        let q3 = s3.atan2(c3);
+        let q2 = zeta.atan2(rho) - (p.a3 * s3).atan2(p.a2 + p.a3 * c3);
+        let q1 = if rho > T::zero() {
+            foot.y.atan2(foot.x)
+        } else {
+            T::zero()
+        };
+        Ok(Vector3::new(q1, q2, q3))
+    }
+
     /// Foot position in H (m) at `q` (rad); see [`Configuration::forward_kinematics`].
     pub fn forward_kinematics(&self, q: &Vector3<T>) -> Vector3<T> {
         self.at(q).forward_kinematics()

@@ -63,6 +63,7 @@ mod scalar;
 
 pub use configuration::{Configuration, JointTrig};
 pub use error::LegError;
+pub use kinematics::KneeBend;
 pub use leg::{Leg, Model};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};

@@ -48,6 +48,16 @@ proptest! {
     }
 
     #[test]
+    fn inverse_kinematics_inverts_forward_kinematics(leg in leg(), q in angles()) {
+        // Away from the yaw axis and from full extension, where the solution is unique.
+        let foot = leg.forward_kinematics(&q);
+        prop_assume!(foot.xy().norm() > 1e-3 && q.z.sin().abs() > 1e-3);
+        let knee = if q.z.sin() > 0.0 { leg_dynamics::KneeBend::Positive } else { leg_dynamics::KneeBend::Negative };
+        let solved = leg.inverse_kinematics(&foot, knee).unwrap();
+        assert_relative_eq!(leg.forward_kinematics(&solved), foot, epsilon = 1e-12);
+    }
+
+    #[test]
     fn com_jacobians_are_derivatives_of_com_positions(leg in leg(), q in angles()) {
         let h = 1e-6;
         let jacobians = leg.at(&q).com_jacobians();

@@ -196,3 +196,25 @@ fn errors_read_as_sentences_naming_the_field() {
         "{message}"
     );
 }
+
+#[test]
+fn unreachable_foot_positions() {
+    let leg = Leg::<f64>::paper_default();
+    let far = leg.inverse_kinematics(
+        &Vector3::new(0.3, 0.0, 0.03),
+        leg_dynamics::KneeBend::Positive,
+    );
+    assert!(matches!(far, Err(LegError::Unreachable { max, .. }) if (max - 0.2).abs() < 1e-15));
+    let near = leg.inverse_kinematics(
+        &Vector3::new(0.01, 0.0, 0.03),
+        leg_dynamics::KneeBend::Positive,
+    );
+    assert!(matches!(near, Err(LegError::Unreachable { min, .. }) if (min - 0.04).abs() < 1e-15));
+    assert!(
+        leg.inverse_kinematics(
+            &Vector3::new(f64::NAN, 0.0, 0.1),
+            leg_dynamics::KneeBend::Positive
+        )
+        .is_err()
+    );
+}
