@@ -16,11 +16,7 @@ use quadleg_benches::sample_state;
 fn sim(c: &mut Criterion) {
     let leg = Leg::<f64>::paper_default();
     let [q, qd, tau, _] = sample_state::<f64>();
-    let plant = Plant {
-        leg: &leg,
-        model: Model::Full,
-        foot_force: None,
-    };
+    let plant = Plant::unloaded(&leg, Model::Full);
     let state = State { q, qd };
     let mut group = c.benchmark_group("sim");
     group.bench_function("rk4_substep_full", |b| {

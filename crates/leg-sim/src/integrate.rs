@@ -53,49 +53,79 @@ impl Default for Integrator {
     }
 }
 
-/// The plant: a leg, the model its dynamics are integrated with, and a constant foot force.
+/// The plant: a leg, the model its dynamics are integrated with, and the force on its foot.
 #[derive(Debug, Clone, Copy)]
 pub struct Plant<'a> {
     /// The leg.
     pub leg: &'a Leg<f64>,
     /// Full or simplified dynamics.
     pub model: Model,
-    /// Force on the foot (N, in H), if any.
-    pub foot_force: Option<Vector3<f64>>,
+    /// Piecewise-constant foot force (N, in H): `(t, F)` pairs, each force acting from its
+    /// time (s) on, times increasing; before the first, and for an empty slice, none.
+    pub foot_force: &'a [(f64, Vector3<f64>)],
 }
 
 impl Plant<'_> {
-    /// `(q̇, q̈)` at `state` under the torque `tau` (N m).
-    pub fn derivative(&self, state: &State, tau: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let qdd = self.leg.forward_dynamics(
-            &state.q,
-            &state.qd,
-            tau,
-            self.foot_force.as_ref(),
-            self.model,
-        );
-        (state.qd, qdd)
+    /// A plant with no foot force.
+    pub fn unloaded(leg: &Leg<f64>, model: Model) -> Plant<'_> {
+        Plant {
+            leg,
+            model,
+            foot_force: &[],
+        }
     }
 
-    /// Advances `state` by `period` (s) under the constant torque `tau`.
+    /// The foot force acting at time `t` (s), if any.
+    pub fn foot_force_at(&self, t: f64) -> Option<Vector3<f64>> {
+        self.foot_force
+            .iter()
+            .take_while(|(start, _)| *start <= t)
+            .last()
+            .map(|(_, f)| *f)
+    }
+
+    /// `(q̇, q̈)` at `state` under the torque `tau` (N m) and the foot force `force`.
+    pub fn derivative_with(
+        &self,
+        state: &State,
+        tau: &Vector3<f64>,
+        force: Option<&Vector3<f64>>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        (
+            state.qd,
+            self.leg
+                .forward_dynamics(&state.q, &state.qd, tau, force, self.model),
+        )
+    }
+
+    /// `(q̇, q̈)` at `state` under the torque `tau` (N m), without foot force.
+    pub fn derivative(&self, state: &State, tau: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        self.derivative_with(state, tau, None)
+    }
+
+    /// Advances `state` by `period` (s) from time `t` under the constant torque `tau`; the
+    /// foot force is the one acting at `t` (forces change at control ticks).
     pub fn advance(
         &self,
         state: &State,
         tau: &Vector3<f64>,
+        t: f64,
         period: f64,
         integrator: Integrator,
     ) -> State {
+        let force = self.foot_force_at(t);
+        let force = force.as_ref();
         match integrator {
             Integrator::Rk4 { substeps } => {
                 let n = substeps.max(1);
                 let h = period / f64::from(n);
-                (0..n).fold(*state, |s, _| self.rk4_step(&s, tau, h))
+                (0..n).fold(*state, |s, _| self.rk4_step_with(&s, tau, force, h))
             }
             Integrator::SemiImplicitEuler { substeps } => {
                 let n = substeps.max(1);
                 let h = period / f64::from(n);
                 (0..n).fold(*state, |s, _| {
-                    let (_, qdd) = self.derivative(&s, tau);
+                    let (_, qdd) = self.derivative_with(&s, tau, force);
                     let qd = s.qd + qdd * h;
                     State {
                         q: s.q + qd * h,
@@ -104,7 +134,7 @@ impl Plant<'_> {
                 })
             }
             Integrator::DormandPrince { rtol, atol } => {
-                self.dormand_prince(state, tau, period, rtol, atol)
+                self.dormand_prince(state, tau, force, period, rtol, atol)
             }
         }
     }
@@ -115,6 +145,7 @@ impl Plant<'_> {
         &self,
         state: &State,
         tau: &Vector3<f64>,
+        force: Option<&Vector3<f64>>,
         period: f64,
         rtol: f64,
         atol: f64,
@@ -122,6 +153,7 @@ impl Plant<'_> {
         struct Ode<'p, 'l> {
             plant: &'p Plant<'l>,
             tau: Vector3<f64>,
+            force: Option<Vector3<f64>>,
         }
         impl ode_solvers::System<f64, ode_solvers::Vector6<f64>> for Ode<'_, '_> {
             fn system(
@@ -134,7 +166,9 @@ impl Plant<'_> {
                     q: Vector3::new(y[0], y[1], y[2]),
                     qd: Vector3::new(y[3], y[4], y[5]),
                 };
-                let (qd, qdd) = self.plant.derivative(&s, &self.tau);
+                let (qd, qdd) = self
+                    .plant
+                    .derivative_with(&s, &self.tau, self.force.as_ref());
                 *dy = ode_solvers::Vector6::new(qd.x, qd.y, qd.z, qdd.x, qdd.y, qdd.z);
             }
         }
@@ -147,6 +181,7 @@ impl Plant<'_> {
             Ode {
                 plant: self,
                 tau: *tau,
+                force: force.copied(),
             },
             0.0,
             period,
@@ -176,16 +211,27 @@ impl Plant<'_> {
         }
     }
 
-    /// One classical RK4 step of length `h`.
+    /// One classical RK4 step of length `h` without foot force.
     pub fn rk4_step(&self, s: &State, tau: &Vector3<f64>, h: f64) -> State {
+        self.rk4_step_with(s, tau, None, h)
+    }
+
+    /// One classical RK4 step of length `h` under the foot force `force`.
+    pub fn rk4_step_with(
+        &self,
+        s: &State,
+        tau: &Vector3<f64>,
+        force: Option<&Vector3<f64>>,
+        h: f64,
+    ) -> State {
         let shifted = |k: &(Vector3<f64>, Vector3<f64>), c: f64| State {
             q: s.q + k.0 * c,
             qd: s.qd + k.1 * c,
         };
-        let k1 = self.derivative(s, tau);
-        let k2 = self.derivative(&shifted(&k1, h / 2.0), tau);
-        let k3 = self.derivative(&shifted(&k2, h / 2.0), tau);
-        let k4 = self.derivative(&shifted(&k3, h), tau);
+        let k1 = self.derivative_with(s, tau, force);
+        let k2 = self.derivative_with(&shifted(&k1, h / 2.0), tau, force);
+        let k3 = self.derivative_with(&shifted(&k2, h / 2.0), tau, force);
+        let k4 = self.derivative_with(&shifted(&k3, h), tau, force);
         State {
             q: s.q + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0),
             qd: s.qd + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0),

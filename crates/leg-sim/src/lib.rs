@@ -6,7 +6,9 @@
 
 pub mod integrate;
 pub mod montecarlo;
+pub mod reference;
 pub mod report;
+pub mod scenario;
 pub mod simulate;
 pub mod study;
 

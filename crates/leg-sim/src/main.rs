@@ -7,12 +7,18 @@ use clap::{Parser, Subcommand};
 use leg_dynamics::Leg;
 use leg_dynamics::control::PdGains;
 use leg_sim::montecarlo::{self, Spread};
+use leg_sim::scenario::Scenario;
 use leg_sim::{LoopConfig, paper_study, report};
 
 /// Simulate a quadruped robot's 3-joint leg under joint control, and reproduce the study of
 /// Silvino et al. (2007) on its simplified dynamics.
 #[derive(Debug, Parser)]
-#[command(name = "leg-sim", version, about, long_about = None)]
+#[command(
+    name = "leg-sim",
+    version,
+    about,
+    after_help = "Examples:\n  leg-sim reproduce --out out/study\n  leg-sim simulate scenarios/paper_manoeuvre2_step1.toml --out run.csv\n  leg-sim montecarlo --samples 1000 --seed 2007 --out out/mc\n\nAngles are in degrees in files people write (scenarios, waypoint CSVs, outputs) and radians in the library."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -24,6 +30,16 @@ enum Command {
     /// under PD. Writes one CSV per manoeuvre and step, summary.json and summary.md.
     Reproduce {
         /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run one scenario file (TOML: leg, controller, loop, reference, initial state, foot
+    /// force; annotated examples in the repository's scenarios/ folder) and write its
+    /// trajectory as CSV.
+    Simulate {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The CSV to write: t, angles (deg), velocities (rad/s), torques (N m), reference (deg).
         #[arg(long)]
         out: PathBuf,
     },
@@ -58,6 +74,13 @@ fn run(cli: Cli) -> Result<(), String> {
             report::write_study(&out, &study)?;
             print!("{}", report::summary_markdown(&study));
             eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::Simulate { scenario, out } => {
+            let scenario = Scenario::from_file(&scenario)?;
+            let run = scenario.run();
+            report::write_trajectory_csv(&out, &run)?;
+            eprintln!("wrote {} ({} samples)", out.display(), run.t.len());
             Ok(())
         }
         Command::Montecarlo {

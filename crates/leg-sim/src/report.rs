@@ -130,6 +130,43 @@ pub fn write_step_csv(path: &Path, step: &StepResult) -> Result<(), csv::Error> 
     Ok(())
 }
 
+/// Writes a trajectory: time (s), angles (deg), velocities (rad/s), torques (N m) and the
+/// reference angles (deg), one row per control tick.
+///
+/// # Errors
+/// The CSV or I/O error, with the file.
+pub fn write_trajectory_csv(path: &Path, run: &crate::simulate::Trajectory) -> Result<(), String> {
+    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+    let mut w = csv::Writer::from_path(path).map_err(fail)?;
+    w.write_record([
+        "t_s",
+        "q1_deg",
+        "q2_deg",
+        "q3_deg",
+        "qd1_rad_s",
+        "qd2_rad_s",
+        "qd3_rad_s",
+        "tau1_nm",
+        "tau2_nm",
+        "tau3_nm",
+        "q1_des_deg",
+        "q2_des_deg",
+        "q3_des_deg",
+    ])
+    .map_err(fail)?;
+    for i in 0..run.t.len() {
+        let mut row = vec![run.t[i]];
+        row.extend(run.q[i].iter().map(|x| x.to_degrees()));
+        row.extend(run.qd[i].iter());
+        row.extend(run.tau[i].iter());
+        row.extend(run.q_des[i].iter().map(|x| x.to_degrees()));
+        w.write_record(row.iter().map(|x| format!("{x:.9e}")))
+            .map_err(fail)?;
+    }
+    w.flush()
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
 /// Writes the whole study into `dir` (created if missing).
 ///
 /// # Errors

@@ -87,7 +87,7 @@ pub fn simulate<C: Controller<f64>>(
         out.tau.push(tau);
         out.q_des.push(r.q);
         if k < ticks {
-            state = plant.advance(&state, &tau, period, config.integrator);
+            state = plant.advance(&state, &tau, t, period, config.integrator);
         }
     }
     out

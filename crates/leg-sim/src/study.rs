@@ -4,7 +4,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use leg_dynamics::control::{JointReference, Pd, PdGains};
+use leg_dynamics::control::{Controller, JointReference, Pd, PdGains};
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{Leg, Model};
 
@@ -135,22 +135,23 @@ pub fn pd_equilibrium(
     None
 }
 
-/// The leg at rest under PD toward `q_d`: started at the plant's analytic rest point (`q_d`
-/// for the simplified model, [`pd_equilibrium`] for the full one) and run in 0.1 s chunks
-/// until still (‖q̇‖∞ < 1e-10 rad/s, no angle moving by 1e-12 rad over a chunk), at most
-/// 30 s. Starting at the rest point only shortens the run: the state is where PD from any
-/// nearby start would settle.
-pub fn settle(plant: &Plant<'_>, pd: &Pd<f64>, q_d: &Vector3<f64>, config: LoopConfig) -> State {
-    let rest = match plant.model {
-        Model::Full => pd_equilibrium(plant.leg, &pd.gains, q_d).unwrap_or(*q_d),
-        Model::Simplified => *q_d,
-    };
-    let mut state = State::at_rest(rest);
+/// The leg at rest under `controller` holding `q_d`: started at rest at `start` and run in
+/// 0.1 s chunks until still (‖q̇‖∞ < 1e-10 rad/s, no angle moving by 1e-12 rad over a chunk),
+/// at most 30 s. A start at the analytic rest point (see [`rest_point`]) only shortens the
+/// run.
+pub fn settle<C: Controller<f64>>(
+    plant: &Plant<'_>,
+    controller: &C,
+    q_d: &Vector3<f64>,
+    start: &Vector3<f64>,
+    config: LoopConfig,
+) -> State {
+    let mut state = State::at_rest(*start);
     let ticks = (0.1 * config.rate).round().max(1.0) as usize;
     for _ in 0..300 {
         let run = simulate(
             plant,
-            pd,
+            controller,
             |_, _| JointReference::hold(*q_d),
             state,
             ticks,
@@ -164,6 +165,15 @@ pub fn settle(plant: &Plant<'_>, pd: &Pd<f64>, q_d: &Vector3<f64>, config: LoopC
         }
     }
     state
+}
+
+/// Where PD toward `q_d` holds the plant still: `q_d` for the simplified model,
+/// [`pd_equilibrium`] for the full one (or `q_d` if Newton fails).
+pub fn rest_point(plant: &Plant<'_>, gains: &PdGains<f64>, q_d: &Vector3<f64>) -> Vector3<f64> {
+    match plant.model {
+        Model::Full => pd_equilibrium(plant.leg, gains, q_d).unwrap_or(*q_d),
+        Model::Simplified => *q_d,
+    }
 }
 
 /// First time (s) at which `q` has gone `fraction` of the way from `start` to `target`,
@@ -199,16 +209,20 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
 /// The six steps of the paper's study, without the timing.
 pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
     let pd = Pd::new(leg, *gains);
-    let plants = [Model::Full, Model::Simplified].map(|model| Plant {
-        leg,
-        model,
-        foot_force: None,
-    });
+    let plants = [Model::Full, Model::Simplified].map(|model| Plant::unloaded(leg, model));
     let ticks = (STEP_DURATION * config.rate).round() as usize;
     let mut steps = Vec::new();
     for m in PAPER_MANOEUVRES {
         let (from, to) = (radians(&m.from_deg), radians(&m.to_deg));
-        let mut starts = plants.map(|plant| settle(&plant, &pd, &from, config));
+        let mut starts = plants.map(|plant| {
+            settle(
+                &plant,
+                &pd,
+                &from,
+                &rest_point(&plant, gains, &from),
+                config,
+            )
+        });
         for (step, start_cmd, target_deg, target) in [
             (1u32, m.from_deg, m.to_deg, to),
             (2, m.to_deg, m.from_deg, from),

@@ -26,11 +26,7 @@ fn rk4_global_error_falls_as_h_to_the_fourth() {
     let duration = 1.0;
     let exact_q1 =
         q0.x + tau / b * duration + (qd0 - tau / b) / lambda * (1.0 - (-lambda * duration).exp());
-    let plant = Plant {
-        leg: &leg,
-        model: Model::Simplified,
-        foot_force: None,
-    };
+    let plant = Plant::unloaded(&leg, Model::Simplified);
     let torque = Vector3::new(tau, 0.0, 0.0);
     let errors: Vec<(f64, f64)> = [40u32, 80, 160, 320]
         .iter()
@@ -70,11 +66,7 @@ fn dormand_prince_meets_its_tolerance() {
     let lambda = b / leg.mass_matrix(&q0)[(0, 0)];
     let exact =
         |t: f64| q0.x + tau / b * t + (qd0 - tau / b) / lambda * (1.0 - (-lambda * t).exp());
-    let plant = Plant {
-        leg: &leg,
-        model: Model::Simplified,
-        foot_force: None,
-    };
+    let plant = Plant::unloaded(&leg, Model::Simplified);
     let start = State {
         q: q0,
         qd: Vector3::new(qd0, 0.0, 0.0),
@@ -83,6 +75,7 @@ fn dormand_prince_meets_its_tolerance() {
         let end = plant.advance(
             &start,
             &Vector3::new(tau, 0.0, 0.0),
+            0.0,
             1.0,
             Integrator::DormandPrince {
                 rtol: tol,
@@ -109,11 +102,7 @@ fn yaw_step_of_simplified_model_matches_exact_zero_order_hold_solution() {
     let start = Vector3::new(0.0, 0.0, 90f64.to_radians());
     let target = Vector3::new(45f64.to_radians(), 0.0, 90f64.to_radians());
     let config = LoopConfig::default();
-    let plant = Plant {
-        leg: &leg,
-        model: Model::Simplified,
-        foot_force: None,
-    };
+    let plant = Plant::unloaded(&leg, Model::Simplified);
     let run = simulate(
         &plant,
         &Pd::new(&leg, gains),
@@ -205,11 +194,7 @@ impl Controller<f64> for Unactuated {
 #[test]
 fn unactuated_frictionless_leg_conserves_energy_in_the_loop() {
     let leg = Leg::paper_default();
-    let plant = Plant {
-        leg: &leg,
-        model: Model::Full,
-        foot_force: None,
-    };
+    let plant = Plant::unloaded(&leg, Model::Full);
     let start = State {
         q: Vector3::new(0.2, 0.4, 0.9),
         qd: Vector3::new(1.5, -0.5, 2.0),
@@ -242,11 +227,7 @@ fn semi_implicit_euler_is_first_order_but_close() {
     let gains = PdGains::paper_default();
     let target = Vector3::new(0.5, 0.3, 1.2);
     let run = |integrator| {
-        let plant = Plant {
-            leg: &leg,
-            model: Model::Full,
-            foot_force: None,
-        };
+        let plant = Plant::unloaded(&leg, Model::Full);
         let config = LoopConfig {
             rate: 1000.0,
             integrator,

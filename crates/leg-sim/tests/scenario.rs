@@ -1,0 +1,167 @@
+//! Scenario files: the committed examples run, and bad input is a one-line error naming the
+//! key, with exit code 2 from the CLI.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use leg_sim::scenario::Scenario;
+
+const MINIMAL: &str = r#"
+duration = 0.05
+[initial]
+q_deg = [0.0, 0.0, 90.0]
+[reference]
+kind = "step"
+q_deg = [10.0, 0.0, 90.0]
+"#;
+
+fn parse(text: &str) -> Result<Scenario, String> {
+    Scenario::from_toml(text, Path::new("."))
+}
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn committed_scenarios_run_with_one_sample_per_tick() {
+    let files = examples();
+    assert!(files.len() >= 2);
+    for file in files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "toml"))
+    {
+        let scenario = Scenario::from_file(file).unwrap();
+        let run = scenario.run();
+        assert_eq!(
+            run.t.len(),
+            (scenario.duration * scenario.config.rate).round() as usize + 1,
+            "{}",
+            file.display()
+        );
+        assert!(run.q.iter().all(|q| q.iter().all(|x| x.is_finite())));
+    }
+}
+
+#[test]
+fn minimal_scenario_uses_the_defaults() {
+    let s = parse(MINIMAL).unwrap();
+    assert_eq!(s.config.rate, 1000.0);
+    assert_eq!(s.run().t.len(), 51);
+}
+
+#[test]
+fn unknown_key_is_named_with_its_line() {
+    let err =
+        parse(&MINIMAL.replace("duration = 0.05", "duration = 0.05\nduraton = 1.0")).unwrap_err();
+    assert!(err.contains("duraton") && err.contains("line 3"), "{err}");
+    let err = parse(&format!(
+        "{MINIMAL}\n[controller]\nkp = [1.0, 1.0, 1.0]\nki = [1.0, 1.0, 1.0]\n"
+    ))
+    .unwrap_err();
+    assert!(err.contains("ki"), "{err}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let err = parse(&MINIMAL.replace("duration = 0.05", "duration = \"long\"")).unwrap_err();
+    assert!(err.contains("duration") || err.contains("line 2"), "{err}");
+    let err = parse(&format!("{MINIMAL}\n[controller]\nkind = \"pid\"\n")).unwrap_err();
+    assert!(err.contains("pid"), "{err}");
+}
+
+#[test]
+fn invalid_values_are_named() {
+    let err = parse(&format!("{MINIMAL}\n[leg]\nm2 = -0.9\n")).unwrap_err();
+    assert!(err.contains("m2") && err.contains("-0.9"), "{err}");
+    let err = parse(&format!(
+        "{MINIMAL}\n[controller]\nkp = [30.0, nan, 10.0]\n"
+    ))
+    .unwrap_err();
+    assert!(err.contains("kp[1]") && err.contains("NaN"), "{err}");
+    let err = parse(&MINIMAL.replace("duration = 0.05", "duration = -1.0")).unwrap_err();
+    assert!(err.contains("duration"), "{err}");
+    let err = parse(&format!("{MINIMAL}\n[loop]\nsubsteps = 0\n")).unwrap_err();
+    assert!(err.contains("substeps"), "{err}");
+}
+
+fn leg_sim(args: &[&str]) -> (Option<i32>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_leg-sim"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cli_errors_are_one_line_and_exit_code_2() {
+    let dir = std::env::temp_dir().join(format!("leg-sim-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, format!("{MINIMAL}\n[leg]\nm3 = -1.0\n")).unwrap();
+    let out = dir.join("out.csv");
+    for (args, needle) in [
+        (
+            vec![
+                "simulate",
+                bad.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "m3",
+        ),
+        (
+            vec![
+                "simulate",
+                "no/such/scenario.toml",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "no/such/scenario.toml",
+        ),
+    ] {
+        let (code, stderr) = leg_sim(&args);
+        assert_eq!(code, Some(2), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+        assert!(
+            stderr.contains(needle) && !stderr.contains("panicked"),
+            "{stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn waypoints_from_csv_and_their_errors() {
+    let dir = std::env::temp_dir().join(format!("leg-sim-waypoints-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("w.csv"),
+        "t_s,q1_deg,q2_deg,q3_deg\n0.0,0,0,90\n0.02,10,5,80\n0.04,0,0,90\n",
+    )
+    .unwrap();
+    let text = "duration = 0.05\n[initial]\nsettled = true\n[reference]\nkind = \"waypoints\"\nfile = \"w.csv\"\n";
+    let s = Scenario::from_toml(text, &dir).unwrap();
+    let r = s.reference.at(0.02);
+    assert!((r.q.x - 10f64.to_radians()).abs() < 1e-12 && r.qd.norm() < 1e-12);
+    std::fs::write(
+        dir.join("w.csv"),
+        "t_s,q1_deg,q2_deg,q3_deg\n0.0,0,0,90\n0.0,1,1,1\n",
+    )
+    .unwrap();
+    let err = Scenario::from_toml(text, &dir).unwrap_err();
+    assert!(
+        err.contains("line 3") && err.contains("does not increase"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
