@@ -4,6 +4,7 @@
 //! zero-order hold, the plant (full or simplified model) integrated between ticks, and the
 //! paper's study (SPEC §5) end to end.
 
+pub mod controllers;
 pub mod integrate;
 pub mod montecarlo;
 pub mod reference;

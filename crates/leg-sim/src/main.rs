@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use leg_dynamics::Leg;
 use leg_dynamics::control::PdGains;
+use leg_sim::controllers::compare_controllers;
 use leg_sim::montecarlo::{self, Spread};
 use leg_sim::scenario::Scenario;
 use leg_sim::{LoopConfig, paper_study, report};
@@ -43,6 +44,15 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Compare every controller (PD, PD + gravity, feed-forward, computed torque), each with
+    /// the full and the simplified internal model, on the full plant: the paper's steps and a
+    /// gait-like foot path (Table 1's 0.10 m lift, 0.08 m stride). Writes controllers.json and
+    /// controllers.md.
+    Controllers {
+        /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Run the paper's study on legs drawn within Table 1's ± 10 % tolerances (lengths,
     /// link thickness, masses) and report the mean and 5th/95th percentiles of each result.
     /// Writes montecarlo.json and montecarlo.md.
@@ -73,6 +83,15 @@ fn run(cli: Cli) -> Result<(), String> {
             );
             report::write_study(&out, &study)?;
             print!("{}", report::summary_markdown(&study));
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::Controllers { out } => {
+            eprintln!("comparing 7 controllers on 4 tasks ...");
+            let results = compare_controllers(&Leg::paper_default(), LoopConfig::default())
+                .map_err(|e| e.to_string())?;
+            report::write_controllers(&out, &results)?;
+            print!("{}", report::controllers_markdown(&results));
             eprintln!("wrote {}", out.display());
             Ok(())
         }

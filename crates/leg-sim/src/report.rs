@@ -282,3 +282,68 @@ pub fn write_monte_carlo(dir: &Path, mc: &MonteCarlo) -> Result<(), String> {
     let md_path = dir.join("montecarlo.md");
     fs::write(&md_path, monte_carlo_markdown(mc)).map_err(|e| io_err(&md_path, e))
 }
+
+fn model_name(m: Option<leg_dynamics::Model>) -> &'static str {
+    match m {
+        None => "none",
+        Some(leg_dynamics::Model::Full) => "full",
+        Some(leg_dynamics::Model::Simplified) => "simplified",
+    }
+}
+
+/// The `controllers.json` document.
+pub fn controllers_json(results: &[crate::controllers::TrackingResult]) -> Value {
+    json!({
+        "plant": "full",
+        "computed_torque_gains": {"kp": 900.0, "kd": 60.0},
+        "results": results.iter().map(|r| json!({
+            "task": r.task,
+            "controller": r.controller,
+            "internal_model": model_name(r.internal_model),
+            "rms_error_deg": r.rms_error_deg,
+            "peak_error_deg": r.peak_error_deg,
+            "cost_ns": r.cost_ns,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The `controllers.md` table.
+pub fn controllers_markdown(results: &[crate::controllers::TrackingResult]) -> String {
+    let mut md = String::from(
+        "# Controllers on the full plant: full against simplified internal model\n\n\
+         RMS of ‖q − q_d‖ and peak |qᵢ − q_d,i| in degrees; cost is one controller step, measured \
+         in this run. PD gains are the paper's; computed torque uses Kp = 900 s⁻², Kd = 60 s⁻¹.\n\n\
+         | task | controller | internal model | RMS error (deg) | peak error (deg) | cost (ns) |\n|---|---|---|---:|---:|---:|\n",
+    );
+    for r in results {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.3} | {:.3} | {:.1} |",
+            r.task,
+            r.controller,
+            model_name(r.internal_model),
+            r.rms_error_deg,
+            r.peak_error_deg,
+            r.cost_ns
+        );
+    }
+    md
+}
+
+/// Writes `controllers.json` and `controllers.md` into `dir` (created if missing).
+///
+/// # Errors
+/// The I/O error, with the file it concerns.
+pub fn write_controllers(
+    dir: &Path,
+    results: &[crate::controllers::TrackingResult],
+) -> Result<(), String> {
+    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
+    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let json_path = dir.join("controllers.json");
+    let text =
+        serde_json::to_string_pretty(&controllers_json(results)).map_err(|e| e.to_string())?;
+    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
+    let md_path = dir.join("controllers.md");
+    fs::write(&md_path, controllers_markdown(results)).map_err(|e| io_err(&md_path, e))
+}

@@ -1,0 +1,232 @@
+//! The question the paper leaves open: how much tracking does a model-based controller lose
+//! when its internal model is the simplified one? Every controller of leg-dynamics, with each
+//! internal model, tracks the paper's manoeuvres (as smooth moves) and a gait-like foot path
+//! on the full plant.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use leg_dynamics::control::{
+    ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
+};
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{KneeBend, Leg, LegError, Model};
+
+use crate::integrate::Plant;
+use crate::reference::Reference;
+use crate::scenario::AnyController;
+use crate::simulate::{LoopConfig, Trajectory, simulate};
+use crate::study::{PAPER_MANOEUVRES, settle};
+
+/// Table 1's swing: the foot lifts and lands over 0.10 m and strides 0.08 m.
+pub const LIFT: f64 = 0.10;
+/// Table 1's longitudinal displacement (m).
+pub const STRIDE: f64 = 0.08;
+
+/// A gait-like foot path in H: stance (60 % of the cycle) pushes the foot back by
+/// [`STRIDE`] on the ground, swing lifts it by [`LIFT`] and brings it forward, each phase
+/// with a minimum-jerk profile so that the foot is at rest at touch-down and lift-off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaitPath {
+    /// Mid-stride foot position on the ground (m, in H).
+    pub centre: Vector3<f64>,
+    /// Cycle period (s).
+    pub period: f64,
+}
+
+impl GaitPath {
+    /// The path used by the study: centred 0.08 m ahead of and 0.02 m beside the hip,
+    /// 0.14 m below hip pitch, 1 s cycle.
+    pub fn table1(leg: &Leg<f64>) -> Self {
+        Self {
+            centre: Vector3::new(0.08, 0.02, leg.params().d1 + 0.14),
+            period: 1.0,
+        }
+    }
+
+    /// Foot position (m, in H) at time `t` (s).
+    pub fn foot(&self, t: f64) -> Vector3<f64> {
+        let phase = (t / self.period).rem_euclid(1.0);
+        let mj = |s: f64| s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+        let stance = 0.6;
+        let (dx, dz) = if phase < stance {
+            (STRIDE / 2.0 - STRIDE * mj(phase / stance), 0.0)
+        } else {
+            let s = (phase - stance) / (1.0 - stance);
+            (
+                -STRIDE / 2.0 + STRIDE * mj(s),
+                -LIFT * 16.0 * s * s * (1.0 - s) * (1.0 - s),
+            )
+        };
+        self.centre + Vector3::new(dx, 0.0, dz)
+    }
+
+    /// The joint reference at `t` by inverse kinematics, with velocity and acceleration by
+    /// central differences of it (1e-4 s).
+    ///
+    /// # Errors
+    /// [`LegError::Unreachable`] if the path leaves the leg's reach.
+    pub fn joint_reference(&self, leg: &Leg<f64>, t: f64) -> Result<JointReference<f64>, LegError> {
+        let h = 1e-4;
+        let q = |t: f64| leg.inverse_kinematics(&self.foot(t), KneeBend::Positive);
+        let (qm, q0, qp) = (q(t - h)?, q(t)?, q(t + h)?);
+        Ok(JointReference {
+            q: q0,
+            qd: (qp - qm) / (2.0 * h),
+            qdd: (qp - q0 * 2.0 + qm) / (h * h),
+        })
+    }
+}
+
+/// One controller on one task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingResult {
+    /// The task: `"manoeuvre 1"`… or `"gait"`.
+    pub task: String,
+    /// Controller kind: `pd`, `pd_gravity`, `feedforward`, `computed_torque`.
+    pub controller: &'static str,
+    /// Its internal model (`None` for PD, which has none).
+    pub internal_model: Option<Model>,
+    /// RMS over the run of `‖q − q_d‖` (deg).
+    pub rms_error_deg: f64,
+    /// Largest `|qᵢ − q_d,i|` over the run and the joints (deg).
+    pub peak_error_deg: f64,
+    /// The controller's cost per tick, measured on the run's states (ns).
+    pub cost_ns: f64,
+}
+
+/// Gains for the computed-torque law, which are accelerations per error: a critically
+/// damped 30 rad/s error response (`Kp = 900 s⁻²`, `Kd = 60 s⁻¹`).
+pub fn computed_torque_gains() -> PdGains<f64> {
+    PdGains::new(Vector3::repeat(900.0), Vector3::repeat(60.0))
+        .unwrap_or_else(|_| PdGains::paper_default())
+}
+
+/// The seven controllers compared: PD, then PD + gravity, feed-forward and computed torque
+/// each with the full and the simplified internal model.
+pub fn all_controllers(leg: &Leg<f64>) -> Vec<(&'static str, Option<Model>, AnyController)> {
+    let gains = PdGains::paper_default();
+    let mut all = vec![("pd", None, AnyController::Pd(Pd::new(leg, gains)))];
+    for model in [Model::Full, Model::Simplified] {
+        all.push((
+            "pd_gravity",
+            Some(model),
+            AnyController::PdGravity(PdGravity::new(*leg, model, gains)),
+        ));
+        all.push((
+            "feedforward",
+            Some(model),
+            AnyController::Feedforward(Feedforward::new(*leg, model, gains)),
+        ));
+        all.push((
+            "computed_torque",
+            Some(model),
+            AnyController::ComputedTorque(ComputedTorque::new(
+                *leg,
+                model,
+                computed_torque_gains(),
+            )),
+        ));
+    }
+    all
+}
+
+fn errors(run: &Trajectory, reference: &[JointReference<f64>]) -> (f64, f64) {
+    let (mut sum_sq, mut peak) = (0.0f64, 0.0f64);
+    for (q, r) in run.q.iter().zip(reference) {
+        let e = (q - r.q).map(f64::to_degrees);
+        sum_sq += e.norm_squared();
+        peak = peak.max(e.amax());
+    }
+    ((sum_sq / run.q.len().max(1) as f64).sqrt(), peak)
+}
+
+fn cost_per_tick<C: Controller<f64>>(
+    controller: &C,
+    run: &Trajectory,
+    reference: &[JointReference<f64>],
+) -> f64 {
+    let states: Vec<JointState<f64>> = run
+        .q
+        .iter()
+        .zip(&run.qd)
+        .map(|(q, qd)| JointState { q: *q, qd: *qd })
+        .collect();
+    let mut batches: Vec<f64> = (0..9)
+        .map(|_| {
+            let begin = Instant::now();
+            for (s, r) in states.iter().zip(reference) {
+                black_box(controller.torque(black_box(s), black_box(r)));
+            }
+            begin.elapsed().as_secs_f64() * 1e9 / states.len().max(1) as f64
+        })
+        .collect();
+    batches.sort_by(f64::total_cmp);
+    batches[batches.len() / 2]
+}
+
+/// Runs every controller on every task against the full plant of `leg`.
+///
+/// # Errors
+/// [`LegError::Unreachable`] if the gait path leaves this leg's reach.
+pub fn compare_controllers(
+    leg: &Leg<f64>,
+    config: LoopConfig,
+) -> Result<Vec<TrackingResult>, LegError> {
+    let plant = Plant::unloaded(leg, Model::Full);
+    let ticks = config.rate.round() as usize;
+    let times: Vec<f64> = (0..=2 * ticks).map(|k| k as f64 / config.rate).collect();
+    let gait = GaitPath::table1(leg);
+    let gait_reference: Vec<JointReference<f64>> = times
+        .iter()
+        .map(|&t| gait.joint_reference(leg, t))
+        .collect::<Result<_, _>>()?;
+    // The paper's manoeuvres as 0.5 s minimum-jerk moves: a step has no finite acceleration
+    // for the model-based laws to feed forward.
+    let mut tasks: Vec<(String, Vec<JointReference<f64>>)> = PAPER_MANOEUVRES
+        .iter()
+        .map(|m| {
+            let path = Reference::MinimumJerk {
+                from: Vector3::from(m.from_deg.map(f64::to_radians)),
+                to: Vector3::from(m.to_deg.map(f64::to_radians)),
+                start: 0.0,
+                duration: 0.5,
+            };
+            (
+                format!("manoeuvre {}", m.number),
+                times[..=ticks].iter().map(|&t| path.at(t)).collect(),
+            )
+        })
+        .collect();
+    tasks.push(("gait".to_string(), gait_reference));
+    let mut results = Vec::new();
+    for (task, reference) in &tasks {
+        for (name, internal_model, controller) in all_controllers(leg) {
+            let start_q = reference.first().map_or(Vector3::zeros(), |r| r.q);
+            let start = settle(&plant, &controller, &start_q, &start_q, config);
+            let run = simulate(
+                &plant,
+                &controller,
+                |k, _| {
+                    reference
+                        .get(k.min(reference.len() - 1))
+                        .copied()
+                        .unwrap_or(JointReference::hold(start_q))
+                },
+                start,
+                reference.len() - 1,
+                config,
+            );
+            let (rms, peak) = errors(&run, reference);
+            results.push(TrackingResult {
+                task: task.clone(),
+                controller: name,
+                internal_model,
+                rms_error_deg: rms,
+                peak_error_deg: peak,
+                cost_ns: cost_per_tick(&controller, &run, reference),
+            });
+        }
+    }
+    Ok(results)
+}

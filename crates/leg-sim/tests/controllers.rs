@@ -1,0 +1,83 @@
+//! The controllers comparison: the gait path, and what the internal model buys.
+
+use leg_dynamics::{Leg, Model};
+use leg_sim::LoopConfig;
+use leg_sim::controllers::{GaitPath, LIFT, STRIDE, compare_controllers};
+
+#[test]
+fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
+    let leg = Leg::paper_default();
+    let gait = GaitPath::table1(&leg);
+    let samples: Vec<f64> = (0..=1000).map(|k| f64::from(k) / 1000.0).collect();
+    let feet: Vec<_> = samples.iter().map(|&t| gait.foot(t)).collect();
+    let (min_x, max_x) = feet
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
+    let min_z = feet.iter().map(|p| p.z).fold(f64::MAX, f64::min);
+    assert!(
+        (max_x - min_x - STRIDE).abs() < 1e-9,
+        "stride {}",
+        max_x - min_x
+    );
+    assert!(
+        (gait.centre.z - min_z - LIFT).abs() < 1e-9,
+        "lift {}",
+        gait.centre.z - min_z
+    );
+    for &t in &samples {
+        let r = gait.joint_reference(&leg, t).unwrap();
+        assert!(
+            (leg.forward_kinematics(&r.q) - gait.foot(t)).norm() < 1e-12,
+            "at {t}"
+        );
+        // q̇_d maps to the foot's velocity through J, away from lift-off and touch-down,
+        // where the lift profile's acceleration jumps and differences straddle the jump.
+        let phase = t.rem_euclid(1.0);
+        if [0.0, 0.6, 1.0].iter().any(|b| (phase - b).abs() < 2e-4) {
+            continue;
+        }
+        let foot_velocity = (gait.foot(t + 1e-5) - gait.foot(t - 1e-5)) / 2e-5;
+        assert!(
+            (leg.jacobian(&r.q) * r.qd - foot_velocity).norm() < 1e-5,
+            "velocity at {t}"
+        );
+    }
+}
+
+#[test]
+fn the_full_internal_model_tracks_better() {
+    let results = compare_controllers(&Leg::paper_default(), LoopConfig::default()).unwrap();
+    assert_eq!(results.len(), 4 * 7);
+    let find = |task: &str, controller: &str, model: Option<Model>| {
+        results
+            .iter()
+            .find(|r| r.task == task && r.controller == controller && r.internal_model == model)
+            .unwrap()
+    };
+    for task in ["manoeuvre 1", "manoeuvre 2", "manoeuvre 3", "gait"] {
+        let pd = find(task, "pd", None);
+        for controller in ["feedforward", "computed_torque"] {
+            let full = find(task, controller, Some(Model::Full));
+            let simplified = find(task, controller, Some(Model::Simplified));
+            assert!(
+                full.rms_error_deg < 0.1 * simplified.rms_error_deg,
+                "{task} {controller}: {full:?} vs {simplified:?}"
+            );
+            assert!(
+                full.rms_error_deg < pd.rms_error_deg,
+                "{task} {controller} full beats PD"
+            );
+        }
+        // PD + gravity with no gravity in its model is PD.
+        let pdg = find(task, "pd_gravity", Some(Model::Simplified));
+        assert_eq!(
+            (pdg.rms_error_deg, pdg.peak_error_deg),
+            (pd.rms_error_deg, pd.peak_error_deg)
+        );
+        assert!(
+            results
+                .iter()
+                .all(|r| r.cost_ns > 0.0 && r.cost_ns.is_finite())
+        );
+    }
+}
