@@ -51,18 +51,17 @@ impl<T: Real> MassMatrix<T> {
     }
 
     /// Solves `D x = b` by D's structure, without forming any inverse: the yaw row is
-    /// decoupled, and the pitch block's solution is `x2 = (d33 b2 − d23 b3)/Δ`,
-    /// `x3 = (d22 b3 − d23 b2)/Δ` with `Δ = d22 d33 − d23²`, the product of the block's LDLᵀ
-    /// pivots `d22` and `d33 − d23²/d22`. One division, of `d11 Δ`, serves both blocks: the
-    /// dependent divisions of a textbook LDLᵀ would double the latency of forward dynamics.
+    /// decoupled, `x1 = b1 / d11`, and the pitch block's solution is
+    /// `x2 = (d33 b2 − d23 b3)/Δ`, `x3 = (d22 b3 − d23 b2)/Δ` with `Δ = d22 d33 − d23²`, the
+    /// product of the block's LDLᵀ pivots `d22` and `d33 − d23²/d22`. The two divisions are
+    /// independent (Δ depends on q3 alone, so its division overlaps the computation of d11),
+    /// where a textbook LDLᵀ chains two dependent divisions.
     /// A D that is not positive definite gives non-finite components.
     #[inline]
     pub fn solve(&self, b: &Vector3<T>) -> Vector3<T> {
-        let det = self.d22 * self.d33 - self.d23 * self.d23;
-        let r = T::one() / (self.d11 * det);
-        let inv_det = self.d11 * r;
+        let inv_det = T::one() / (self.d22 * self.d33 - self.d23 * self.d23);
         Vector3::new(
-            b.x * det * r,
+            b.x / self.d11,
             (self.d33 * b.y - self.d23 * b.z) * inv_det,
             (self.d22 * b.z - self.d23 * b.y) * inv_det,
         )
@@ -82,10 +81,9 @@ impl<T: Real> Configuration<'_, T> {
         let rho3 = self.rho3();
         let h = k.h0 * t.c3;
         MassMatrix {
-            d11: k.d11_0
-                + k.alpha2 * t.c2 * t.c2
-                + k.alpha3 * t.c23 * t.c23
-                + self.leg.params.m3 * rho3 * rho3,
+            // Summed as a tree: two levels of additions instead of a chain of three.
+            d11: (k.d11_0 + k.alpha2 * t.c2 * t.c2)
+                + (k.alpha3 * t.c23 * t.c23 + self.leg.params.m3 * rho3 * rho3),
             d22: k.d22_0 + h + h,
             d23: k.d23_0 + h,
             d33: k.d33,
