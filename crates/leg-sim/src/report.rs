@@ -172,18 +172,39 @@ pub fn write_trajectory_csv(path: &Path, run: &crate::simulate::Trajectory) -> R
 /// # Errors
 /// The I/O or CSV error, with the file it concerns.
 pub fn write_study(dir: &Path, study: &Study) -> Result<(), String> {
-    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
-    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    create_dir(dir)?;
     for step in &study.steps {
         let path = dir.join(format!("manoeuvre{}_step{}.csv", step.manoeuvre, step.step));
         write_step_csv(&path, step).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    let json_path = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&summary_json(study)).map_err(|e| e.to_string())?;
-    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
-    let md_path = dir.join("summary.md");
-    fs::write(&md_path, summary_markdown(study)).map_err(|e| io_err(&md_path, e))?;
-    Ok(())
+    write_json_and_markdown(
+        dir,
+        "summary",
+        &summary_json(study),
+        &summary_markdown(study),
+    )
+}
+
+/// Creates `dir` and its parents if missing.
+fn create_dir(dir: &Path) -> Result<(), String> {
+    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+}
+
+/// Writes `dir/STEM.json` (pretty) and `dir/STEM.md`, creating `dir` if missing.
+fn write_json_and_markdown(
+    dir: &Path,
+    stem: &str,
+    document: &Value,
+    markdown: &str,
+) -> Result<(), String> {
+    create_dir(dir)?;
+    let write = |path: std::path::PathBuf, text: String| {
+        fs::write(&path, text)
+            .map_err(|e: io::Error| format!("cannot write {}: {e}", path.display()))
+    };
+    let json = serde_json::to_string_pretty(document).map_err(|e| e.to_string())?;
+    write(dir.join(format!("{stem}.json")), json + "\n")?;
+    write(dir.join(format!("{stem}.md")), markdown.to_string())
 }
 
 /// One metric of a sample at `(step, joint)`.
@@ -274,13 +295,12 @@ pub fn monte_carlo_markdown(mc: &MonteCarlo) -> String {
 /// # Errors
 /// The I/O error, with the file it concerns.
 pub fn write_monte_carlo(dir: &Path, mc: &MonteCarlo) -> Result<(), String> {
-    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
-    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let json_path = dir.join("montecarlo.json");
-    let text = serde_json::to_string_pretty(&monte_carlo_json(mc)).map_err(|e| e.to_string())?;
-    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
-    let md_path = dir.join("montecarlo.md");
-    fs::write(&md_path, monte_carlo_markdown(mc)).map_err(|e| io_err(&md_path, e))
+    write_json_and_markdown(
+        dir,
+        "montecarlo",
+        &monte_carlo_json(mc),
+        &monte_carlo_markdown(mc),
+    )
 }
 
 fn model_name(m: Option<leg_dynamics::Model>) -> &'static str {
@@ -338,12 +358,10 @@ pub fn write_controllers(
     dir: &Path,
     results: &[crate::controllers::TrackingResult],
 ) -> Result<(), String> {
-    let io_err = |what: &Path, e: io::Error| format!("cannot write {}: {e}", what.display());
-    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let json_path = dir.join("controllers.json");
-    let text =
-        serde_json::to_string_pretty(&controllers_json(results)).map_err(|e| e.to_string())?;
-    fs::write(&json_path, text + "\n").map_err(|e| io_err(&json_path, e))?;
-    let md_path = dir.join("controllers.md");
-    fs::write(&md_path, controllers_markdown(results)).map_err(|e| io_err(&md_path, e))
+    write_json_and_markdown(
+        dir,
+        "controllers",
+        &controllers_json(results),
+        &controllers_markdown(results),
+    )
 }
