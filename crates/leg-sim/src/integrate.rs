@@ -238,3 +238,49 @@ impl Plant<'_> {
         }
     }
 }
+
+/// Two plants advanced together, stage by stage: the two forward-dynamics chains of RK4 are
+/// independent, so a core with out-of-order execution overlaps their latency. The result is
+/// bit-for-bit what [`Plant::advance`] gives for each plant alone.
+pub fn advance_pair(
+    plants: [&Plant<'_>; 2],
+    states: [&State; 2],
+    torques: [&Vector3<f64>; 2],
+    t: f64,
+    period: f64,
+    integrator: Integrator,
+) -> [State; 2] {
+    let Integrator::Rk4 { substeps } = integrator else {
+        return [0, 1].map(|i| plants[i].advance(states[i], torques[i], t, period, integrator));
+    };
+    let n = substeps.max(1);
+    let h = period / f64::from(n);
+    let forces = plants.map(|p| p.foot_force_at(t));
+    let mut s = [*states[0], *states[1]];
+    for _ in 0..n {
+        let derivative =
+            |i: usize, x: &State| plants[i].derivative_with(x, torques[i], forces[i].as_ref());
+        let shifted = |x: &State, k: &(Vector3<f64>, Vector3<f64>), c: f64| State {
+            q: x.q + k.0 * c,
+            qd: x.qd + k.1 * c,
+        };
+        let k1 = [derivative(0, &s[0]), derivative(1, &s[1])];
+        let k2 = [
+            derivative(0, &shifted(&s[0], &k1[0], h / 2.0)),
+            derivative(1, &shifted(&s[1], &k1[1], h / 2.0)),
+        ];
+        let k3 = [
+            derivative(0, &shifted(&s[0], &k2[0], h / 2.0)),
+            derivative(1, &shifted(&s[1], &k2[1], h / 2.0)),
+        ];
+        let k4 = [
+            derivative(0, &shifted(&s[0], &k3[0], h)),
+            derivative(1, &shifted(&s[1], &k3[1], h)),
+        ];
+        s = [0, 1].map(|i| State {
+            q: s[i].q + (k1[i].0 + (k2[i].0 + k3[i].0) * 2.0 + k4[i].0) * (h / 6.0),
+            qd: s[i].qd + (k1[i].1 + (k2[i].1 + k3[i].1) * 2.0 + k4[i].1) * (h / 6.0),
+        });
+    }
+    s
+}

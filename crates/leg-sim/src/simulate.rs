@@ -4,7 +4,7 @@
 use leg_dynamics::control::{Controller, JointReference, JointState};
 use leg_dynamics::nalgebra::Vector3;
 
-use crate::integrate::{Integrator, Plant, State};
+use crate::integrate::{Integrator, Plant, State, advance_pair};
 
 /// Timing of the loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,6 +88,56 @@ pub fn simulate<C: Controller<f64>>(
         out.q_des.push(r.q);
         if k < ticks {
             state = plant.advance(&state, &tau, t, period, config.integrator);
+        }
+    }
+    out
+}
+
+/// [`simulate`] for two plants under the same controller and reference, advanced together so
+/// that their integrations overlap ([`advance_pair`]); each trajectory is bit-for-bit the
+/// one [`simulate`] gives alone.
+pub fn simulate_pair<C: Controller<f64>>(
+    plants: [&Plant<'_>; 2],
+    controller: &C,
+    reference: impl Fn(usize, f64) -> JointReference<f64>,
+    initial: [State; 2],
+    ticks: usize,
+    config: LoopConfig,
+) -> [Trajectory; 2] {
+    let period = 1.0 / config.rate;
+    let empty = || Trajectory {
+        t: Vec::with_capacity(ticks + 1),
+        q: Vec::with_capacity(ticks + 1),
+        qd: Vec::with_capacity(ticks + 1),
+        tau: Vec::with_capacity(ticks + 1),
+        q_des: Vec::with_capacity(ticks + 1),
+    };
+    let mut out = [empty(), empty()];
+    let mut states = initial;
+    for k in 0..=ticks {
+        let t = k as f64 * period;
+        let r = reference(k, t);
+        let taus = states.map(|s| {
+            controller
+                .torque(&JointState { q: s.q, qd: s.qd }, &r)
+                .torque
+        });
+        for ((trajectory, state), tau) in out.iter_mut().zip(&states).zip(&taus) {
+            trajectory.t.push(t);
+            trajectory.q.push(state.q);
+            trajectory.qd.push(state.qd);
+            trajectory.tau.push(*tau);
+            trajectory.q_des.push(r.q);
+        }
+        if k < ticks {
+            states = advance_pair(
+                plants,
+                [&states[0], &states[1]],
+                [&taus[0], &taus[1]],
+                t,
+                period,
+                config.integrator,
+            );
         }
     }
     out

@@ -9,7 +9,7 @@ use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{Leg, Model};
 
 use crate::integrate::{Plant, State};
-use crate::simulate::{LoopConfig, Trajectory, simulate};
+use crate::simulate::{LoopConfig, Trajectory, simulate, simulate_pair};
 
 /// One of the paper's manoeuvres, in degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,16 +227,14 @@ pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
             (1u32, m.from_deg, m.to_deg, to),
             (2, m.to_deg, m.from_deg, from),
         ] {
-            let runs = [0, 1].map(|i| {
-                simulate(
-                    &plants[i],
-                    &pd,
-                    |_, _| JointReference::hold(target),
-                    starts[i],
-                    ticks,
-                    config,
-                )
-            });
+            let runs = simulate_pair(
+                [&plants[0], &plants[1]],
+                &pd,
+                |_, _| JointReference::hold(target),
+                starts,
+                ticks,
+                config,
+            );
             let [full, simplified] = runs;
             let diff = |a: &Vector3<f64>, b: &Vector3<f64>| degrees(&(a - b));
             let end_diff = match (full.q.last(), simplified.q.last()) {

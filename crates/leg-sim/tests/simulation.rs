@@ -3,6 +3,7 @@
 use leg_dynamics::control::{ControlOutput, Controller, JointReference, JointState, Pd, PdGains};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
+use leg_sim::simulate::simulate_pair;
 use leg_sim::{Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, paper_study, simulate};
 
 /// A leg with viscous friction on the yaw joint only.
@@ -252,4 +253,37 @@ fn semi_implicit_euler_is_first_order_but_close() {
         (0.7..1.3).contains(&order),
         "observed order {order} ({e_coarse} → {e_fine})"
     );
+}
+
+#[test]
+fn paired_simulation_is_bit_for_bit_the_single_one() {
+    let leg = Leg::new(LegParams {
+        viscous: Vector3::new(0.01, 0.02, 0.005),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    let pd = Pd::new(&leg, PdGains::paper_default());
+    let plants = [
+        Plant::unloaded(&leg, Model::Full),
+        Plant::unloaded(&leg, Model::Simplified),
+    ];
+    let starts = [
+        State::at_rest(Vector3::new(0.0, 0.1, 1.4)),
+        State::at_rest(Vector3::new(0.2, 0.0, 1.5)),
+    ];
+    let target = Vector3::new(0.7, 0.4, 1.0);
+    let reference = |_, _| JointReference::hold(target);
+    let config = LoopConfig::default();
+    let paired = simulate_pair(
+        [&plants[0], &plants[1]],
+        &pd,
+        reference,
+        starts,
+        300,
+        config,
+    );
+    for i in 0..2 {
+        let alone = simulate(&plants[i], &pd, reference, starts[i], 300, config);
+        assert_eq!(paired[i], alone, "plant {i}");
+    }
 }
