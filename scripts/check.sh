@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every check of the project, in the order a failure is cheapest to find. CI runs this.
 # Needs only the Rust toolchain (rustup), python3 and pip; installs the rest:
-# rustfmt, clippy, the thumbv7em-none-eabihf target, and Pinocchio in .venv.
+# rustfmt, clippy, the thumbv7em-none-eabihf target, and in .venv Pinocchio, MuJoCo, maturin
+# (through pip's build of pyquadleg), pytest and mypy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,5 +36,10 @@ fi
 fresh="$(mktemp -d)/pinocchio_reference.json"
 .venv/bin/python tests/pinocchio/generate_reference.py --out "$fresh"
 .venv/bin/python tests/pinocchio/compare_reference.py tests/data/pinocchio_reference.json "$fresh"
+
+step "pyquadleg: build with maturin, stubtest, pytest against Pinocchio and MuJoCo"
+.venv/bin/python -m pip install --quiet --disable-pip-version-check "./crates/pyquadleg[test]" mypy
+.venv/bin/python -m mypy.stubtest pyquadleg
+(cd crates/pyquadleg && ../../.venv/bin/python -m pytest -q tests)
 
 step "all checks passed"

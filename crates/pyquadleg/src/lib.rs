@@ -1,2 +1,471 @@
-//! Python bindings of quadleg (issue "pyquadleg"): so far only the dependency on
-//! `leg-dynamics`; the PyO3 module is still to come.
+//! Python bindings of quadleg (SPEC §7): `LegParams` and `Leg` on float64 numpy arrays.
+//!
+//! Thin by design: convert and check the arrays, call `leg-dynamics`, return arrays. Every
+//! function takes one state of shape `(3,)` or a batch of shape `(N, 3)`; a `(3,)` argument
+//! beside batches is used for every row. Batches are computed with the GIL released.
+
+use leg_dynamics::nalgebra::{Matrix3, Vector3};
+use leg_dynamics::{LegError, Model};
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+fn value_error(e: LegError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+type ArrayArg<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// One argument's rows: a single state or a batch.
+struct Rows {
+    rows: Vec<Vector3<f64>>,
+    batch: bool,
+}
+
+impl Rows {
+    fn from_array(name: &str, array: &ArrayArg<'_>) -> PyResult<Self> {
+        let view = array.as_array();
+        let shape = view.shape().to_vec();
+        let batch = match shape.as_slice() {
+            [3] => false,
+            [_, 3] => true,
+            _ => {
+                let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+                let shape = if dims.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
+                return Err(PyValueError::new_err(format!("{name} must have shape (3,) or (N, 3), got {shape}")));
+            }
+        };
+        if view.iter().any(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "{name} contains NaN or infinite values"
+            )));
+        }
+        let flat: Vec<f64> = view.iter().copied().collect();
+        let rows = flat
+            .chunks_exact(3)
+            .map(Vector3::from_column_slice)
+            .collect();
+        Ok(Self { rows, batch })
+    }
+
+    fn get(&self, i: usize) -> &Vector3<f64> {
+        if self.batch {
+            &self.rows[i]
+        } else {
+            &self.rows[0]
+        }
+    }
+}
+
+/// The common row count of the arguments (1 if none is a batch).
+fn row_count(args: &[(&str, &Rows)]) -> PyResult<(usize, bool)> {
+    let mut n: Option<(usize, &str)> = None;
+    for (name, rows) in args.iter().filter(|(_, r)| r.batch) {
+        match n {
+            None => n = Some((rows.rows.len(), name)),
+            Some((m, first)) if m != rows.rows.len() => {
+                return Err(PyValueError::new_err(format!(
+                    "{name} has {} rows but {first} has {m}",
+                    rows.rows.len()
+                )));
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(n.map_or((1, false), |(m, _)| (m, true)))
+}
+
+fn model_from(name: &str) -> PyResult<Model> {
+    match name {
+        "full" => Ok(Model::Full),
+        "simplified" => Ok(Model::Simplified),
+        other => Err(PyValueError::new_err(format!(
+            "model must be \"full\" or \"simplified\", got {other:?}"
+        ))),
+    }
+}
+
+fn vectors_out<'py>(
+    py: Python<'py>,
+    values: &[Vector3<f64>],
+    batch: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    if batch {
+        let flat: Vec<f64> = values.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+        let array = Array2::from_shape_vec((values.len(), 3), flat)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyArray2::from_owned_array(py, array).into_any())
+    } else {
+        let v = values.first().copied().unwrap_or_else(Vector3::zeros);
+        Ok(PyArray1::from_owned_array(py, Array1::from(vec![v.x, v.y, v.z])).into_any())
+    }
+}
+
+fn matrices_out<'py>(
+    py: Python<'py>,
+    values: &[Matrix3<f64>],
+    batch: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    // nalgebra stores columns; numpy rows.
+    let row_major = |m: &Matrix3<f64>| m.transpose().as_slice().to_vec();
+    if batch {
+        let flat: Vec<f64> = values.iter().flat_map(row_major).collect();
+        let array = Array3::from_shape_vec((values.len(), 3, 3), flat)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyArray3::from_owned_array(py, array).into_any())
+    } else {
+        let m = values.first().copied().unwrap_or_else(Matrix3::zeros);
+        let array = Array2::from_shape_vec((3, 3), row_major(&m))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyArray2::from_owned_array(py, array).into_any())
+    }
+}
+
+/// Physical parameters of one leg (SPEC §2, §5), SI units; every keyword is optional and
+/// defaults to the paper's leg. Invalid values raise ValueError naming the parameter.
+#[pyclass(module = "pyquadleg._pyquadleg", frozen, from_py_object)]
+#[derive(Clone)]
+struct LegParams {
+    inner: leg_dynamics::LegParams<f64>,
+}
+
+fn vec3(v: Option<[f64; 3]>, default: Vector3<f64>) -> Vector3<f64> {
+    v.map_or(default, Vector3::from)
+}
+
+fn tuple3(v: &Vector3<f64>) -> (f64, f64, f64) {
+    (v.x, v.y, v.z)
+}
+
+#[pymethods]
+impl LegParams {
+    #[new]
+    #[pyo3(signature = (*, d1=None, a2=None, a3=None, r2=None, r3=None, m1=None, m2=None, m3=None,
+        inertia1=None, inertia2=None, inertia3=None, gravity=None, armature=None, viscous=None,
+        coulomb=None, friction_smoothing=None, torque_limit=None, joint_lower=None, joint_upper=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        d1: Option<f64>,
+        a2: Option<f64>,
+        a3: Option<f64>,
+        r2: Option<f64>,
+        r3: Option<f64>,
+        m1: Option<f64>,
+        m2: Option<f64>,
+        m3: Option<f64>,
+        inertia1: Option<[f64; 3]>,
+        inertia2: Option<[f64; 3]>,
+        inertia3: Option<[f64; 3]>,
+        gravity: Option<[f64; 3]>,
+        armature: Option<[f64; 3]>,
+        viscous: Option<[f64; 3]>,
+        coulomb: Option<[f64; 3]>,
+        friction_smoothing: Option<f64>,
+        torque_limit: Option<[f64; 3]>,
+        joint_lower: Option<[f64; 3]>,
+        joint_upper: Option<[f64; 3]>,
+    ) -> PyResult<Self> {
+        let d = leg_dynamics::LegParams::<f64>::paper_default();
+        let inner = leg_dynamics::LegParams {
+            d1: d1.unwrap_or(d.d1),
+            a2: a2.unwrap_or(d.a2),
+            a3: a3.unwrap_or(d.a3),
+            r2: r2.unwrap_or(d.r2),
+            r3: r3.unwrap_or(d.r3),
+            m1: m1.unwrap_or(d.m1),
+            m2: m2.unwrap_or(d.m2),
+            m3: m3.unwrap_or(d.m3),
+            inertia1: vec3(inertia1, d.inertia1),
+            inertia2: vec3(inertia2, d.inertia2),
+            inertia3: vec3(inertia3, d.inertia3),
+            gravity: vec3(gravity, d.gravity),
+            armature: vec3(armature, d.armature),
+            viscous: vec3(viscous, d.viscous),
+            coulomb: vec3(coulomb, d.coulomb),
+            friction_smoothing: friction_smoothing.unwrap_or(d.friction_smoothing),
+            torque_limit: vec3(torque_limit, d.torque_limit),
+            joint_lower: vec3(joint_lower, d.joint_lower),
+            joint_upper: vec3(joint_upper, d.joint_upper),
+        };
+        inner.validate().map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// The paper's leg (SPEC §5).
+    #[staticmethod]
+    fn paper_default() -> Self {
+        Self {
+            inner: leg_dynamics::LegParams::paper_default(),
+        }
+    }
+
+    #[getter]
+    fn d1(&self) -> f64 {
+        self.inner.d1
+    }
+    #[getter]
+    fn a2(&self) -> f64 {
+        self.inner.a2
+    }
+    #[getter]
+    fn a3(&self) -> f64 {
+        self.inner.a3
+    }
+    #[getter]
+    fn r2(&self) -> f64 {
+        self.inner.r2
+    }
+    #[getter]
+    fn r3(&self) -> f64 {
+        self.inner.r3
+    }
+    #[getter]
+    fn m1(&self) -> f64 {
+        self.inner.m1
+    }
+    #[getter]
+    fn m2(&self) -> f64 {
+        self.inner.m2
+    }
+    #[getter]
+    fn m3(&self) -> f64 {
+        self.inner.m3
+    }
+    #[getter]
+    fn inertia1(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.inertia1)
+    }
+    #[getter]
+    fn inertia2(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.inertia2)
+    }
+    #[getter]
+    fn inertia3(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.inertia3)
+    }
+    #[getter]
+    fn gravity(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.gravity)
+    }
+    #[getter]
+    fn armature(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.armature)
+    }
+    #[getter]
+    fn viscous(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.viscous)
+    }
+    #[getter]
+    fn coulomb(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.coulomb)
+    }
+    #[getter]
+    fn friction_smoothing(&self) -> f64 {
+        self.inner.friction_smoothing
+    }
+    #[getter]
+    fn torque_limit(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.torque_limit)
+    }
+    #[getter]
+    fn joint_lower(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.joint_lower)
+    }
+    #[getter]
+    fn joint_upper(&self) -> (f64, f64, f64) {
+        tuple3(&self.inner.joint_upper)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.inner;
+        format!(
+            "LegParams(d1={}, a2={}, a3={}, r2={}, r3={}, m1={}, m2={}, m3={}, gravity={:?})",
+            p.d1,
+            p.a2,
+            p.a3,
+            p.r2,
+            p.r3,
+            p.m1,
+            p.m2,
+            p.m3,
+            tuple3(&p.gravity)
+        )
+    }
+}
+
+/// A leg: the closed-form model of `LegParams` (SPEC §3, §7).
+#[pyclass(module = "pyquadleg._pyquadleg", frozen)]
+struct Leg {
+    inner: leg_dynamics::Leg<f64>,
+}
+
+impl Leg {
+    /// Checks the named arguments, then evaluates `f` row by row with the GIL released.
+    fn rows<T: Send>(
+        &self,
+        py: Python<'_>,
+        args: &[(&str, &ArrayArg<'_>)],
+        f: impl Fn(&leg_dynamics::Leg<f64>, &[&Vector3<f64>]) -> T + Send + Sync,
+    ) -> PyResult<(Vec<T>, bool)> {
+        let parsed: Vec<(&str, Rows)> = args
+            .iter()
+            .map(|(name, a)| Ok((*name, Rows::from_array(name, a)?)))
+            .collect::<PyResult<_>>()?;
+        let refs: Vec<(&str, &Rows)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
+        let (n, batch) = row_count(&refs)?;
+        let leg = &self.inner;
+        let out = py.detach(|| {
+            (0..n)
+                .map(|i| {
+                    let row: Vec<&Vector3<f64>> = parsed.iter().map(|(_, r)| r.get(i)).collect();
+                    f(leg, &row)
+                })
+                .collect()
+        });
+        Ok((out, batch))
+    }
+}
+
+#[pymethods]
+impl Leg {
+    #[new]
+    fn new(params: LegParams) -> PyResult<Self> {
+        Ok(Self {
+            inner: leg_dynamics::Leg::new(params.inner).map_err(value_error)?,
+        })
+    }
+
+    /// The parameters.
+    #[getter]
+    fn params(&self) -> LegParams {
+        LegParams {
+            inner: *self.inner.params(),
+        }
+    }
+
+    /// Foot position in H (m): (3,) or (N, 3).
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.forward_kinematics(r[0]))?;
+        vectors_out(py, &v, batch)
+    }
+
+    /// Foot Jacobian ∂foot/∂q (m/rad): (3, 3) or (N, 3, 3).
+    fn jacobian<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.jacobian(r[0]))?;
+        matrices_out(py, &m, batch)
+    }
+
+    /// Mass matrix D (kg m²): (3, 3) or (N, 3, 3).
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.mass_matrix(r[0]))?;
+        matrices_out(py, &m, batch)
+    }
+
+    /// Coriolis matrix C in Christoffel form (N m s/rad): (3, 3) or (N, 3, 3).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+            leg.coriolis_matrix(r[0], r[1])
+        })?;
+        matrices_out(py, &m, batch)
+    }
+
+    /// Gravity torque G (N m): (3,) or (N, 3).
+    fn gravity_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.gravity_torque(r[0]))?;
+        vectors_out(py, &v, batch)
+    }
+
+    /// Joint accelerations q̈ (rad/s²) under torques `tau` (N m) and foot force `f_ext` (N,
+    /// in H): (3,) or (N, 3). `model` is "full" or "simplified".
+    #[pyo3(signature = (q, qd, tau, f_ext=None, model="full"))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+        tau: ArrayArg<'py>,
+        f_ext: Option<ArrayArg<'py>>,
+        model: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = model_from(model)?;
+        let (v, batch) = match &f_ext {
+            Some(f) => self.rows(
+                py,
+                &[("q", &q), ("qd", &qd), ("tau", &tau), ("f_ext", f)],
+                |leg, r| leg.forward_dynamics(r[0], r[1], r[2], Some(r[3]), model),
+            )?,
+            None => self.rows(py, &[("q", &q), ("qd", &qd), ("tau", &tau)], |leg, r| {
+                leg.forward_dynamics(r[0], r[1], r[2], None, model)
+            })?,
+        };
+        vectors_out(py, &v, batch)
+    }
+
+    /// Actuator torques u (N m) for accelerations `qdd` (rad/s²) with foot force `f_ext`:
+    /// (3,) or (N, 3). `model` is "full" or "simplified".
+    #[pyo3(signature = (q, qd, qdd, f_ext=None, model="full"))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+        qdd: ArrayArg<'py>,
+        f_ext: Option<ArrayArg<'py>>,
+        model: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = model_from(model)?;
+        let (v, batch) = match &f_ext {
+            Some(f) => self.rows(
+                py,
+                &[("q", &q), ("qd", &qd), ("qdd", &qdd), ("f_ext", f)],
+                |leg, r| leg.inverse_dynamics(r[0], r[1], r[2], Some(r[3]), model),
+            )?,
+            None => self.rows(py, &[("q", &q), ("qd", &qd), ("qdd", &qdd)], |leg, r| {
+                leg.inverse_dynamics(r[0], r[1], r[2], None, model)
+            })?,
+        };
+        vectors_out(py, &v, batch)
+    }
+
+    /// (kinetic, potential) energy (J): two floats, or two (N,) arrays.
+    fn energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (e, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+            leg.energy(r[0], r[1])
+        })?;
+        if batch {
+            let kinetic = PyArray1::from_vec(py, e.iter().map(|x| x.0).collect());
+            let potential = PyArray1::from_vec(py, e.iter().map(|x| x.1).collect());
+            Ok((kinetic, potential).into_pyobject(py)?.into_any())
+        } else {
+            let (k, v) = e.first().copied().unwrap_or((0.0, 0.0));
+            Ok((k, v).into_pyobject(py)?.into_any())
+        }
+    }
+}
+
+/// The native module; import `pyquadleg` instead.
+#[pymodule]
+fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<LegParams>()?;
+    m.add_class::<Leg>()?;
+    Ok(())
+}

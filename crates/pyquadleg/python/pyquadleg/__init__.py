@@ -1,0 +1,15 @@
+"""quadleg: dynamics of a quadruped robot's 3-joint leg, exact closed forms on numpy arrays.
+
+    >>> import pyquadleg as ql
+    >>> leg = ql.Leg(ql.LegParams.paper_default())
+    >>> leg.mass_matrix([0.0, 0.0, 1.5707963267948966]).shape
+    (3, 3)
+
+Every method takes one state of shape (3,) or a batch of shape (N, 3) (float64, radians, SI)
+and returns (3,), (3, 3), (N, 3) or (N, 3, 3) arrays. Wrong shapes, NaN or infinite inputs,
+invalid parameters and unknown model names raise ValueError naming the argument.
+"""
+
+from ._pyquadleg import Leg, LegParams
+
+__all__ = ["Leg", "LegParams"]

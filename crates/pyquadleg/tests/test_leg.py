@@ -1,0 +1,188 @@
+"""pyquadleg against Pinocchio (live) and MuJoCo, batches against single states, and bad input."""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pyquadleg as ql
+
+# One Pinocchio model of the SPEC geometry for the whole project: the reference generator's.
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
+import generate_reference as pinref  # noqa: E402
+
+pin = pytest.importorskip("pinocchio")
+mujoco = pytest.importorskip("mujoco")
+
+RNG = np.random.default_rng(7)
+PARAMETER_SETS = [pinref.paper_default()] + [pinref.random_params(RNG, level=i % 3 == 0) for i in range(9)]
+
+
+def make_leg(p):
+    return ql.Leg(ql.LegParams(**p))
+
+
+def random_states(rng, n):
+    return (rng.uniform(-math.pi, math.pi, (n, 3)), rng.uniform(-5, 5, (n, 3)), rng.uniform(-5, 5, (n, 3)),
+            rng.uniform(-50, 50, (n, 3)), rng.uniform(-20, 20, (n, 3)))
+
+
+def rel(a, b):
+    return np.max(np.abs(np.asarray(a) - b)) / np.max(np.abs(b))
+
+
+@pytest.mark.parametrize("index", range(len(PARAMETER_SETS)))
+def test_every_function_agrees_with_pinocchio(index):
+    p = PARAMETER_SETS[index]
+    leg = make_leg(p)
+    model = pinref.build_model(p)
+    data = model.createData()
+    rng = np.random.default_rng(index)
+    for q, qd, tau, qdd, f in zip(*random_states(rng, 10)):
+        mass = pin.crba(model, data, q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        assert rel(leg.mass_matrix(q), mass) <= 1e-12
+        assert rel(leg.coriolis_matrix(q, qd), pin.computeCoriolisMatrix(model, data, q, qd)) <= 1e-12
+        assert rel(leg.gravity_torque(q), pin.computeGeneralizedGravity(model, data, q)) <= 1e-12
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        foot = model.getFrameId("foot")
+        assert rel(leg.forward_kinematics(q), data.oMf[foot].translation) <= 1e-12
+        jacobian = pin.computeFrameJacobian(model, data, q, foot, pin.LOCAL_WORLD_ALIGNED)[:3]
+        assert rel(leg.jacobian(q), jacobian) <= 1e-12
+        tau_f = pinref.friction(p, qd)
+        fext = [pin.Force.Zero() for _ in range(model.njoints)]
+        local = data.oMi[3].rotation.T @ f
+        fext[3] = pin.Force(local, np.cross([p["a3"], 0.0, 0.0], local))
+        assert rel(leg.forward_dynamics(q, qd, tau, f_ext=f), pin.aba(model, data, q, qd, tau + tau_f, fext)) <= 1e-12
+        assert rel(leg.inverse_dynamics(q, qd, qdd, f_ext=f), pin.rnea(model, data, q, qd, qdd, fext) - tau_f) <= 1e-12
+        simplified = np.linalg.solve(mass, tau + tau_f + jacobian.T @ f)
+        assert rel(leg.forward_dynamics(q, qd, tau, f_ext=f, model="simplified"), simplified) <= 1e-12
+        kinetic, potential = leg.energy(q, qd)
+        assert abs(kinetic - 0.5 * qd @ mass @ qd) <= 1e-12 * abs(kinetic)
+        assert abs(potential - pin.computePotentialEnergy(model, data, q)) <= 1e-12 * (abs(potential) + abs(kinetic))
+
+
+def mjcf(p):
+    """The SPEC leg in MuJoCo: hinge z at the origin, two hinges about −y of their parent frames."""
+    v = lambda x: " ".join(repr(float(c)) for c in x)
+    return f"""
+<mujoco>
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option gravity="{v(p['gravity'])}"/>
+  <worldbody>
+    <body name="link1" pos="0 0 0">
+      <joint name="hip_yaw" type="hinge" axis="0 0 1" armature="{float(p['armature'][0])!r}"/>
+      <inertial pos="0 0 {float(p['d1']) / 2!r}" mass="{float(p['m1'])!r}" diaginertia="{v(p['inertia1'])}"/>
+      <body name="link2" pos="0 0 {float(p['d1'])!r}">
+        <joint name="hip_pitch" type="hinge" axis="0 -1 0" armature="{float(p['armature'][1])!r}"/>
+        <inertial pos="{float(p['r2'])!r} 0 0" mass="{float(p['m2'])!r}" diaginertia="{v(p['inertia2'])}"/>
+        <body name="link3" pos="{float(p['a2'])!r} 0 0">
+          <joint name="knee" type="hinge" axis="0 -1 0" armature="{float(p['armature'][2])!r}"/>
+          <inertial pos="{float(p['r3'])!r} 0 0" mass="{float(p['m3'])!r}" diaginertia="{v(p['inertia3'])}"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>"""
+
+
+@pytest.mark.parametrize("index", range(len(PARAMETER_SETS)))
+def test_mass_matrix_and_bias_agree_with_mujoco(index):
+    p = PARAMETER_SETS[index]
+    leg = make_leg(p)
+    model = mujoco.MjModel.from_xml_string(mjcf(p))
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(100 + index)
+    for q, qd, *_ in zip(*random_states(rng, 10)):
+        data.qpos[:] = q
+        data.qvel[:] = qd
+        mujoco.mj_forward(model, data)
+        full = np.zeros((3, 3))
+        mujoco.mj_fullM(model, data, full)
+        assert rel(leg.mass_matrix(q), full) <= 1e-9
+        bias = leg.coriolis_matrix(q, qd) @ qd + leg.gravity_torque(q)
+        assert rel(bias, data.qfrc_bias) <= 1e-9
+
+
+def test_batches_equal_single_states():
+    leg = make_leg(PARAMETER_SETS[3])
+    q, qd, tau, qdd, f = random_states(np.random.default_rng(1), 50)
+    batched = {
+        "fk": leg.forward_kinematics(q), "jac": leg.jacobian(q), "mass": leg.mass_matrix(q),
+        "c": leg.coriolis_matrix(q, qd), "g": leg.gravity_torque(q),
+        "fd": leg.forward_dynamics(q, qd, tau, f_ext=f), "id": leg.inverse_dynamics(q, qd, qdd, model="simplified"),
+    }
+    assert batched["mass"].shape == (50, 3, 3) and batched["fd"].shape == (50, 3)
+    kinetic, potential = leg.energy(q, qd)
+    assert kinetic.shape == (50,) and potential.shape == (50,)
+    for i in range(50):
+        assert np.array_equal(batched["fk"][i], leg.forward_kinematics(q[i]))
+        assert np.array_equal(batched["jac"][i], leg.jacobian(q[i]))
+        assert np.array_equal(batched["mass"][i], leg.mass_matrix(q[i]))
+        assert np.array_equal(batched["c"][i], leg.coriolis_matrix(q[i], qd[i]))
+        assert np.array_equal(batched["g"][i], leg.gravity_torque(q[i]))
+        assert np.array_equal(batched["fd"][i], leg.forward_dynamics(q[i], qd[i], tau[i], f_ext=f[i]))
+        assert np.array_equal(batched["id"][i], leg.inverse_dynamics(q[i], qd[i], qdd[i], model="simplified"))
+        assert (kinetic[i], potential[i]) == leg.energy(q[i], qd[i])
+    # A (3,) argument is used for every row of a batch.
+    assert np.array_equal(leg.forward_dynamics(q, qd, tau[0]), np.array([leg.forward_dynamics(a, b, tau[0]) for a, b in zip(q, qd)]))
+
+
+LEG = ql.Leg(ql.LegParams.paper_default())
+GOOD = np.zeros(3)
+CALLS = {
+    "forward_kinematics": ("q",),
+    "jacobian": ("q",),
+    "mass_matrix": ("q",),
+    "coriolis_matrix": ("q", "qd"),
+    "gravity_torque": ("q",),
+    "forward_dynamics": ("q", "qd", "tau"),
+    "inverse_dynamics": ("q", "qd", "qdd"),
+    "energy": ("q", "qd"),
+}
+
+
+@pytest.mark.parametrize("name", CALLS)
+@pytest.mark.parametrize("bad, reason", [
+    (np.zeros(2), "shape"), (np.zeros((4, 2)), "shape"), (np.zeros((2, 3, 3)), "shape"),
+    (np.array([0.0, np.nan, 0.0]), "NaN"), (np.array([np.inf, 0.0, 0.0]), "infinite"),
+])
+def test_bad_arrays_raise_value_error_naming_the_argument(name, bad, reason):
+    for position, argument in enumerate(CALLS[name]):
+        args = [GOOD] * len(CALLS[name])
+        args[position] = bad
+        with pytest.raises(ValueError, match=argument) as info:
+            getattr(LEG, name)(*args)
+        assert reason in str(info.value)
+
+
+def test_mismatched_batches_and_bad_foot_force_and_model():
+    with pytest.raises(ValueError, match="qd has 4 rows but q has 5"):
+        LEG.coriolis_matrix(np.zeros((5, 3)), np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="f_ext"):
+        LEG.forward_dynamics(GOOD, GOOD, GOOD, f_ext=np.array([np.nan, 0, 0]))
+    for call in (LEG.forward_dynamics, LEG.inverse_dynamics):
+        with pytest.raises(ValueError, match="model"):
+            call(GOOD, GOOD, GOOD, model="approximate")
+
+
+@pytest.mark.parametrize("keywords, named", [
+    ({"m2": -0.9}, "m2"), ({"a2": 0.0}, "a2"), ({"d1": float("nan")}, "d1"),
+    ({"inertia2": (-1e-4, 1e-3, 1e-3)}, "inertia2"), ({"r3": 0.2}, "r3"),
+    ({"gravity": (0.0, float("inf"), 9.81)}, "gravity"), ({"viscous": (0.0, -1.0, 0.0)}, "viscous"),
+])
+def test_invalid_parameters_raise_value_error_naming_them(keywords, named):
+    with pytest.raises(ValueError, match=named):
+        ql.LegParams(**keywords)
+
+
+def test_parameters_round_trip_and_default():
+    p = ql.LegParams.paper_default()
+    assert (p.m1 + p.m2 + p.m3) == pytest.approx(2.0)
+    assert ql.LegParams(m2=1.1).m2 == 1.1 and ql.LegParams(m2=1.1).a2 == p.a2
+    assert ql.Leg(p).params.inertia2 == p.inertia2
+    with pytest.raises(TypeError):
+        ql.LegParams(0.03)  # keywords only
