@@ -32,8 +32,14 @@ impl Rows {
             [_, 3] => true,
             _ => {
                 let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
-                let shape = if dims.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
-                return Err(PyValueError::new_err(format!("{name} must have shape (3,) or (N, 3), got {shape}")));
+                let shape = if dims.len() == 1 {
+                    format!("({},)", dims[0])
+                } else {
+                    format!("({})", dims.join(", "))
+                };
+                return Err(PyValueError::new_err(format!(
+                    "{name} must have shape (3,) or (N, 3), got {shape}"
+                )));
             }
         };
         if view.iter().any(|x| !x.is_finite()) {
