@@ -468,10 +468,52 @@ impl Leg {
     }
 }
 
+/// The paper's study (leg-sim's `reproduce`) as `(summary_json, summary_markdown, runs)`:
+/// the JSON text of `summary.json`, the table of `summary.md`, and per step
+/// `(manoeuvre, step, t, q_full, q_simplified, q_des, tau_full, tau_simplified)` with
+/// (M,) and (M, 3) arrays in seconds, radians and N m.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn paper_study_raw<'py>(
+    py: Python<'py>,
+) -> PyResult<(
+    String,
+    String,
+    Vec<(u32, u32, Bound<'py, PyAny>, Vec<Bound<'py, PyAny>>)>,
+)> {
+    let study = py.detach(|| {
+        leg_sim::paper_study(
+            &leg_dynamics::Leg::paper_default(),
+            &leg_dynamics::control::PdGains::paper_default(),
+            leg_sim::LoopConfig::default(),
+        )
+    });
+    let json = serde_json::to_string(&leg_sim::report::summary_json(&study))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let markdown = leg_sim::report::summary_markdown(&study);
+    let mut runs = Vec::new();
+    for s in &study.steps {
+        let t = PyArray1::from_vec(py, s.full.t.clone()).into_any();
+        let arrays = [
+            &s.full.q,
+            &s.simplified.q,
+            &s.full.q_des,
+            &s.full.tau,
+            &s.simplified.tau,
+        ]
+        .iter()
+        .map(|rows| vectors_out(py, rows, true))
+        .collect::<PyResult<Vec<_>>>()?;
+        runs.push((s.manoeuvre, s.step, t, arrays));
+    }
+    Ok((json, markdown, runs))
+}
+
 /// The native module; import `pyquadleg` instead.
 #[pymodule]
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<LegParams>()?;
     m.add_class::<Leg>()?;
+    m.add_function(wrap_pyfunction!(paper_study_raw, m)?)?;
     Ok(())
 }

@@ -11,5 +11,6 @@ invalid parameters and unknown model names raise ValueError naming the argument.
 """
 
 from ._pyquadleg import Leg, LegParams
+from .study import paper_study, paper_study_runs
 
-__all__ = ["Leg", "LegParams"]
+__all__ = ["Leg", "LegParams", "paper_study", "paper_study_runs"]

@@ -1,11 +1,11 @@
 """Type stubs of the native module (SPEC §7)."""
 
-from typing import Literal, Optional, Sequence, Tuple, Union, final
+from typing import List, Literal, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Leg", "LegParams"]
+__all__ = ["Leg", "LegParams", "paper_study_raw"]
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
@@ -105,3 +105,5 @@ class Leg:
         model: _Model = "full",
     ) -> _Array: ...
     def energy(self, q: _ArrayLike, qd: _ArrayLike) -> Union[Tuple[float, float], Tuple[_Array, _Array]]: ...
+
+def paper_study_raw() -> Tuple[str, str, List[Tuple[int, int, _Array, List[_Array]]]]: ...

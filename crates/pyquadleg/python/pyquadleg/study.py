@@ -1,0 +1,40 @@
+"""The paper's study (SPEC §5) from Python: leg-sim's ``reproduce``, computed natively."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any, Dict, List, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+from ._pyquadleg import paper_study_raw
+
+_Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StepRun:
+    """Both plants' runs of one step: time (M,) in s, angles (M, 3) in rad, torques in N m."""
+
+    manoeuvre: int
+    step: int
+    t: _Array
+    q_full: _Array
+    q_simplified: _Array
+    q_des: _Array
+    tau_full: _Array
+    tau_simplified: _Array
+
+
+def paper_study() -> Dict[str, Any]:
+    """The ``summary.json`` content of ``leg-sim reproduce``, as a dict."""
+    return json.loads(paper_study_raw()[0])
+
+
+def paper_study_runs() -> Tuple[Dict[str, Any], str, List[StepRun]]:
+    """The summary dict, the ``summary.md`` table and the six steps' trajectories."""
+    summary, markdown, raw = paper_study_raw()
+    runs = [StepRun(m, s, t, *arrays) for m, s, t, arrays in raw]
+    return json.loads(summary), markdown, runs
