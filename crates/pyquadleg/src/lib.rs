@@ -333,6 +333,39 @@ impl Leg {
     }
 }
 
+/// The signature shared by forward and inverse dynamics: `(q, q̇, τ or q̈, F_e, model)`.
+type DynamicsFn = fn(
+    &leg_dynamics::Leg<f64>,
+    &Vector3<f64>,
+    &Vector3<f64>,
+    &Vector3<f64>,
+    Option<&Vector3<f64>>,
+    Model,
+) -> Vector3<f64>;
+
+impl Leg {
+    /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`.
+    #[allow(clippy::too_many_arguments)]
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &ArrayArg<'py>,
+        qd: &ArrayArg<'py>,
+        third: (&str, &ArrayArg<'py>),
+        f_ext: Option<&ArrayArg<'py>>,
+        model: &str,
+        call: DynamicsFn,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = model_from(model)?;
+        let mut args = vec![("q", q), ("qd", qd), third];
+        args.extend(f_ext.map(|f| ("f_ext", f)));
+        let (v, batch) = self.rows(py, &args, |leg, r| {
+            call(leg, r[0], r[1], r[2], r.get(3).copied(), model)
+        })?;
+        vectors_out(py, &v, batch)
+    }
+}
+
 #[pymethods]
 impl Leg {
     #[new]
@@ -407,18 +440,16 @@ impl Leg {
         f_ext: Option<ArrayArg<'py>>,
         model: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = model_from(model)?;
-        let (v, batch) = match &f_ext {
-            Some(f) => self.rows(
-                py,
-                &[("q", &q), ("qd", &qd), ("tau", &tau), ("f_ext", f)],
-                |leg, r| leg.forward_dynamics(r[0], r[1], r[2], Some(r[3]), model),
-            )?,
-            None => self.rows(py, &[("q", &q), ("qd", &qd), ("tau", &tau)], |leg, r| {
-                leg.forward_dynamics(r[0], r[1], r[2], None, model)
-            })?,
-        };
-        vectors_out(py, &v, batch)
+        let third = ("tau", &tau);
+        self.dynamics(
+            py,
+            &q,
+            &qd,
+            third,
+            f_ext.as_ref(),
+            model,
+            leg_dynamics::Leg::forward_dynamics,
+        )
     }
 
     /// Actuator torques u (N m) for accelerations `qdd` (rad/s²) with foot force `f_ext`:
@@ -433,18 +464,16 @@ impl Leg {
         f_ext: Option<ArrayArg<'py>>,
         model: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = model_from(model)?;
-        let (v, batch) = match &f_ext {
-            Some(f) => self.rows(
-                py,
-                &[("q", &q), ("qd", &qd), ("qdd", &qdd), ("f_ext", f)],
-                |leg, r| leg.inverse_dynamics(r[0], r[1], r[2], Some(r[3]), model),
-            )?,
-            None => self.rows(py, &[("q", &q), ("qd", &qd), ("qdd", &qdd)], |leg, r| {
-                leg.inverse_dynamics(r[0], r[1], r[2], None, model)
-            })?,
-        };
-        vectors_out(py, &v, batch)
+        let third = ("qdd", &qdd);
+        self.dynamics(
+            py,
+            &q,
+            &qd,
+            third,
+            f_ext.as_ref(),
+            model,
+            leg_dynamics::Leg::inverse_dynamics,
+        )
     }
 
     /// (kinetic, potential) energy (J): two floats, or two (N,) arrays.
