@@ -42,12 +42,20 @@ impl Rows {
                 )));
             }
         };
-        if view.iter().any(|x| !x.is_finite()) {
+        // One pass over a C-contiguous array (the usual case), a copy otherwise.
+        let owned;
+        let flat: &[f64] = match view.as_slice() {
+            Some(slice) => slice,
+            None => {
+                owned = view.iter().copied().collect::<Vec<f64>>();
+                &owned
+            }
+        };
+        if !flat.iter().all(|x| x.is_finite()) {
             return Err(PyValueError::new_err(format!(
                 "{name} contains NaN or infinite values"
             )));
         }
-        let flat: Vec<f64> = view.iter().copied().collect();
         let rows = flat
             .chunks_exact(3)
             .map(Vector3::from_column_slice)
@@ -321,13 +329,22 @@ impl Leg {
         let refs: Vec<(&str, &Rows)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
         let (n, batch) = row_count(&refs)?;
         let leg = &self.inner;
+        let eval = |i: usize| {
+            let mut row = [&parsed[0].1.rows[0]; 4];
+            for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
+                *slot = r.get(i);
+            }
+            f(leg, &row[..parsed.len()])
+        };
+        // Below this many rows, threads cost more than they save.
+        const PARALLEL_ROWS: usize = 4096;
         let out = py.detach(|| {
-            (0..n)
-                .map(|i| {
-                    let row: Vec<&Vector3<f64>> = parsed.iter().map(|(_, r)| r.get(i)).collect();
-                    f(leg, &row)
-                })
-                .collect()
+            if n >= PARALLEL_ROWS {
+                use rayon::prelude::*;
+                (0..n).into_par_iter().map(eval).collect()
+            } else {
+                (0..n).map(eval).collect()
+            }
         });
         Ok((out, batch))
     }
