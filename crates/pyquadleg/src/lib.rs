@@ -6,8 +6,10 @@
 
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{LegError, Model};
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn};
+use std::borrow::Cow;
+
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -17,14 +19,14 @@ fn value_error(e: LegError) -> PyErr {
 
 type ArrayArg<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
 
-/// One argument's rows: a single state or a batch.
-struct Rows {
-    rows: Vec<Vector3<f64>>,
+/// One argument's rows, read in place from a C-contiguous array (copied otherwise).
+struct Rows<'a> {
+    flat: Cow<'a, [f64]>,
     batch: bool,
 }
 
-impl Rows {
-    fn from_array(name: &str, array: &ArrayArg<'_>) -> PyResult<Self> {
+impl<'a> Rows<'a> {
+    fn from_array(name: &str, array: &'a ArrayArg<'_>) -> PyResult<Self> {
         let view = array.as_array();
         let shape = view.shape().to_vec();
         let batch = match shape.as_slice() {
@@ -42,46 +44,40 @@ impl Rows {
                 )));
             }
         };
-        // One pass over a C-contiguous array (the usual case), a copy otherwise.
-        let owned;
-        let flat: &[f64] = match view.as_slice() {
-            Some(slice) => slice,
-            None => {
-                owned = view.iter().copied().collect::<Vec<f64>>();
-                &owned
-            }
+        // In place only for standard (C) order: a Fortran-ordered array is contiguous too,
+        // but its rows are not consecutive.
+        let flat = match view.to_slice() {
+            Some(slice) => Cow::Borrowed(slice),
+            None => Cow::Owned(view.iter().copied().collect()),
         };
         if !flat.iter().all(|x| x.is_finite()) {
             return Err(PyValueError::new_err(format!(
                 "{name} contains NaN or infinite values"
             )));
         }
-        let rows = flat
-            .chunks_exact(3)
-            .map(Vector3::from_column_slice)
-            .collect();
-        Ok(Self { rows, batch })
+        Ok(Self { flat, batch })
     }
 
-    fn get(&self, i: usize) -> &Vector3<f64> {
-        if self.batch {
-            &self.rows[i]
-        } else {
-            &self.rows[0]
-        }
+    fn len(&self) -> usize {
+        self.flat.len() / 3
+    }
+
+    fn get(&self, i: usize) -> Vector3<f64> {
+        let k = if self.batch { 3 * i } else { 0 };
+        Vector3::new(self.flat[k], self.flat[k + 1], self.flat[k + 2])
     }
 }
 
 /// The common row count of the arguments (1 if none is a batch).
-fn row_count(args: &[(&str, &Rows)]) -> PyResult<(usize, bool)> {
+fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
     let mut n: Option<(usize, &str)> = None;
     for (name, rows) in args.iter().filter(|(_, r)| r.batch) {
         match n {
-            None => n = Some((rows.rows.len(), name)),
-            Some((m, first)) if m != rows.rows.len() => {
+            None => n = Some((rows.len(), name)),
+            Some((m, first)) if m != rows.len() => {
                 return Err(PyValueError::new_err(format!(
                     "{name} has {} rows but {first} has {m}",
-                    rows.rows.len()
+                    rows.len()
                 )));
             }
             Some(_) => {}
@@ -100,40 +96,34 @@ fn model_from(name: &str) -> PyResult<Model> {
     }
 }
 
-fn vectors_out<'py>(
+/// `values` (`W` per row) as an array of shape `(3,)`/`(3, 3)` for one state or
+/// `(N, 3)`/`(N, 3, 3)` for a batch; the buffer becomes the array's, without a copy.
+fn array_out<'py>(
     py: Python<'py>,
-    values: &[Vector3<f64>],
+    values: Vec<f64>,
+    per_row: usize,
     batch: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if batch {
-        let flat: Vec<f64> = values.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
-        let array = Array2::from_shape_vec((values.len(), 3), flat)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyArray2::from_owned_array(py, array).into_any())
-    } else {
-        let v = values.first().copied().unwrap_or_else(Vector3::zeros);
-        Ok(PyArray1::from_owned_array(py, Array1::from(vec![v.x, v.y, v.z])).into_any())
-    }
+    let n = values.len() / per_row;
+    let shape: Vec<usize> = match (batch, per_row) {
+        (true, 3) => vec![n, 3],
+        (true, _) => vec![n, 3, 3],
+        (false, 3) => vec![3],
+        (false, _) => vec![3, 3],
+    };
+    let array = ArrayD::from_shape_vec(IxDyn(&shape), values)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(PyArrayDyn::from_owned_array(py, array).into_any())
 }
 
-fn matrices_out<'py>(
-    py: Python<'py>,
-    values: &[Matrix3<f64>],
-    batch: bool,
-) -> PyResult<Bound<'py, PyAny>> {
-    // nalgebra stores columns; numpy rows.
-    let row_major = |m: &Matrix3<f64>| m.transpose().as_slice().to_vec();
-    if batch {
-        let flat: Vec<f64> = values.iter().flat_map(row_major).collect();
-        let array = Array3::from_shape_vec((values.len(), 3, 3), flat)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyArray3::from_owned_array(py, array).into_any())
-    } else {
-        let m = values.first().copied().unwrap_or_else(Matrix3::zeros);
-        let array = Array2::from_shape_vec((3, 3), row_major(&m))
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyArray2::from_owned_array(py, array).into_any())
-    }
+/// A vector as a row.
+fn vector_row(v: Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// A matrix as a row-major row (nalgebra stores columns).
+fn matrix_row(m: Matrix3<f64>) -> [f64; 9] {
+    core::array::from_fn(|k| m[(k / 3, k % 3)])
 }
 
 /// Physical parameters of one leg (SPEC §2, §5), SI units; every keyword is optional and
@@ -315,35 +305,42 @@ struct Leg {
 }
 
 impl Leg {
-    /// Checks the named arguments, then evaluates `f` row by row with the GIL released.
-    fn rows<T: Send>(
+    /// Checks the named arguments, then evaluates `f` row by row with the GIL released,
+    /// writing its `W` outputs per row into one buffer; returns it and whether it is a batch.
+    fn rows<const W: usize>(
         &self,
         py: Python<'_>,
         args: &[(&str, &ArrayArg<'_>)],
-        f: impl Fn(&leg_dynamics::Leg<f64>, &[&Vector3<f64>]) -> T + Send + Sync,
-    ) -> PyResult<(Vec<T>, bool)> {
-        let parsed: Vec<(&str, Rows)> = args
+        f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
+    ) -> PyResult<(Vec<f64>, bool)> {
+        let parsed: Vec<(&str, Rows<'_>)> = args
             .iter()
             .map(|(name, a)| Ok((*name, Rows::from_array(name, a)?)))
             .collect::<PyResult<_>>()?;
-        let refs: Vec<(&str, &Rows)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
+        let refs: Vec<(&str, &Rows<'_>)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
         let (n, batch) = row_count(&refs)?;
         let leg = &self.inner;
-        let eval = |i: usize| {
-            let mut row = [&parsed[0].1.rows[0]; 4];
-            for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
+        let inputs: Vec<&Rows<'_>> = parsed.iter().map(|(_, r)| r).collect();
+        let eval = |i: usize, out: &mut [f64]| {
+            let mut row = [Vector3::zeros(); 4];
+            for (slot, r) in row.iter_mut().zip(&inputs) {
                 *slot = r.get(i);
             }
-            f(leg, &row[..parsed.len()])
+            out.copy_from_slice(&f(leg, &row[..inputs.len()]));
         };
+        let mut out = vec![0.0; n * W];
         // Below this many rows, threads cost more than they save.
         const PARALLEL_ROWS: usize = 4096;
-        let out = py.detach(|| {
+        py.detach(|| {
             if n >= PARALLEL_ROWS {
                 use rayon::prelude::*;
-                (0..n).into_par_iter().map(eval).collect()
+                out.par_chunks_mut(W)
+                    .enumerate()
+                    .for_each(|(i, chunk)| eval(i, chunk));
             } else {
-                (0..n).map(eval).collect()
+                out.chunks_mut(W)
+                    .enumerate()
+                    .for_each(|(i, chunk)| eval(i, chunk));
             }
         });
         Ok((out, batch))
@@ -377,9 +374,9 @@ impl Leg {
         let mut args = vec![("q", q), ("qd", qd), third];
         args.extend(f_ext.map(|f| ("f_ext", f)));
         let (v, batch) = self.rows(py, &args, |leg, r| {
-            call(leg, r[0], r[1], r[2], r.get(3).copied(), model)
+            vector_row(call(leg, &r[0], &r[1], &r[2], r.get(3), model))
         })?;
-        vectors_out(py, &v, batch)
+        array_out(py, v, 3, batch)
     }
 }
 
@@ -406,20 +403,24 @@ impl Leg {
         py: Python<'py>,
         q: ArrayArg<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.forward_kinematics(r[0]))?;
-        vectors_out(py, &v, batch)
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            vector_row(leg.forward_kinematics(&r[0]))
+        })?;
+        array_out(py, v, 3, batch)
     }
 
     /// Foot Jacobian ∂foot/∂q (m/rad): (3, 3) or (N, 3, 3).
     fn jacobian<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.jacobian(r[0]))?;
-        matrices_out(py, &m, batch)
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| matrix_row(leg.jacobian(&r[0])))?;
+        array_out(py, m, 9, batch)
     }
 
     /// Mass matrix D (kg m²): (3, 3) or (N, 3, 3).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.mass_matrix(r[0]))?;
-        matrices_out(py, &m, batch)
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            matrix_row(leg.mass_matrix(&r[0]))
+        })?;
+        array_out(py, m, 9, batch)
     }
 
     /// Coriolis matrix C in Christoffel form (N m s/rad): (3, 3) or (N, 3, 3).
@@ -430,9 +431,9 @@ impl Leg {
         qd: ArrayArg<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (m, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
-            leg.coriolis_matrix(r[0], r[1])
+            matrix_row(leg.coriolis_matrix(&r[0], &r[1]))
         })?;
-        matrices_out(py, &m, batch)
+        array_out(py, m, 9, batch)
     }
 
     /// Gravity torque G (N m): (3,) or (N, 3).
@@ -441,8 +442,10 @@ impl Leg {
         py: Python<'py>,
         q: ArrayArg<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| leg.gravity_torque(r[0]))?;
-        vectors_out(py, &v, batch)
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            vector_row(leg.gravity_torque(&r[0]))
+        })?;
+        array_out(py, v, 3, batch)
     }
 
     /// Joint accelerations q̈ (rad/s²) under torques `tau` (N m) and foot force `f_ext` (N,
@@ -501,14 +504,18 @@ impl Leg {
         qd: ArrayArg<'py>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (e, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
-            leg.energy(r[0], r[1])
+            let (kinetic, potential) = leg.energy(&r[0], &r[1]);
+            [kinetic, potential]
         })?;
         if batch {
-            let kinetic = PyArray1::from_vec(py, e.iter().map(|x| x.0).collect());
-            let potential = PyArray1::from_vec(py, e.iter().map(|x| x.1).collect());
+            let kinetic = PyArray1::from_vec(py, e.iter().step_by(2).copied().collect());
+            let potential = PyArray1::from_vec(py, e.iter().skip(1).step_by(2).copied().collect());
             Ok((kinetic, potential).into_pyobject(py)?.into_any())
         } else {
-            let (k, v) = e.first().copied().unwrap_or((0.0, 0.0));
+            let (k, v) = (
+                e.first().copied().unwrap_or(0.0),
+                e.get(1).copied().unwrap_or(0.0),
+            );
             Ok((k, v).into_pyobject(py)?.into_any())
         }
     }
@@ -548,7 +555,14 @@ fn paper_study_raw<'py>(
             &s.simplified.tau,
         ]
         .iter()
-        .map(|rows| vectors_out(py, rows, true))
+        .map(|rows| {
+            array_out(
+                py,
+                rows.iter().flat_map(|v| vector_row(*v)).collect(),
+                3,
+                true,
+            )
+        })
         .collect::<PyResult<Vec<_>>>()?;
         runs.push((s.manoeuvre, s.step, t, arrays));
     }

@@ -127,6 +127,12 @@ def test_batches_equal_single_states():
         assert np.array_equal(batched["fd"][i], leg.forward_dynamics(q[i], qd[i], tau[i], f_ext=f[i]))
         assert np.array_equal(batched["id"][i], leg.inverse_dynamics(q[i], qd[i], qdd[i], model="simplified"))
         assert (kinetic[i], potential[i]) == leg.energy(q[i], qd[i])
+    # Any memory layout: Fortran order, strided views, lists, integers.
+    expected = leg.mass_matrix(np.ascontiguousarray(q))
+    assert np.array_equal(leg.mass_matrix(np.asfortranarray(q)), expected)
+    assert np.array_equal(leg.mass_matrix(np.ascontiguousarray(np.repeat(q, 2, axis=0))[::2]), expected)
+    assert np.array_equal(leg.mass_matrix(q.tolist()), expected)
+    assert np.array_equal(leg.gravity_torque([0, 1, 2]), leg.gravity_torque([0.0, 1.0, 2.0]))
     # A (3,) argument is used for every row of a batch.
     assert np.array_equal(leg.forward_dynamics(q, qd, tau[0]), np.array([leg.forward_dynamics(a, b, tau[0]) for a, b in zip(q, qd)]))
 
