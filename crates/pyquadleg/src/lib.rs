@@ -569,11 +569,164 @@ fn paper_study_raw<'py>(
     Ok((json, markdown, runs))
 }
 
+fn parse_model(argument: &str, name: &str) -> PyResult<Model> {
+    model_from(name).map_err(|_| {
+        PyValueError::new_err(format!(
+            "{argument} must be \"full\" or \"simplified\", got {name:?}"
+        ))
+    })
+}
+
+fn finite_vector(name: &str, array: &ArrayArg<'_>) -> PyResult<Vector3<f64>> {
+    let rows = Rows::from_array(name, array)?;
+    if rows.batch {
+        return Err(PyValueError::new_err(format!(
+            "{name} must have shape (3,)"
+        )));
+    }
+    Ok(rows.get(0))
+}
+
+/// The closed loop of leg-sim from Python: returns `(t, q, qd, tau, q_des)`, sampled at every
+/// control tick including t = 0 (M = round(duration · rate) + 1 rows).
+#[pyfunction]
+#[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd0=None, model="full", controller="pd",
+    internal_model="full", rate=1000.0, substeps=10))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn simulate_raw<'py>(
+    py: Python<'py>,
+    leg: &Leg,
+    q0: ArrayArg<'py>,
+    q_des: ArrayArg<'py>,
+    duration: f64,
+    kp: ArrayArg<'py>,
+    kd: ArrayArg<'py>,
+    qd0: Option<ArrayArg<'py>>,
+    model: &str,
+    controller: &str,
+    internal_model: &str,
+    rate: f64,
+    substeps: u32,
+) -> PyResult<(
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+)> {
+    use leg_dynamics::control::{
+        ComputedTorque, Feedforward, JointReference, Pd, PdGains, PdGravity,
+    };
+    use leg_sim::scenario::AnyController;
+
+    let plant_model = parse_model("model", model)?;
+    let internal = parse_model("internal_model", internal_model)?;
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "rate must be a positive, finite number of Hz, got {rate}"
+        )));
+    }
+    if !(duration >= 0.0 && duration.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "duration must be a non-negative, finite number of s, got {duration}"
+        )));
+    }
+    if substeps == 0 {
+        return Err(PyValueError::new_err("substeps must be at least 1"));
+    }
+    let gains =
+        PdGains::new(finite_vector("kp", &kp)?, finite_vector("kd", &kd)?).map_err(value_error)?;
+    let start = leg_sim::State {
+        q: finite_vector("q0", &q0)?,
+        qd: match &qd0 {
+            Some(v) => finite_vector("qd0", v)?,
+            None => Vector3::zeros(),
+        },
+    };
+    let ticks = (duration * rate).round() as usize;
+    let reference = Rows::from_array("q_des", &q_des)?;
+    if reference.batch && reference.len() != ticks + 1 {
+        return Err(PyValueError::new_err(format!(
+            "q_des has {} rows but the run has {} ticks (round(duration * rate) + 1)",
+            reference.len(),
+            ticks + 1
+        )));
+    }
+    let l = leg.inner;
+    let law = match controller {
+        "pd" => AnyController::Pd(Pd::new(&l, gains)),
+        "pd_gravity" => AnyController::PdGravity(PdGravity::new(l, internal, gains)),
+        "feedforward" => AnyController::Feedforward(Feedforward::new(l, internal, gains)),
+        "computed_torque" => AnyController::ComputedTorque(ComputedTorque::new(l, internal, gains)),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "controller must be \"pd\", \"pd_gravity\", \"feedforward\" or \"computed_torque\", got {other:?}"
+            )));
+        }
+    };
+    let config = leg_sim::LoopConfig {
+        rate,
+        integrator: leg_sim::Integrator::Rk4 { substeps },
+    };
+    let run = py.detach(|| {
+        let plant = leg_sim::Plant::unloaded(&l, plant_model);
+        leg_sim::simulate(
+            &plant,
+            &law,
+            |k, _| JointReference::hold(reference.get(k)),
+            start,
+            ticks,
+            config,
+        )
+    });
+    let rows = |v: &[Vector3<f64>]| {
+        array_out(py, v.iter().flat_map(|x| vector_row(*x)).collect(), 3, true)
+    };
+    Ok((
+        PyArray1::from_vec(py, run.t.clone()).into_any(),
+        rows(&run.q)?,
+        rows(&run.qd)?,
+        rows(&run.tau)?,
+        rows(&run.q_des)?,
+    ))
+}
+
+/// Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the JSON text of
+/// `montecarlo.json`.
+#[pyfunction]
+#[pyo3(signature = (samples, seed, *, normal=false))]
+fn monte_carlo_raw(py: Python<'_>, samples: usize, seed: u64, normal: bool) -> PyResult<String> {
+    if samples == 0 {
+        return Err(PyValueError::new_err("samples must be at least 1"));
+    }
+    let spread = if normal {
+        leg_sim::montecarlo::Spread::Normal
+    } else {
+        leg_sim::montecarlo::Spread::Uniform
+    };
+    let mc = py
+        .detach(|| {
+            leg_sim::montecarlo::run(
+                samples,
+                seed,
+                spread,
+                &leg_dynamics::control::PdGains::paper_default(),
+                leg_sim::LoopConfig::default(),
+                leg_sim::montecarlo::progress_bar(samples),
+            )
+        })
+        .map_err(|(i, e)| PyValueError::new_err(format!("sample {i} drew an invalid leg: {e}")))?;
+    serde_json::to_string(&leg_sim::report::monte_carlo_json(&mc))
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The native module; import `pyquadleg` instead.
 #[pymodule]
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<LegParams>()?;
     m.add_class::<Leg>()?;
     m.add_function(wrap_pyfunction!(paper_study_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo_raw, m)?)?;
     Ok(())
 }

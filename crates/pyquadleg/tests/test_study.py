@@ -59,3 +59,54 @@ def test_unwritable_output_is_exit_code_2(tmp_path, capsys):
     blocker.write_text("not a folder")
     assert main(["reproduce", "--out", str(blocker / "sub")]) == 2
     assert "cannot write" in capsys.readouterr().err
+
+
+def test_simulate_reproduces_the_study_run():
+    summary, _, runs = ql.paper_study_runs()
+    leg = ql.Leg(ql.LegParams.paper_default())
+    run = runs[2]  # manoeuvre 2, step 1
+    result = ql.simulate(leg, run.q_full[0], run.q_des[0], 1.0, summary["kp"], summary["kd"])
+    assert result.t.shape == (1001,) and result.q.shape == (1001, 3)
+    assert np.array_equal(result.q, run.q_full)
+    # The study's settled start has a residual q̇ below 1e-10 rad/s, which simulate() starts
+    # at zero: torques differ by Kd q̇ ~ 1e-17 N m, below what moves q by one ulp.
+    assert np.allclose(result.tau, run.tau_full, rtol=0, atol=1e-15)
+    simplified = ql.simulate(leg, run.q_simplified[0], run.q_des[0], 1.0, summary["kp"], summary["kd"],
+                             model="simplified")
+    assert np.array_equal(simplified.q, run.q_simplified)
+
+
+def test_simulate_with_a_reference_per_tick_and_model_based_control():
+    leg = ql.Leg(ql.LegParams.paper_default())
+    t = np.arange(501) / 1000.0
+    s = np.clip(t / 0.4, 0, 1)
+    profile = s**3 * (10 - 15 * s + 6 * s**2)
+    q_des = np.array([0.0, 0.0, 1.5]) + np.outer(profile, [0.3, 0.2, -0.2])
+    pd = ql.simulate(leg, q_des[0], q_des, 0.5, [30, 30, 10], [0.7, 0.7, 0.12])
+    gravity = ql.simulate(leg, q_des[0], q_des, 0.5, [30, 30, 10], [0.7, 0.7, 0.12], controller="pd_gravity")
+    assert np.array_equal(pd.q_des, q_des)
+    assert np.abs(gravity.q[-1] - q_des[-1]).max() < np.abs(pd.q[-1] - q_des[-1]).max()
+
+
+@pytest.mark.parametrize("keywords, named", [
+    ({"q0": [0, 0]}, "q0"), ({"q_des": np.zeros((7, 3))}, "q_des"), ({"kp": [30, -1, 10]}, "kp"),
+    ({"kd": [0.7, np.nan, 0.1]}, "kd"), ({"duration": -1.0}, "duration"), ({"rate": 0.0}, "rate"),
+    ({"model": "approx"}, "model"), ({"internal_model": "x"}, "internal_model"),
+    ({"controller": "pid"}, "controller"), ({"qd0": [np.inf, 0, 0]}, "qd0"),
+])
+def test_simulate_bad_input(keywords, named):
+    arguments = dict(q0=[0.0, 0.0, 1.5], q_des=[0.1, 0.0, 1.5], duration=0.1, kp=[30, 30, 10], kd=[0.7, 0.7, 0.12])
+    arguments.update(keywords)
+    leg = ql.Leg(ql.LegParams.paper_default())
+    with pytest.raises(ValueError, match=named):
+        ql.simulate(leg, **arguments)
+
+
+def test_monte_carlo_is_reproducible_and_spreads():
+    a = ql.monte_carlo(4, seed=11)
+    b = ql.monte_carlo(4, seed=11)
+    assert a == b and a["samples"] == 4 and len(a["steps"]) == 6
+    pitch = a["steps"][2]["steady_state_diff_deg"][1]
+    assert pitch["p5"] <= pitch["mean"] <= pitch["p95"] and pitch["p5"] < pitch["p95"]
+    with pytest.raises(ValueError, match="samples"):
+        ql.monte_carlo(0, seed=1)

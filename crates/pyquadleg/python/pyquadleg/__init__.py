@@ -11,6 +11,7 @@ invalid parameters and unknown model names raise ValueError naming the argument.
 """
 
 from ._pyquadleg import Leg, LegParams
-from .study import paper_study, paper_study_runs
+from .simulation import SimulationResult, simulate
+from .study import monte_carlo, paper_study, paper_study_runs
 
-__all__ = ["Leg", "LegParams", "paper_study", "paper_study_runs"]
+__all__ = ["Leg", "LegParams", "SimulationResult", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]

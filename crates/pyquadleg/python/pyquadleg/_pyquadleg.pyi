@@ -5,7 +5,7 @@ from typing import List, Literal, Optional, Sequence, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Leg", "LegParams", "paper_study_raw"]
+__all__ = ["Leg", "LegParams", "monte_carlo_raw", "paper_study_raw", "simulate_raw"]
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
@@ -107,3 +107,19 @@ class Leg:
     def energy(self, q: _ArrayLike, qd: _ArrayLike) -> Union[Tuple[float, float], Tuple[_Array, _Array]]: ...
 
 def paper_study_raw() -> Tuple[str, str, List[Tuple[int, int, _Array, List[_Array]]]]: ...
+def simulate_raw(
+    leg: Leg,
+    q0: _ArrayLike,
+    q_des: _ArrayLike,
+    duration: float,
+    kp: _ArrayLike,
+    kd: _ArrayLike,
+    *,
+    qd0: Optional[_ArrayLike] = None,
+    model: str = "full",
+    controller: str = "pd",
+    internal_model: str = "full",
+    rate: float = 1000.0,
+    substeps: int = 10,
+) -> Tuple[_Array, _Array, _Array, _Array, _Array]: ...
+def monte_carlo_raw(samples: int, seed: int, *, normal: bool = False) -> str: ...

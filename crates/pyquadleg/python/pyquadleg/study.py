@@ -9,7 +9,7 @@ from typing import Any, Dict, List, Tuple
 import numpy as np
 import numpy.typing as npt
 
-from ._pyquadleg import paper_study_raw
+from ._pyquadleg import monte_carlo_raw, paper_study_raw
 
 _Array = npt.NDArray[np.float64]
 
@@ -38,3 +38,11 @@ def paper_study_runs() -> Tuple[Dict[str, Any], str, List[StepRun]]:
     summary, markdown, raw = paper_study_raw()
     runs = [StepRun(m, s, t, *arrays) for m, s, t, arrays in raw]
     return json.loads(summary), markdown, runs
+
+
+def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, Any]:
+    """leg-sim's ``montecarlo``: the paper's study on ``samples`` legs drawn within Table 1's
+    ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as the ``montecarlo.json``
+    dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
+    gives the same numbers, bit for bit."""
+    return json.loads(monte_carlo_raw(samples, seed, normal=normal))
