@@ -720,6 +720,22 @@ fn monte_carlo_raw(py: Python<'_>, samples: usize, seed: u64, normal: bool) -> P
         .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
+/// leg-sim's `controllers` comparison on the paper's leg: the JSON text of
+/// `controllers.json`.
+#[pyfunction]
+fn controllers_raw(py: Python<'_>) -> PyResult<String> {
+    let results = py
+        .detach(|| {
+            leg_sim::controllers::compare_controllers(
+                &leg_dynamics::Leg::paper_default(),
+                leg_sim::LoopConfig::default(),
+            )
+        })
+        .map_err(value_error)?;
+    serde_json::to_string(&leg_sim::report::controllers_json(&results))
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The native module; import `pyquadleg` instead.
 #[pymodule]
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -728,5 +744,6 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(monte_carlo_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(controllers_raw, m)?)?;
     Ok(())
 }

@@ -24,6 +24,12 @@ def test_paper_study_matches_the_cli(tmp_path):
     for a, b in zip(ours["steps"], cli["steps"]):
         assert a == b, (a["manoeuvre"], a["step"])
     assert set(ours["timing"]) == {"full_ns", "simplified_ns", "saving_percent"}
+    # simulate() from Python against the CLI's CSV of manoeuvre 2, step 1 (degrees, 10 digits).
+    csv = np.loadtxt(tmp_path / "manoeuvre2_step1.csv", delimiter=",", skiprows=1)
+    leg = ql.Leg(ql.LegParams.paper_default())
+    start = np.radians(csv[0, 1:4])
+    result = ql.simulate(leg, start, np.radians(csv[0, 7:10]), 1.0, cli["kp"], cli["kd"])
+    assert np.allclose(np.degrees(result.q), csv[:, 1:4], rtol=1e-8, atol=1e-8)
 
 
 def test_runs_have_one_sample_per_tick_and_settle_on_the_prediction():
@@ -42,7 +48,7 @@ def test_reproduce_writes_figures_that_are_not_blank(tmp_path):
     import matplotlib.image as mpimg
 
     assert main(["reproduce", "--out", str(tmp_path)]) == 0
-    names = [f"fig{n:02d}.png" for n in range(5, 11)] + ["difference.png"]
+    names = [f"fig{n:02d}.png" for n in range(5, 11)] + ["difference.png", "controllers.png"]
     for name in names:
         image = mpimg.imread(tmp_path / name)
         assert image.shape[0] > 400 and image.shape[1] > 400, name
@@ -110,3 +116,10 @@ def test_monte_carlo_is_reproducible_and_spreads():
     assert pitch["p5"] <= pitch["mean"] <= pitch["p95"] and pitch["p5"] < pitch["p95"]
     with pytest.raises(ValueError, match="samples"):
         ql.monte_carlo(0, seed=1)
+
+
+def test_controllers_comparison_from_python():
+    comparison = ql.compare_controllers()
+    assert len(comparison["results"]) == 28
+    gait = {(r["controller"], r["internal_model"]): r["rms_error_deg"] for r in comparison["results"] if r["task"] == "gait"}
+    assert gait[("feedforward", "full")] < 0.1 * gait[("feedforward", "simplified")]

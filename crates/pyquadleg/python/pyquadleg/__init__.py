@@ -12,6 +12,6 @@ invalid parameters and unknown model names raise ValueError naming the argument.
 
 from ._pyquadleg import Leg, LegParams
 from .simulation import SimulationResult, simulate
-from .study import monte_carlo, paper_study, paper_study_runs
+from .study import compare_controllers, monte_carlo, paper_study, paper_study_runs
 
-__all__ = ["Leg", "LegParams", "SimulationResult", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
+__all__ = ["Leg", "LegParams", "SimulationResult", "compare_controllers", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]

@@ -7,13 +7,14 @@ import json
 import sys
 from pathlib import Path
 
-from .study import paper_study_runs
+from .study import compare_controllers, paper_study_runs
 
 
 def main(argv: "list[str] | None" = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pyquadleg", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
-    reproduce = commands.add_parser("reproduce", help="the paper's study: figures 5-10, differences, summaries")
+    reproduce = commands.add_parser(
+        "reproduce", help="the paper's study: Figs. 5-10, differences, summaries, and the controllers comparison")
     reproduce.add_argument("--out", type=Path, required=True, help="folder to write into (created if missing)")
     args = parser.parse_args(argv)
     try:
@@ -28,6 +29,10 @@ def main(argv: "list[str] | None" = None) -> int:
         (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
         (args.out / "summary.md").write_text(markdown)
         paths = plotting.write_figures(runs, args.out)
+        comparison = compare_controllers()
+        (args.out / "controllers.json").write_text(json.dumps(comparison, indent=2) + "\n")
+        plotting.plot_controllers(comparison, args.out / "controllers.png")
+        paths.append(args.out / "controllers.png")
     except OSError as e:
         print(f"pyquadleg: cannot write {args.out}: {e}", file=sys.stderr)
         return 2

@@ -5,7 +5,7 @@ from typing import List, Literal, Optional, Sequence, Tuple, Union, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Leg", "LegParams", "monte_carlo_raw", "paper_study_raw", "simulate_raw"]
+__all__ = ["Leg", "LegParams", "controllers_raw", "monte_carlo_raw", "paper_study_raw", "simulate_raw"]
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
@@ -123,3 +123,4 @@ def simulate_raw(
     substeps: int = 10,
 ) -> Tuple[_Array, _Array, _Array, _Array, _Array]: ...
 def monte_carlo_raw(samples: int, seed: int, *, normal: bool = False) -> str: ...
+def controllers_raw() -> str: ...

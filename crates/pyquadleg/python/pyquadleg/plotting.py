@@ -8,7 +8,7 @@ extra).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, List
+from typing import Any, Dict, List
 
 import numpy as np
 
@@ -63,6 +63,31 @@ def plot_difference(runs: List[StepRun], path: Path) -> None:
     axes[0].legend(loc="best", fontsize=7, ncol=2)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle("Full minus simplified model")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_controllers(comparison: Dict[str, Any], path: Path) -> None:
+    """RMS tracking error (deg, log scale) of every controller and internal model, per task."""
+    plt = _pyplot()
+    results = comparison["results"]
+    tasks = list(dict.fromkeys(r["task"] for r in results))
+    laws = list(dict.fromkeys((r["controller"], r["internal_model"]) for r in results))
+    width = 0.8 / len(laws)
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for k, (controller, model) in enumerate(laws):
+        values = [next(r["rms_error_deg"] for r in results if r["task"] == task and r["controller"] == controller
+                       and r["internal_model"] == model) for task in tasks]
+        label = controller if model == "none" else f"{controller} ({model} model)"
+        hatch = "//" if model == "simplified" else None
+        ax.bar(np.arange(len(tasks)) + (k - (len(laws) - 1) / 2) * width, values, width, label=label, hatch=hatch)
+    ax.set_yscale("log")
+    ax.set_xticks(np.arange(len(tasks)), tasks)
+    ax.set_ylabel("RMS tracking error (deg)")
+    ax.set_title("Controllers on the full plant: full against simplified internal model")
+    ax.grid(axis="y", alpha=0.3, which="both")
+    ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.1))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -9,7 +9,7 @@ from typing import Any, Dict, List, Tuple
 import numpy as np
 import numpy.typing as npt
 
-from ._pyquadleg import monte_carlo_raw, paper_study_raw
+from ._pyquadleg import controllers_raw, monte_carlo_raw, paper_study_raw
 
 _Array = npt.NDArray[np.float64]
 
@@ -46,3 +46,10 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, A
     dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
     gives the same numbers, bit for bit."""
     return json.loads(monte_carlo_raw(samples, seed, normal=normal))
+
+
+def compare_controllers() -> Dict[str, Any]:
+    """leg-sim's ``controllers``: every controller with each internal model on the full plant
+    of the paper's leg, on the manoeuvres and a gait path, as the ``controllers.json`` dict
+    (RMS and peak tracking error in degrees, cost per tick in ns)."""
+    return json.loads(controllers_raw())
