@@ -14,5 +14,5 @@ pub mod simulate;
 pub mod study;
 
 pub use integrate::{Integrator, Plant, State};
-pub use simulate::{LoopConfig, Trajectory, simulate};
+pub use simulate::{LoopConfig, MAX_TICKS, Trajectory, simulate};
 pub use study::{PAPER_MANOEUVRES, Study, paper_study, pd_equilibrium};

@@ -366,6 +366,14 @@ impl Scenario {
             }
             foot_force.push((f.t, vector(f.force)));
         }
+        let duration = positive(file.duration, "duration")?;
+        if duration * rate > crate::simulate::MAX_TICKS as f64 {
+            return Err(format!(
+                "`duration` × `loop.rate_hz` = {} ticks is more than the {} a run may have",
+                duration * rate,
+                crate::simulate::MAX_TICKS
+            ));
+        }
         Ok(Self {
             leg,
             plant_model: file.plant.into(),
@@ -373,7 +381,7 @@ impl Scenario {
             config: LoopConfig { rate, integrator },
             reference,
             initial,
-            duration: positive(file.duration, "duration")?,
+            duration,
             foot_force,
         })
     }

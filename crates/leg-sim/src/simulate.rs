@@ -6,6 +6,10 @@ use leg_dynamics::nalgebra::Vector3;
 
 use crate::integrate::{Integrator, Plant, State, advance_pair};
 
+/// The most control ticks one run may have (10⁸: a day at 1 kHz), so that a mistyped
+/// duration is an error rather than an allocation the machine cannot make.
+pub const MAX_TICKS: usize = 100_000_000;
+
 /// Timing of the loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopConfig {

@@ -87,6 +87,8 @@ fn invalid_values_are_named() {
     assert!(err.contains("kp[1]") && err.contains("NaN"), "{err}");
     let err = parse(&MINIMAL.replace("duration = 0.05", "duration = -1.0")).unwrap_err();
     assert!(err.contains("duration"), "{err}");
+    let err = parse(&MINIMAL.replace("duration = 0.05", "duration = 1e12")).unwrap_err();
+    assert!(err.contains("ticks"), "{err}");
     let err = parse(&format!("{MINIMAL}\n[loop]\nsubsteps = 0\n")).unwrap_err();
     assert!(err.contains("substeps"), "{err}");
 }

@@ -606,7 +606,7 @@ fn simulate_raw<'py>(
     controller: &str,
     internal_model: &str,
     rate: f64,
-    substeps: u32,
+    substeps: i64,
 ) -> PyResult<(
     Bound<'py, PyAny>,
     Bound<'py, PyAny>,
@@ -631,8 +631,20 @@ fn simulate_raw<'py>(
             "duration must be a non-negative, finite number of s, got {duration}"
         )));
     }
-    if substeps == 0 {
-        return Err(PyValueError::new_err("substeps must be at least 1"));
+    let substeps = u32::try_from(substeps)
+        .ok()
+        .filter(|n| *n >= 1)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "substeps must be an integer from 1 to 2^32 - 1, got {substeps}"
+            ))
+        })?;
+    if duration * rate > leg_sim::MAX_TICKS as f64 {
+        return Err(PyValueError::new_err(format!(
+            "duration * rate = {} ticks is more than the {} a run may have",
+            duration * rate,
+            leg_sim::MAX_TICKS
+        )));
     }
     let gains =
         PdGains::new(finite_vector("kp", &kp)?, finite_vector("kd", &kd)?).map_err(value_error)?;
@@ -695,10 +707,16 @@ fn simulate_raw<'py>(
 /// `montecarlo.json`.
 #[pyfunction]
 #[pyo3(signature = (samples, seed, *, normal=false))]
-fn monte_carlo_raw(py: Python<'_>, samples: usize, seed: u64, normal: bool) -> PyResult<String> {
-    if samples == 0 {
-        return Err(PyValueError::new_err("samples must be at least 1"));
-    }
+fn monte_carlo_raw(py: Python<'_>, samples: i64, seed: i64, normal: bool) -> PyResult<String> {
+    let samples = usize::try_from(samples)
+        .ok()
+        .filter(|n| *n >= 1)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!("samples must be a positive integer, got {samples}"))
+        })?;
+    let seed = u64::try_from(seed).map_err(|_| {
+        PyValueError::new_err(format!("seed must be a non-negative integer, got {seed}"))
+    })?;
     let spread = if normal {
         leg_sim::montecarlo::Spread::Normal
     } else {

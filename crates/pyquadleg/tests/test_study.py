@@ -99,6 +99,7 @@ def test_simulate_with_a_reference_per_tick_and_model_based_control():
     ({"kd": [0.7, np.nan, 0.1]}, "kd"), ({"duration": -1.0}, "duration"), ({"rate": 0.0}, "rate"),
     ({"model": "approx"}, "model"), ({"internal_model": "x"}, "internal_model"),
     ({"controller": "pid"}, "controller"), ({"qd0": [np.inf, 0, 0]}, "qd0"),
+    ({"substeps": 0}, "substeps"), ({"substeps": -3}, "substeps"), ({"duration": 1e12}, "ticks"),
 ])
 def test_simulate_bad_input(keywords, named):
     arguments = dict(q0=[0.0, 0.0, 1.5], q_des=[0.1, 0.0, 1.5], duration=0.1, kp=[30, 30, 10], kd=[0.7, 0.7, 0.12])
@@ -114,8 +115,11 @@ def test_monte_carlo_is_reproducible_and_spreads():
     assert a == b and a["samples"] == 4 and len(a["steps"]) == 6
     pitch = a["steps"][2]["steady_state_diff_deg"][1]
     assert pitch["p5"] <= pitch["mean"] <= pitch["p95"] and pitch["p5"] < pitch["p95"]
-    with pytest.raises(ValueError, match="samples"):
-        ql.monte_carlo(0, seed=1)
+    for samples in (0, -5):
+        with pytest.raises(ValueError, match="samples"):
+            ql.monte_carlo(samples, seed=1)
+    with pytest.raises(ValueError, match="seed"):
+        ql.monte_carlo(2, seed=-1)
 
 
 def test_controllers_comparison_from_python():
