@@ -7,17 +7,8 @@ from hypothesis import strategies as st
 
 import pyquadleg as ql
 
-LEG = ql.Leg(ql.LegParams.paper_default())
-CALLS = {
-    "forward_kinematics": ("q",),
-    "jacobian": ("q",),
-    "mass_matrix": ("q",),
-    "coriolis_matrix": ("q", "qd"),
-    "gravity_torque": ("q",),
-    "forward_dynamics": ("q", "qd", "tau"),
-    "inverse_dynamics": ("q", "qd", "qdd"),
-    "energy": ("q", "qd"),
-}
+# The functions and their array arguments, as the parametrized bad-input tests list them.
+from test_leg import CALLS, LEG  # noqa: E402
 
 finite = st.floats(-10, 10, allow_nan=False)
 bad_value = st.sampled_from([np.nan, np.inf, -np.inf])
