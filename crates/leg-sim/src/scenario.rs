@@ -72,7 +72,7 @@ struct ScenarioFile {
     #[serde(default)]
     plant: ModelName,
     #[serde(default)]
-    leg: LegSection,
+    leg: LegOverrides,
     #[serde(default)]
     controller: ControllerSection,
     #[serde(default, rename = "loop")]
@@ -84,29 +84,62 @@ struct ScenarioFile {
     foot_force: Vec<ForceSection>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+/// A leg given as changes to a preset: each `LegParams` field that is `Some` replaces the
+/// preset's value. The `[leg]` section of a scenario, and the keywords of pyquadleg's
+/// `LegParams`.
+#[derive(Debug, Default, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct LegSection {
-    preset: Option<String>,
-    d1: Option<f64>,
-    a2: Option<f64>,
-    a3: Option<f64>,
-    r2: Option<f64>,
-    r3: Option<f64>,
-    m1: Option<f64>,
-    m2: Option<f64>,
-    m3: Option<f64>,
-    inertia1: Option<[f64; 3]>,
-    inertia2: Option<[f64; 3]>,
-    inertia3: Option<[f64; 3]>,
-    gravity: Option<[f64; 3]>,
-    armature: Option<[f64; 3]>,
-    viscous: Option<[f64; 3]>,
-    coulomb: Option<[f64; 3]>,
-    friction_smoothing: Option<f64>,
-    torque_limit: Option<[f64; 3]>,
-    joint_lower: Option<[f64; 3]>,
-    joint_upper: Option<[f64; 3]>,
+#[allow(missing_docs)]
+pub struct LegOverrides {
+    /// The preset changed (scenarios only): `"paper"`, the default.
+    pub preset: Option<String>,
+    pub d1: Option<f64>,
+    pub a2: Option<f64>,
+    pub a3: Option<f64>,
+    pub r2: Option<f64>,
+    pub r3: Option<f64>,
+    pub m1: Option<f64>,
+    pub m2: Option<f64>,
+    pub m3: Option<f64>,
+    pub inertia1: Option<[f64; 3]>,
+    pub inertia2: Option<[f64; 3]>,
+    pub inertia3: Option<[f64; 3]>,
+    pub gravity: Option<[f64; 3]>,
+    pub armature: Option<[f64; 3]>,
+    pub viscous: Option<[f64; 3]>,
+    pub coulomb: Option<[f64; 3]>,
+    pub friction_smoothing: Option<f64>,
+    pub torque_limit: Option<[f64; 3]>,
+    pub joint_lower: Option<[f64; 3]>,
+    pub joint_upper: Option<[f64; 3]>,
+}
+
+impl LegOverrides {
+    /// `base` with the given fields replaced (not validated: see [`LegParams::validate`]).
+    pub fn apply(&self, base: &LegParams<f64>) -> LegParams<f64> {
+        let v = |x: Option<[f64; 3]>, default: Vector3<f64>| x.map_or(default, vector);
+        LegParams {
+            d1: self.d1.unwrap_or(base.d1),
+            a2: self.a2.unwrap_or(base.a2),
+            a3: self.a3.unwrap_or(base.a3),
+            r2: self.r2.unwrap_or(base.r2),
+            r3: self.r3.unwrap_or(base.r3),
+            m1: self.m1.unwrap_or(base.m1),
+            m2: self.m2.unwrap_or(base.m2),
+            m3: self.m3.unwrap_or(base.m3),
+            inertia1: v(self.inertia1, base.inertia1),
+            inertia2: v(self.inertia2, base.inertia2),
+            inertia3: v(self.inertia3, base.inertia3),
+            gravity: v(self.gravity, base.gravity),
+            armature: v(self.armature, base.armature),
+            viscous: v(self.viscous, base.viscous),
+            coulomb: v(self.coulomb, base.coulomb),
+            friction_smoothing: self.friction_smoothing.unwrap_or(base.friction_smoothing),
+            torque_limit: v(self.torque_limit, base.torque_limit),
+            joint_lower: v(self.joint_lower, base.joint_lower),
+            joint_upper: v(self.joint_upper, base.joint_upper),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
@@ -420,7 +453,7 @@ fn location(text: &str, e: &toml::de::Error) -> String {
     })
 }
 
-fn leg_from(s: &LegSection) -> Result<Leg<f64>, String> {
+fn leg_from(s: &LegOverrides) -> Result<Leg<f64>, String> {
     match s.preset.as_deref() {
         None | Some("paper") => {}
         Some(other) => {
@@ -429,28 +462,5 @@ fn leg_from(s: &LegSection) -> Result<Leg<f64>, String> {
             ));
         }
     }
-    let d = LegParams::<f64>::paper_default();
-    let v = |x: Option<[f64; 3]>, default: Vector3<f64>| x.map_or(default, vector);
-    let params = LegParams {
-        d1: s.d1.unwrap_or(d.d1),
-        a2: s.a2.unwrap_or(d.a2),
-        a3: s.a3.unwrap_or(d.a3),
-        r2: s.r2.unwrap_or(d.r2),
-        r3: s.r3.unwrap_or(d.r3),
-        m1: s.m1.unwrap_or(d.m1),
-        m2: s.m2.unwrap_or(d.m2),
-        m3: s.m3.unwrap_or(d.m3),
-        inertia1: v(s.inertia1, d.inertia1),
-        inertia2: v(s.inertia2, d.inertia2),
-        inertia3: v(s.inertia3, d.inertia3),
-        gravity: v(s.gravity, d.gravity),
-        armature: v(s.armature, d.armature),
-        viscous: v(s.viscous, d.viscous),
-        coulomb: v(s.coulomb, d.coulomb),
-        friction_smoothing: s.friction_smoothing.unwrap_or(d.friction_smoothing),
-        torque_limit: v(s.torque_limit, d.torque_limit),
-        joint_lower: v(s.joint_lower, d.joint_lower),
-        joint_upper: v(s.joint_upper, d.joint_upper),
-    };
-    Leg::new(params).map_err(|e| format!("[leg] {e}"))
+    Leg::new(s.apply(&LegParams::paper_default())).map_err(|e| format!("[leg] {e}"))
 }

@@ -134,10 +134,6 @@ struct LegParams {
     inner: leg_dynamics::LegParams<f64>,
 }
 
-fn vec3(v: Option<[f64; 3]>, default: Vector3<f64>) -> Vector3<f64> {
-    v.map_or(default, Vector3::from)
-}
-
 fn tuple3(v: &Vector3<f64>) -> (f64, f64, f64) {
     (v.x, v.y, v.z)
 }
@@ -170,28 +166,29 @@ impl LegParams {
         joint_lower: Option<[f64; 3]>,
         joint_upper: Option<[f64; 3]>,
     ) -> PyResult<Self> {
-        let d = leg_dynamics::LegParams::<f64>::paper_default();
-        let inner = leg_dynamics::LegParams {
-            d1: d1.unwrap_or(d.d1),
-            a2: a2.unwrap_or(d.a2),
-            a3: a3.unwrap_or(d.a3),
-            r2: r2.unwrap_or(d.r2),
-            r3: r3.unwrap_or(d.r3),
-            m1: m1.unwrap_or(d.m1),
-            m2: m2.unwrap_or(d.m2),
-            m3: m3.unwrap_or(d.m3),
-            inertia1: vec3(inertia1, d.inertia1),
-            inertia2: vec3(inertia2, d.inertia2),
-            inertia3: vec3(inertia3, d.inertia3),
-            gravity: vec3(gravity, d.gravity),
-            armature: vec3(armature, d.armature),
-            viscous: vec3(viscous, d.viscous),
-            coulomb: vec3(coulomb, d.coulomb),
-            friction_smoothing: friction_smoothing.unwrap_or(d.friction_smoothing),
-            torque_limit: vec3(torque_limit, d.torque_limit),
-            joint_lower: vec3(joint_lower, d.joint_lower),
-            joint_upper: vec3(joint_upper, d.joint_upper),
+        let overrides = leg_sim::scenario::LegOverrides {
+            preset: None,
+            d1,
+            a2,
+            a3,
+            r2,
+            r3,
+            m1,
+            m2,
+            m3,
+            inertia1,
+            inertia2,
+            inertia3,
+            gravity,
+            armature,
+            viscous,
+            coulomb,
+            friction_smoothing,
+            torque_limit,
+            joint_lower,
+            joint_upper,
         };
+        let inner = overrides.apply(&leg_dynamics::LegParams::paper_default());
         inner.validate().map_err(value_error)?;
         Ok(Self { inner })
     }
