@@ -11,7 +11,9 @@ use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use leg_dynamics::control::{
     ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
 };
-use leg_dynamics::{Leg, Model, Real};
+use leg_dynamics::lanes::to_lanes;
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, LegLanes, Model, Real};
 use quadleg_benches::sample_state;
 
 fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
@@ -55,6 +57,9 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
             })
         });
     }
+    lanes_bench::<T, 2>(&mut group, &leg, [q, qd, tau]);
+    lanes_bench::<T, 4>(&mut group, &leg, [q, qd, tau]);
+    lanes_bench::<T, 6>(&mut group, &leg, [q, qd, tau]);
     group.bench_function("all_of_d_c_g_j_one_configuration", |b| {
         b.iter(|| {
             let at = leg.at(black_box(&q));
@@ -67,6 +72,26 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
         })
     });
     group.finish();
+}
+
+/// Forward dynamics of `N` states in lockstep, half of the lanes full and half simplified,
+/// as the study advances its runs: the time per call divided by `N` is the cost of a state.
+fn lanes_bench<T: Real, const N: usize>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    leg: &Leg<T>,
+    [q, qd, tau]: [Vector3<T>; 3],
+) {
+    let models = core::array::from_fn(|i| [Model::Full, Model::Simplified][i % 2]);
+    let lanes = black_box(LegLanes::<T, N>::splat(leg, models));
+    let spread = |v: Vector3<T>| core::array::from_fn(|i| v * T::cast_f64(1.0 + 0.01 * i as f64));
+    let (q, qd, tau) = (
+        to_lanes(&spread(q)),
+        to_lanes(&spread(qd)),
+        to_lanes(&spread(tau)),
+    );
+    group.bench_function(format!("forward_dynamics_{N}_lanes"), |b| {
+        b.iter(|| lanes.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau)))
+    });
 }
 
 /// One controller's step, monomorphised so that the law inlines as it would in firmware.

@@ -2,8 +2,8 @@
 
 use nalgebra::Vector3;
 
-use crate::leg::Leg;
-use crate::scalar::Real;
+use crate::leg::{Coefficients, Leg};
+use crate::scalar::{Arithmetic, Real};
 
 /// Sines and cosines of a configuration: `sᵢ = sin qᵢ`, `cᵢ = cos qᵢ`,
 /// `s23 = sin(q2 + q3)`, `c23 = cos(q2 + q3)` (the last two by the angle-sum identities,
@@ -35,16 +35,18 @@ impl<T: Real> JointTrig<T> {
     pub fn new(q: &Vector3<T>) -> Self {
         Self::with_yaw(q, true)
     }
+}
 
+impl<S: Arithmetic> JointTrig<S> {
     /// As [`JointTrig::new`], but with `s1 = c1 = NaN` unless `yaw`, so that a use of the
     /// yaw angle's sine or cosine where it was skipped would show.
     #[inline(always)]
-    fn with_yaw(q: &Vector3<T>, yaw: bool) -> Self {
-        let ([s2, s3], [c2, c3]) = T::sin_cos2([q.y, q.z]);
+    pub(crate) fn with_yaw(q: &Vector3<S>, yaw: bool) -> Self {
+        let ([s2, s3], [c2, c3]) = S::sin_cos_of_pair(q.y, q.z);
         let (s1, c1) = if yaw {
-            q.x.sin_cos_fast()
+            q.x.sin_cos_of()
         } else {
-            let nan = T::cast_f64(f64::NAN);
+            let nan = S::constant(f64::NAN);
             (nan, nan)
         };
         Self {
@@ -106,26 +108,43 @@ impl<'a, T: Real> Configuration<'a, T> {
         self.leg
     }
 
+    /// The closed forms' view of this configuration.
+    #[inline(always)]
+    pub(crate) fn kernel(&self) -> Kernel<'a, T> {
+        Kernel {
+            k: &self.leg.k,
+            trig: self.trig,
+        }
+    }
+}
+
+/// What the closed forms of D, C q̇, G and the dynamics read: the leg's constants and the
+/// trigonometry of one configuration, in scalars or in lanes (the same code serves both).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kernel<'a, S> {
+    pub(crate) k: &'a Coefficients<S>,
+    pub(crate) trig: JointTrig<S>,
+}
+
+impl<S: Arithmetic> Kernel<'_, S> {
     /// `ρ3 = a2 c2 + r3 c23`: horizontal distance of link 3's centre of mass from the yaw
     /// axis (m).
     #[inline(always)]
-    pub(crate) fn rho3(&self) -> T {
-        let p = &self.leg.params;
-        p.a2 * self.trig.c2 + p.r3 * self.trig.c23
+    pub(crate) fn rho3(&self) -> S {
+        self.k.a2 * self.trig.c2 + self.k.r3 * self.trig.c23
     }
 
     /// `ζ3 = a2 s2 + r3 s23`: depth of link 3's centre of mass below joint 2 (m).
     #[inline(always)]
-    pub(crate) fn zeta3(&self) -> T {
-        let p = &self.leg.params;
-        p.a2 * self.trig.s2 + p.r3 * self.trig.s23
+    pub(crate) fn zeta3(&self) -> S {
+        self.k.a2 * self.trig.s2 + self.k.r3 * self.trig.s23
     }
 
     /// `(m2 ρ2 + m3 ρ3, m2 ζ2 + m3 ζ3)`: first moments of links 2 and 3 about joint 2,
     /// horizontal and vertical (kg m).
     #[inline(always)]
-    pub(crate) fn first_moments(&self) -> (T, T) {
-        let k = &self.leg.k;
+    pub(crate) fn first_moments(&self) -> (S, S) {
+        let k = self.k;
         let t = &self.trig;
         (
             k.moment_thigh * t.c2 + k.moment_shank * t.c23,

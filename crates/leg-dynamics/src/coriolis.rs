@@ -14,17 +14,17 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::configuration::Configuration;
+use crate::configuration::{Configuration, Kernel};
 use crate::leg::Leg;
-use crate::scalar::Real;
+use crate::scalar::{Arithmetic, Real};
 
-impl<T: Real> Configuration<'_, T> {
+impl<S: Arithmetic> Kernel<'_, S> {
     /// `(e2, e3, h)` of the module documentation (kg m²).
     #[inline(always)]
-    fn coriolis_coefficients(&self) -> (T, T, T) {
-        let k = &self.leg.k;
+    fn coriolis_coefficients(&self) -> (S, S, S) {
+        let k = self.k;
         let t = &self.trig;
-        let m3 = self.leg.params.m3;
+        let m3 = k.m3;
         let rho3 = self.rho3();
         let shank = k.alpha3 * t.s23 * t.c23;
         let e2 = k.alpha2 * t.s2 * t.c2 + shank + m3 * rho3 * self.zeta3();
@@ -32,12 +32,26 @@ impl<T: Real> Configuration<'_, T> {
         (e2, e3, k.h0 * t.s3)
     }
 
+    /// `C(q, q̇) q̇`; see [`Configuration::coriolis_torque`].
+    #[inline(always)]
+    pub(crate) fn coriolis_torque(&self, qd: &Vector3<S>) -> Vector3<S> {
+        let (e2, e3, h) = self.coriolis_coefficients();
+        let yaw_rate_sq = qd.x * qd.x;
+        Vector3::new(
+            -(qd.x + qd.x) * (e2 * qd.y + e3 * qd.z),
+            e2 * yaw_rate_sq - h * (qd.y + qd.y + qd.z) * qd.z,
+            e3 * yaw_rate_sq + h * qd.y * qd.y,
+        )
+    }
+}
+
+impl<T: Real> Configuration<'_, T> {
     /// The Coriolis matrix C(q, q̇) in Christoffel form (N m s/rad, 3×3), for the joint
     /// velocities `qd` (rad/s): `C_ij = Σ_k ½(∂D_ij/∂q_k + ∂D_ik/∂q_j − ∂D_jk/∂q_i) q̇_k`,
     /// so that `Ḋ − 2C` is skew-symmetric.
     #[inline]
     pub fn coriolis_matrix(&self, qd: &Vector3<T>) -> Matrix3<T> {
-        let (e2, e3, h) = self.coriolis_coefficients();
+        let (e2, e3, h) = self.kernel().coriolis_coefficients();
         #[rustfmt::skip]
         let c = Matrix3::new(
             -(e2 * qd.y + e3 * qd.z), -e2 * qd.x, -e3 * qd.x,
@@ -51,13 +65,7 @@ impl<T: Real> Configuration<'_, T> {
     /// `(−2 q̇1 (e2 q̇2 + e3 q̇3), e2 q̇1² − h (2 q̇2 + q̇3) q̇3, e3 q̇1² + h q̇2²)`.
     #[inline]
     pub fn coriolis_torque(&self, qd: &Vector3<T>) -> Vector3<T> {
-        let (e2, e3, h) = self.coriolis_coefficients();
-        let yaw_rate_sq = qd.x * qd.x;
-        Vector3::new(
-            -(qd.x + qd.x) * (e2 * qd.y + e3 * qd.z),
-            e2 * yaw_rate_sq - h * (qd.y + qd.y + qd.z) * qd.z,
-            e3 * yaw_rate_sq + h * qd.y * qd.y,
-        )
+        self.kernel().coriolis_torque(qd)
     }
 }
 

@@ -3,16 +3,24 @@
 
 use nalgebra::Vector3;
 
-use crate::configuration::Configuration;
+use crate::configuration::{Configuration, Kernel};
 use crate::leg::{Leg, Model};
-use crate::scalar::Real;
+use crate::scalar::{Arithmetic, Real};
+
+impl<S: Arithmetic> Kernel<'_, S> {
+    /// `C q̇ + G`; see [`Configuration::bias_torque`].
+    #[inline(always)]
+    pub(crate) fn bias_torque(&self, qd: &Vector3<S>) -> Vector3<S> {
+        self.coriolis_torque(qd) + self.gravity_torque()
+    }
+}
 
 impl<T: Real> Configuration<'_, T> {
     /// The bias torque `C(q, q̇) q̇ + G(q)` (N m): what the actuators must supply, beyond
     /// `D q̈`, to move the frictionless, unloaded leg.
     #[inline]
     pub fn bias_torque(&self, qd: &Vector3<T>) -> Vector3<T> {
-        self.coriolis_torque(qd) + self.gravity_torque()
+        self.kernel().bias_torque(qd)
     }
 
     /// Every torque but the inertial one, with the sign it has on the right of
@@ -25,7 +33,7 @@ impl<T: Real> Configuration<'_, T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        let mut tau = self.leg.friction_torque(qd);
+        let mut tau = self.leg.k.friction_torque(qd);
         if let Some(force) = f_ext {
             tau += self.foot_force_torque(force);
         }

@@ -18,8 +18,9 @@ impl<T: Real> Configuration<'_, T> {
     /// hip origin.
     #[inline]
     pub fn potential_energy(&self) -> T {
-        let (p_c, p_s) = self.first_moments();
-        let (g_r, _) = self.gravity_in_leg_plane();
+        let kernel = self.kernel();
+        let (p_c, p_s) = kernel.first_moments();
+        let (g_r, _) = kernel.gravity_in_leg_plane();
         self.leg.k.potential_0 - p_c * g_r - p_s * self.leg.params.gravity.z
     }
 }

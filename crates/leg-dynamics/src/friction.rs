@@ -2,8 +2,28 @@
 
 use nalgebra::Vector3;
 
-use crate::leg::Leg;
-use crate::scalar::Real;
+use crate::leg::{Coefficients, Leg};
+use crate::scalar::{Arithmetic, Real};
+
+impl<S: Arithmetic> Coefficients<S> {
+    /// `τ_f`; see [`Leg::friction_torque`].
+    #[inline(always)]
+    pub(crate) fn friction_torque(&self, qd: &Vector3<S>) -> Vector3<S> {
+        let (b, f) = (&self.viscous, &self.coulomb);
+        let viscous = Vector3::new(-(b.x * qd.x), -(b.y * qd.y), -(b.z * qd.z));
+        if self.has_coulomb {
+            let s = self.inv_smoothing;
+            viscous
+                - Vector3::new(
+                    f.x * (qd.x * s).tanh_of(),
+                    f.y * (qd.y * s).tanh_of(),
+                    f.z * (qd.z * s).tanh_of(),
+                )
+        } else {
+            viscous
+        }
+    }
+}
 
 impl<T: Real> Leg<T> {
     /// The friction torque `τ_f = −b q̇ − f_c tanh(q̇/ω_s)` (N m, 3) acting on the joints at
@@ -11,18 +31,6 @@ impl<T: Real> Leg<T> {
     /// (f_c) and `friction_smoothing` (ω_s). It never adds energy: `τ_fᵀ q̇ ≤ 0`.
     #[inline]
     pub fn friction_torque(&self, qd: &Vector3<T>) -> Vector3<T> {
-        let p = &self.params;
-        let viscous = -p.viscous.component_mul(qd);
-        if self.k.has_coulomb {
-            let s = self.k.inv_smoothing;
-            viscous
-                - Vector3::new(
-                    p.coulomb.x * (qd.x * s).tanh(),
-                    p.coulomb.y * (qd.y * s).tanh(),
-                    p.coulomb.z * (qd.z * s).tanh(),
-                )
-        } else {
-            viscous
-        }
+        self.k.friction_torque(qd)
     }
 }

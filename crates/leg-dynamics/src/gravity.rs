@@ -2,23 +2,40 @@
 
 use nalgebra::Vector3;
 
-use crate::configuration::Configuration;
+use crate::configuration::{Configuration, Kernel};
 use crate::leg::Leg;
-use crate::scalar::Real;
+use crate::scalar::{Arithmetic, Real};
 
-impl<T: Real> Configuration<'_, T> {
+impl<S: Arithmetic> Kernel<'_, S> {
     /// Components of gravity in the leg's vertical plane and across it (m/s²):
     /// `g_r = c1 g_x + s1 g_y`, `g_t = c1 g_y − s1 g_x`.
     #[inline(always)]
-    pub(crate) fn gravity_in_leg_plane(&self) -> (T, T) {
-        if self.leg.k.level_gravity {
-            return (T::zero(), T::zero());
+    pub(crate) fn gravity_in_leg_plane(&self) -> (S, S) {
+        if self.k.level_gravity {
+            let zero = S::constant(0.0);
+            return (zero, zero);
         }
-        let g = &self.leg.params.gravity;
+        let g = &self.k.gravity;
         let t = &self.trig;
         (t.c1 * g.x + t.s1 * g.y, t.c1 * g.y - t.s1 * g.x)
     }
 
+    /// G(q); see [`Configuration::gravity_torque`].
+    #[inline(always)]
+    pub(crate) fn gravity_torque(&self) -> Vector3<S> {
+        let (p_c, p_s) = self.first_moments();
+        let (g_r, g_t) = self.gravity_in_leg_plane();
+        let g_z = self.k.gravity.z;
+        let t = &self.trig;
+        Vector3::new(
+            -p_c * g_t,
+            p_s * g_r - p_c * g_z,
+            self.k.moment_shank * (t.s23 * g_r - t.c23 * g_z),
+        )
+    }
+}
+
+impl<T: Real> Configuration<'_, T> {
     /// The gravity torque G(q) (N m, 3) for the gravity vector `g` of the parameters (in H):
     /// with the first moments `P_c = (m2 r2 + m3 a2) c2 + m3 r3 c23` and
     /// `P_s = (m2 r2 + m3 a2) s2 + m3 r3 s23`,
@@ -26,15 +43,7 @@ impl<T: Real> Configuration<'_, T> {
     /// For level gravity `(0, 0, g_z)`: `G1 = 0`, `G2 = −g_z P_c`, `G3 = −g_z m3 r3 c23`.
     #[inline]
     pub fn gravity_torque(&self) -> Vector3<T> {
-        let (p_c, p_s) = self.first_moments();
-        let (g_r, g_t) = self.gravity_in_leg_plane();
-        let g_z = self.leg.params.gravity.z;
-        let t = &self.trig;
-        Vector3::new(
-            -p_c * g_t,
-            p_s * g_r - p_c * g_z,
-            self.leg.k.moment_shank * (t.s23 * g_r - t.c23 * g_z),
-        )
+        self.kernel().gravity_torque()
     }
 }
 

@@ -33,6 +33,8 @@ pub struct Leg<T> {
 /// Parameter combinations of SPEC §3, with `ρ3 = a2 c2 + r3 c23`:
 /// `D11 = d11_0 + α2 c2² + α3 c23² + m3 ρ3²`, `D22 = d22_0 + 2 h0 c3`,
 /// `D23 = d23_0 + h0 c3`, `D33 = d33`.
+/// Also the parameters the closed forms read directly, so that the constants of lanes of
+/// legs ([`crate::LegLanes`]) are this same type with lanes for scalars.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Coefficients<T> {
     /// `I1zz + I2xx + I3xx + arm1`.
@@ -62,6 +64,18 @@ pub(crate) struct Coefficients<T> {
     pub has_coulomb: bool,
     /// `1/ω_s`.
     pub inv_smoothing: T,
+    /// `m3`.
+    pub m3: T,
+    /// `a2`.
+    pub a2: T,
+    /// `r3`.
+    pub r3: T,
+    /// Gravity in H (m/s²).
+    pub gravity: Vector3<T>,
+    /// Viscous friction `b` per joint (N m s/rad).
+    pub viscous: Vector3<T>,
+    /// Coulomb friction `f_c` per joint (N m).
+    pub coulomb: Vector3<T>,
 }
 
 impl<T: Real> Leg<T> {
@@ -100,6 +114,12 @@ impl<T: Real> Leg<T> {
             level_gravity: p.gravity.x == T::zero() && p.gravity.y == T::zero(),
             has_coulomb: p.coulomb.iter().any(|c| *c != T::zero()),
             inv_smoothing: T::one() / p.friction_smoothing,
+            m3: p.m3,
+            a2: p.a2,
+            r3: p.r3,
+            gravity: p.gravity,
+            viscous: p.viscous,
+            coulomb: p.coulomb,
         };
         Self { params, k }
     }

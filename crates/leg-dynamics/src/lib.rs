@@ -12,6 +12,8 @@
 //!   `--no-default-features --features libm`.
 //! - Every quantity of a configuration shares one evaluation of its sines and cosines:
 //!   [`Leg::at`] returns a [`Configuration`].
+//! - Independent states (a simulation's plants, a batch) can be evaluated in lockstep,
+//!   `N` lanes wide, with [`LegLanes`]: the same formulas, one chain of SIMD operations.
 //!
 //! ```
 //! use leg_dynamics::{Leg, Model};
@@ -56,6 +58,7 @@ mod error;
 mod friction;
 mod gravity;
 mod kinematics;
+pub mod lanes;
 mod leg;
 mod mass_matrix;
 mod params;
@@ -64,9 +67,10 @@ mod scalar;
 pub use configuration::{Configuration, JointTrig};
 pub use error::LegError;
 pub use kinematics::KneeBend;
+pub use lanes::{Lanes, LegLanes};
 pub use leg::{Leg, Model};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
-pub use scalar::Real;
+pub use scalar::{Arithmetic, Real};
 
 pub use nalgebra;

@@ -2,9 +2,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::configuration::Configuration;
+use crate::configuration::{Configuration, Kernel};
 use crate::leg::Leg;
-use crate::scalar::Real;
+use crate::scalar::{Arithmetic, Real};
 
 /// The mass matrix in its block structure: yaw decouples from the pitch joints
 /// (`D12 = D13 = 0`), leaving a scalar and a symmetric 2×2 block (kg m²).
@@ -39,10 +39,12 @@ impl<T: Real> MassMatrix<T> {
         );
         d
     }
+}
 
+impl<S: Arithmetic> MassMatrix<S> {
     /// `D v`.
     #[inline]
-    pub fn mul(&self, v: &Vector3<T>) -> Vector3<T> {
+    pub fn mul(&self, v: &Vector3<S>) -> Vector3<S> {
         Vector3::new(
             self.d11 * v.x,
             self.d22 * v.y + self.d23 * v.z,
@@ -58,13 +60,32 @@ impl<T: Real> MassMatrix<T> {
     /// where a textbook LDLᵀ chains two dependent divisions.
     /// A D that is not positive definite gives non-finite components.
     #[inline]
-    pub fn solve(&self, b: &Vector3<T>) -> Vector3<T> {
-        let inv_det = T::one() / (self.d22 * self.d33 - self.d23 * self.d23);
+    pub fn solve(&self, b: &Vector3<S>) -> Vector3<S> {
+        let inv_det = S::constant(1.0) / (self.d22 * self.d33 - self.d23 * self.d23);
         Vector3::new(
             b.x / self.d11,
             (self.d33 * b.y - self.d23 * b.z) * inv_det,
             (self.d22 * b.z - self.d23 * b.y) * inv_det,
         )
+    }
+}
+
+impl<S: Arithmetic> Kernel<'_, S> {
+    /// D's entries; see [`Configuration::mass_matrix_structured`].
+    #[inline(always)]
+    pub(crate) fn mass_matrix(&self) -> MassMatrix<S> {
+        let k = self.k;
+        let t = &self.trig;
+        let rho3 = self.rho3();
+        let h = k.h0 * t.c3;
+        MassMatrix {
+            // Summed as a tree: two levels of additions instead of a chain of three.
+            d11: (k.d11_0 + k.alpha2 * t.c2 * t.c2)
+                + (k.alpha3 * t.c23 * t.c23 + k.m3 * rho3 * rho3),
+            d22: k.d22_0 + h + h,
+            d23: k.d23_0 + h,
+            d33: k.d33,
+        }
     }
 }
 
@@ -76,18 +97,7 @@ impl<T: Real> Configuration<'_, T> {
     /// with `ρ3 = a2 c2 + r3 c23`.
     #[inline]
     pub fn mass_matrix_structured(&self) -> MassMatrix<T> {
-        let k = &self.leg.k;
-        let t = &self.trig;
-        let rho3 = self.rho3();
-        let h = k.h0 * t.c3;
-        MassMatrix {
-            // Summed as a tree: two levels of additions instead of a chain of three.
-            d11: (k.d11_0 + k.alpha2 * t.c2 * t.c2)
-                + (k.alpha3 * t.c23 * t.c23 + self.leg.params.m3 * rho3 * rho3),
-            d22: k.d22_0 + h + h,
-            d23: k.d23_0 + h,
-            d33: k.d33,
-        }
+        self.kernel().mass_matrix()
     }
 
     /// The mass matrix D(q) (kg m², 3×3, symmetric positive definite); see

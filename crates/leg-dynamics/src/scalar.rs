@@ -12,19 +12,56 @@
 // The kernels' coefficients are quoted as their sources print them.
 #![allow(clippy::excessive_precision)]
 
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
 use nalgebra::RealField;
 
-mod sealed {
+pub(crate) mod sealed {
     pub trait Sealed {}
     impl Sealed for f32 {}
     impl Sealed for f64 {}
+}
+
+/// The arithmetic the closed forms of D, C q̇, G and the dynamics are written in: a [`Real`]
+/// scalar, or [`crate::Lanes`] of them evaluated in lockstep. Sealed: implemented for `f32`,
+/// `f64` and their lanes only.
+///
+/// The method names differ from nalgebra's so that a [`Real`] never sees two candidates.
+pub trait Arithmetic:
+    Copy
+    + PartialEq
+    + Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + sealed::Sealed
+{
+    /// An `f64` constant (in every lane).
+    fn constant(x: f64) -> Self;
+
+    /// `(sin x, cos x)`, accurate to about one ulp.
+    fn sin_cos_of(self) -> (Self, Self);
+
+    /// `([sin a, sin b], [cos a, cos b])`, evaluated together.
+    fn sin_cos_of_pair(a: Self, b: Self) -> ([Self; 2], [Self; 2]);
+
+    /// `tanh x`.
+    fn tanh_of(self) -> Self;
 }
 
 /// A real scalar the leg model is computed in: implemented for `f32` and `f64` only.
 ///
 /// It adds to nalgebra's [`RealField`] a fast `sin_cos` and lossless-enough conversion of
 /// `f64` constants.
-pub trait Real: RealField + Copy + sealed::Sealed {
+pub trait Real: RealField + Copy + Arithmetic + sealed::Sealed {
     /// Largest |x| (rad) for which the fast reduction is used.
     const FAST_TRIG_LIMIT: f64;
 
@@ -38,7 +75,18 @@ pub trait Real: RealField + Copy + sealed::Sealed {
     fn sin_cos3(x: [Self; 3]) -> ([Self; 3], [Self; 3]);
 
     /// `(sin x, cos x)` of two angles at once (rad): one pass of two SIMD lanes.
-    fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]);
+    #[inline(always)]
+    fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+        Self::sin_cos_n(x)
+    }
+
+    /// `(sin x, cos x)` of `N` angles at once (rad), the same kernel in every lane: each
+    /// result is bit for bit the one a single evaluation gives.
+    fn sin_cos_n<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]);
+
+    /// `a` if `choose_a`, else `b`, by bit masks rather than a branch, so that a choice per
+    /// SIMD lane stays in the SIMD registers.
+    fn choose(choose_a: bool, a: Self, b: Self) -> Self;
 
     /// `(sin x, cos x)` of one angle (rad), accurate to about one ulp.
     fn sin_cos_fast(self) -> (Self, Self) {
@@ -46,6 +94,33 @@ pub trait Real: RealField + Copy + sealed::Sealed {
         (s[0], c[0])
     }
 }
+
+macro_rules! scalar_arithmetic {
+    ($($float:ty),*) => {$(
+        impl Arithmetic for $float {
+            #[inline(always)]
+            fn constant(x: f64) -> Self {
+                <$float as Real>::cast_f64(x)
+            }
+
+            #[inline(always)]
+            fn sin_cos_of(self) -> (Self, Self) {
+                self.sin_cos_fast()
+            }
+
+            #[inline(always)]
+            fn sin_cos_of_pair(a: Self, b: Self) -> ([Self; 2], [Self; 2]) {
+                <$float as Real>::sin_cos2([a, b])
+            }
+
+            #[inline(always)]
+            fn tanh_of(self) -> Self {
+                <$float as nalgebra::ComplexField>::tanh(self)
+            }
+        }
+    )*};
+}
+scalar_arithmetic!(f32, f64);
 
 /// Shorthand for converting a constant into the generic scalar.
 #[inline(always)]
@@ -91,20 +166,29 @@ impl Real for f64 {
     }
 
     #[inline(always)]
-    fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-        if x[0].abs() <= Self::FAST_TRIG_LIMIT && x[1].abs() <= Self::FAST_TRIG_LIMIT {
-            let (a, b) = (sin_cos_f64_reduced(x[0]), sin_cos_f64_reduced(x[1]));
-            ([a.0, b.0], [a.1, b.1])
+    fn choose(choose_a: bool, a: Self, b: Self) -> Self {
+        let mask = u64::from(choose_a).wrapping_neg();
+        Self::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+    }
+
+    #[inline(always)]
+    fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        let limit = Self::FAST_TRIG_LIMIT;
+        let mut s = x;
+        let mut c = x;
+        if x.iter().all(|v| v.abs() <= limit) {
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                (*s, *c) = sin_cos_f64_reduced(v);
+            }
         } else {
-            let f = |v: f64| {
-                (
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                (*s, *c) = (
                     <f64 as nalgebra::ComplexField>::sin(v),
                     <f64 as nalgebra::ComplexField>::cos(v),
-                )
-            };
-            let (a, b) = (f(x[0]), f(x[1]));
-            ([a.0, b.0], [a.1, b.1])
+                );
+            }
         }
+        (s, c)
     }
 }
 
@@ -170,21 +254,29 @@ impl Real for f32 {
     }
 
     #[inline(always)]
-    fn sin_cos2(x: [f32; 2]) -> ([f32; 2], [f32; 2]) {
-        if x[0].abs() <= Self::FAST_TRIG_LIMIT as f32 && x[1].abs() <= Self::FAST_TRIG_LIMIT as f32
-        {
-            let (a, b) = (sin_cos_f32_reduced(x[0]), sin_cos_f32_reduced(x[1]));
-            ([a.0, b.0], [a.1, b.1])
+    fn choose(choose_a: bool, a: Self, b: Self) -> Self {
+        let mask = u32::from(choose_a).wrapping_neg();
+        Self::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+    }
+
+    #[inline(always)]
+    fn sin_cos_n<const N: usize>(x: [f32; N]) -> ([f32; N], [f32; N]) {
+        let limit = Self::FAST_TRIG_LIMIT as f32;
+        let mut s = x;
+        let mut c = x;
+        if x.iter().all(|v| v.abs() <= limit) {
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                (*s, *c) = sin_cos_f32_reduced(v);
+            }
         } else {
-            let f = |v: f32| {
-                (
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                (*s, *c) = (
                     <f32 as nalgebra::ComplexField>::sin(v),
                     <f32 as nalgebra::ComplexField>::cos(v),
-                )
-            };
-            let (a, b) = (f(x[0]), f(x[1]));
-            ([a.0, b.0], [a.1, b.1])
+                );
+            }
         }
+        (s, c)
     }
 }
 

@@ -113,6 +113,25 @@ proptest! {
     }
 
     #[test]
+    fn lanes_equal_scalar_calls(
+        legs in (leg(), leg_with_friction(), leg()),
+        q in proptest::array::uniform3(angles()),
+        qd in proptest::array::uniform3(velocities()),
+        tau in proptest::array::uniform3(accelerations()),
+    ) {
+        use leg_dynamics::lanes::{from_lanes, to_lanes};
+        let legs = [&legs.0, &legs.1, &legs.2];
+        let models = [Model::Full, Model::Simplified, Model::Full];
+        let lanes = leg_dynamics::LegLanes::new(legs, models);
+        let qdd = from_lanes(&lanes.forward_dynamics(&to_lanes(&q), &to_lanes(&qd), &to_lanes(&tau)));
+        for i in 0..3 {
+            let scalar = legs[i].forward_dynamics(&q[i], &qd[i], &tau[i], None, models[i]);
+            // Equal, not close: the lanes run the scalar formulas operation for operation.
+            prop_assert_eq!(qdd[i], scalar, "lane {}", i);
+        }
+    }
+
+    #[test]
     fn f32_matches_f64(leg in leg(), q in angles(), qd in velocities(), tau in accelerations()) {
         let leg32 = leg_dynamics::Leg::<f32>::new(leg_dynamics::LegParams {
             d1: leg.params().d1 as f32, a2: leg.params().a2 as f32, a3: leg.params().a3 as f32,
