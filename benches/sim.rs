@@ -10,6 +10,7 @@ use indicatif::ProgressBar;
 use leg_dynamics::control::PdGains;
 use leg_dynamics::{Leg, Model};
 use leg_sim::montecarlo::{self, Spread};
+use leg_sim::study::study_steps;
 use leg_sim::{LoopConfig, Plant, State, paper_study};
 use quadleg_benches::sample_state;
 
@@ -26,6 +27,9 @@ fn sim(c: &mut Criterion) {
     let gains = PdGains::paper_default();
     group.bench_function("reproduce_computation", |b| {
         b.iter(|| paper_study(black_box(&leg), &gains, LoopConfig::default()))
+    });
+    group.bench_function("study_steps", |b| {
+        b.iter(|| study_steps(black_box(&leg), &gains, LoopConfig::default()))
     });
     group.bench_function("montecarlo_100_samples", |b| {
         b.iter(|| {

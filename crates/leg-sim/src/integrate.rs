@@ -1,8 +1,9 @@
 //! Integration of the plant between control ticks, under a torque held constant
 //! (zero-order hold).
 
+use leg_dynamics::lanes::{from_lanes, to_lanes};
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{Leg, Model};
+use leg_dynamics::{Arithmetic, Lanes, Leg, LegLanes, Model};
 
 /// The leg's state `(q, q̇)` (rad, rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -224,63 +225,112 @@ impl Plant<'_> {
         force: Option<&Vector3<f64>>,
         h: f64,
     ) -> State {
-        let shifted = |k: &(Vector3<f64>, Vector3<f64>), c: f64| State {
-            q: s.q + k.0 * c,
-            qd: s.qd + k.1 * c,
-        };
-        let k1 = self.derivative_with(s, tau, force);
-        let k2 = self.derivative_with(&shifted(&k1, h / 2.0), tau, force);
-        let k3 = self.derivative_with(&shifted(&k2, h / 2.0), tau, force);
-        let k4 = self.derivative_with(&shifted(&k3, h), tau, force);
-        State {
-            q: s.q + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * (h / 6.0),
-            qd: s.qd + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * (h / 6.0),
-        }
+        let (q, qd) = rk4(&s.q, &s.qd, h, |q, qd| {
+            self.leg.forward_dynamics(q, qd, tau, force, self.model)
+        });
+        State { q, qd }
     }
 }
 
-/// Two plants advanced together, stage by stage: the two forward-dynamics chains of RK4 are
-/// independent, so a core with out-of-order execution overlaps their latency. The result is
-/// bit-for-bit what [`Plant::advance`] gives for each plant alone.
-pub fn advance_pair(
-    plants: [&Plant<'_>; 2],
-    states: [&State; 2],
-    torques: [&Vector3<f64>; 2],
-    t: f64,
-    period: f64,
-    integrator: Integrator,
-) -> [State; 2] {
-    let Integrator::Rk4 { substeps } = integrator else {
-        return [0, 1].map(|i| plants[i].advance(states[i], torques[i], t, period, integrator));
+/// One classical RK4 step of length `h` of `q̈ = f(q, q̇)` from `(q, q̇)`, in scalars or in
+/// lanes: the same operations either way, so a lane's step is bit for bit the scalar one.
+#[inline(always)]
+fn rk4<S: Arithmetic>(
+    q: &Vector3<S>,
+    qd: &Vector3<S>,
+    h: f64,
+    f: impl Fn(&Vector3<S>, &Vector3<S>) -> Vector3<S>,
+) -> (Vector3<S>, Vector3<S>) {
+    let (half, sixth, two, full) = (
+        S::constant(h / 2.0),
+        S::constant(h / 6.0),
+        S::constant(2.0),
+        S::constant(h),
+    );
+    let k1 = (*qd, f(q, qd));
+    let stage = |k: &(Vector3<S>, Vector3<S>), c: S| {
+        let (qs, qds) = (q + k.0 * c, qd + k.1 * c);
+        (qds, f(&qs, &qds))
     };
-    let n = substeps.max(1);
-    let h = period / f64::from(n);
-    let forces = plants.map(|p| p.foot_force_at(t));
-    let mut s = [*states[0], *states[1]];
-    for _ in 0..n {
-        let derivative =
-            |i: usize, x: &State| plants[i].derivative_with(x, torques[i], forces[i].as_ref());
-        let shifted = |x: &State, k: &(Vector3<f64>, Vector3<f64>), c: f64| State {
-            q: x.q + k.0 * c,
-            qd: x.qd + k.1 * c,
-        };
-        let k1 = [derivative(0, &s[0]), derivative(1, &s[1])];
-        let k2 = [
-            derivative(0, &shifted(&s[0], &k1[0], h / 2.0)),
-            derivative(1, &shifted(&s[1], &k1[1], h / 2.0)),
-        ];
-        let k3 = [
-            derivative(0, &shifted(&s[0], &k2[0], h / 2.0)),
-            derivative(1, &shifted(&s[1], &k2[1], h / 2.0)),
-        ];
-        let k4 = [
-            derivative(0, &shifted(&s[0], &k3[0], h)),
-            derivative(1, &shifted(&s[1], &k3[1], h)),
-        ];
-        s = [0, 1].map(|i| State {
-            q: s[i].q + (k1[i].0 + (k2[i].0 + k3[i].0) * 2.0 + k4[i].0) * (h / 6.0),
-            qd: s[i].qd + (k1[i].1 + (k2[i].1 + k3[i].1) * 2.0 + k4[i].1) * (h / 6.0),
-        });
+    let k2 = stage(&k1, half);
+    let k3 = stage(&k2, half);
+    let k4 = stage(&k3, full);
+    (
+        q + (k1.0 + (k2.0 + k3.0) * two + k4.0) * sixth,
+        qd + (k1.1 + (k2.1 + k3.1) * two + k4.1) * sixth,
+    )
+}
+
+/// `N` plants advanced together, in lockstep: RK4 on `N` lanes of [`LegLanes`], so that
+/// the `N` chains of forward dynamics become one chain of SIMD operations instead of `N`
+/// chains each waiting on its own latency. Each plant's result is bit for bit what
+/// [`Plant::advance`] gives it alone.
+#[derive(Debug, Clone, Copy)]
+pub struct PlantLanes<'a, const N: usize> {
+    plants: [Plant<'a>; N],
+    lanes: LegLanes<f64, N>,
+}
+
+impl<'a, const N: usize> PlantLanes<'a, N> {
+    /// The plants, lane `i` being `plants[i]`.
+    pub fn new(plants: [Plant<'a>; N]) -> Self {
+        Self {
+            plants,
+            lanes: LegLanes::new(plants.map(|p| p.leg), plants.map(|p| p.model)),
+        }
     }
-    s
+
+    /// The plants.
+    pub fn plants(&self) -> &[Plant<'a>; N] {
+        &self.plants
+    }
+
+    /// Advances each `states[i]` by `period` (s) from time `t` under the constant torque
+    /// `torques[i]`, as [`Plant::advance`]; in lockstep for RK4 without foot force, plant by
+    /// plant otherwise.
+    pub fn advance(
+        &self,
+        states: &[State; N],
+        torques: &[Vector3<f64>; N],
+        t: f64,
+        period: f64,
+        integrator: Integrator,
+    ) -> [State; N] {
+        let loaded = self.plants.iter().any(|p| p.foot_force_at(t).is_some());
+        let Integrator::Rk4 { substeps } = integrator else {
+            return self.one_by_one(states, torques, t, period, integrator);
+        };
+        if loaded {
+            return self.one_by_one(states, torques, t, period, integrator);
+        }
+        let n = substeps.max(1);
+        let h = period / f64::from(n);
+        let tau = to_lanes(torques);
+        let mut q: Vector3<Lanes<f64, N>> = to_lanes(&states.map(|s| s.q));
+        let mut qd = to_lanes(&states.map(|s| s.qd));
+        for _ in 0..n {
+            (q, qd) = rk4(&q, &qd, h, |q, qd| self.lanes.forward_dynamics(q, qd, &tau));
+        }
+        let (q, qd) = (from_lanes(&q), from_lanes(&qd));
+        let mut out = *states;
+        for ((o, q), qd) in out.iter_mut().zip(q).zip(qd) {
+            *o = State { q, qd };
+        }
+        out
+    }
+
+    fn one_by_one(
+        &self,
+        states: &[State; N],
+        torques: &[Vector3<f64>; N],
+        t: f64,
+        period: f64,
+        integrator: Integrator,
+    ) -> [State; N] {
+        let mut out = *states;
+        for ((o, plant), tau) in out.iter_mut().zip(&self.plants).zip(torques) {
+            *o = plant.advance(o, tau, t, period, integrator);
+        }
+        out
+    }
 }

@@ -4,7 +4,7 @@
 use leg_dynamics::control::{Controller, JointReference, JointState};
 use leg_dynamics::nalgebra::Vector3;
 
-use crate::integrate::{Integrator, Plant, State, advance_pair};
+use crate::integrate::{Integrator, Plant, PlantLanes, State};
 
 /// The most control ticks one run may have (10⁸: a day at 1 kHz), so that a mistyped
 /// duration is an error rather than an allocation the machine cannot make.
@@ -64,69 +64,54 @@ pub fn simulate<C: Controller<f64>>(
     ticks: usize,
     config: LoopConfig,
 ) -> Trajectory {
-    let period = 1.0 / config.rate;
-    let mut out = Trajectory {
-        t: Vec::with_capacity(ticks + 1),
-        q: Vec::with_capacity(ticks + 1),
-        qd: Vec::with_capacity(ticks + 1),
-        tau: Vec::with_capacity(ticks + 1),
-        q_des: Vec::with_capacity(ticks + 1),
-    };
-    let mut state = initial;
-    for k in 0..=ticks {
-        let t = k as f64 * period;
-        let r = reference(k, t);
-        let tau = controller
-            .torque(
-                &JointState {
-                    q: state.q,
-                    qd: state.qd,
-                },
-                &r,
-            )
-            .torque;
-        out.t.push(t);
-        out.q.push(state.q);
-        out.qd.push(state.qd);
-        out.tau.push(tau);
-        out.q_des.push(r.q);
-        if k < ticks {
-            state = plant.advance(&state, &tau, t, period, config.integrator);
-        }
-    }
-    out
+    let [run] = simulate_lanes(
+        [*plant],
+        controller,
+        |k, t| [reference(k, t)],
+        [initial],
+        ticks,
+        config,
+    );
+    run
 }
 
-/// [`simulate`] for two plants under the same controller and reference, advanced together so
-/// that their integrations overlap ([`advance_pair`]); each trajectory is bit-for-bit the
-/// one [`simulate`] gives alone.
-pub fn simulate_pair<C: Controller<f64>>(
-    plants: [&Plant<'_>; 2],
+/// [`simulate`] for `N` plants under one controller, advanced together in lockstep
+/// ([`PlantLanes`]), with the references of tick `k` (time `k / rate`) given, one per plant,
+/// by `reference(k, t)`. Each trajectory is bit for bit the one [`simulate`] gives alone.
+pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
+    plants: [Plant<'_>; N],
     controller: &C,
-    reference: impl Fn(usize, f64) -> JointReference<f64>,
-    initial: [State; 2],
+    reference: impl Fn(usize, f64) -> [JointReference<f64>; N],
+    initial: [State; N],
     ticks: usize,
     config: LoopConfig,
-) -> [Trajectory; 2] {
+) -> [Trajectory; N] {
     let period = 1.0 / config.rate;
-    let empty = || Trajectory {
+    let lanes = PlantLanes::new(plants);
+    let mut out = [(); N].map(|()| Trajectory {
         t: Vec::with_capacity(ticks + 1),
         q: Vec::with_capacity(ticks + 1),
         qd: Vec::with_capacity(ticks + 1),
         tau: Vec::with_capacity(ticks + 1),
         q_des: Vec::with_capacity(ticks + 1),
-    };
-    let mut out = [empty(), empty()];
+    });
     let mut states = initial;
     for k in 0..=ticks {
         let t = k as f64 * period;
-        let r = reference(k, t);
-        let taus = states.map(|s| {
-            controller
-                .torque(&JointState { q: s.q, qd: s.qd }, &r)
-                .torque
-        });
-        for ((trajectory, state), tau) in out.iter_mut().zip(&states).zip(&taus) {
+        let references = reference(k, t);
+        let mut taus = [Vector3::zeros(); N];
+        for (((trajectory, state), r), tau) in
+            out.iter_mut().zip(&states).zip(&references).zip(&mut taus)
+        {
+            *tau = controller
+                .torque(
+                    &JointState {
+                        q: state.q,
+                        qd: state.qd,
+                    },
+                    r,
+                )
+                .torque;
             trajectory.t.push(t);
             trajectory.q.push(state.q);
             trajectory.qd.push(state.qd);
@@ -134,14 +119,7 @@ pub fn simulate_pair<C: Controller<f64>>(
             trajectory.q_des.push(r.q);
         }
         if k < ticks {
-            states = advance_pair(
-                plants,
-                [&states[0], &states[1]],
-                [&taus[0], &taus[1]],
-                t,
-                period,
-                config.integrator,
-            );
+            states = lanes.advance(&states, &taus, t, period, config.integrator);
         }
     }
     out

@@ -9,7 +9,7 @@ use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{Leg, Model};
 
 use crate::integrate::{Plant, State};
-use crate::simulate::{LoopConfig, Trajectory, simulate, simulate_pair};
+use crate::simulate::{LoopConfig, Trajectory, simulate_lanes};
 
 /// One of the paper's manoeuvres, in degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,25 +146,42 @@ pub fn settle<C: Controller<f64>>(
     start: &Vector3<f64>,
     config: LoopConfig,
 ) -> State {
-    let mut state = State::at_rest(*start);
+    let [state] = settle_lanes([*plant], controller, [*q_d], [*start], config);
+    state
+}
+
+/// [`settle`] for `N` plants in lockstep, plant `i` holding `q_d[i]` from `start[i]`: each
+/// result is the one [`settle`] gives alone (a plant that is still stops changing while the
+/// others run on).
+pub fn settle_lanes<C: Controller<f64>, const N: usize>(
+    plants: [Plant<'_>; N],
+    controller: &C,
+    q_d: [Vector3<f64>; N],
+    start: [Vector3<f64>; N],
+    config: LoopConfig,
+) -> [State; N] {
+    let mut states = start.map(State::at_rest);
+    let mut still = [false; N];
+    let references = q_d.map(JointReference::hold);
     let ticks = (0.1 * config.rate).round().max(1.0) as usize;
     for _ in 0..300 {
-        let run = simulate(
-            plant,
-            controller,
-            |_, _| JointReference::hold(*q_d),
-            state,
-            ticks,
-            config,
-        );
-        let Some(end) = run.final_state() else { break };
-        let still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
-        state = end;
-        if still {
+        let runs = simulate_lanes(plants, controller, |_, _| references, states, ticks, config);
+        for ((state, still), run) in states.iter_mut().zip(&mut still).zip(&runs) {
+            if *still {
+                continue;
+            }
+            let Some(end) = run.final_state() else {
+                *still = true;
+                continue;
+            };
+            *still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
+            *state = end;
+        }
+        if still.iter().all(|s| *s) {
             break;
         }
     }
-    state
+    states
 }
 
 /// Where PD toward `q_d` holds the plant still: `q_d` for the simplified model,
@@ -207,80 +224,129 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
 }
 
 /// The six steps of the paper's study, without the timing.
+///
+/// The three manoeuvres on the two plants are six independent runs, advanced in lockstep
+/// ([`simulate_lanes`]) in two groups: manoeuvres 1 and 2 (four lanes, one AVX register of
+/// `f64`, two of SSE2) and manoeuvre 3 (two lanes). Lane `2m` of a group is a manoeuvre on the
+/// full plant, lane `2m + 1` on the simplified one. Each run is what
+/// [`simulate`](crate::simulate::simulate) gives it alone.
 pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
     let pd = Pd::new(leg, *gains);
-    let plants = [Model::Full, Model::Simplified].map(|model| Plant::unloaded(leg, model));
-    let ticks = (STEP_DURATION * config.rate).round() as usize;
     let mut steps = Vec::new();
-    for m in PAPER_MANOEUVRES {
-        let (from, to) = (radians(&m.from_deg), radians(&m.to_deg));
-        let mut starts = plants.map(|plant| {
-            settle(
-                &plant,
-                &pd,
-                &from,
-                &rest_point(&plant, gains, &from),
-                config,
-            )
-        });
-        for (step, start_cmd, target_deg, target) in [
-            (1u32, m.from_deg, m.to_deg, to),
-            (2, m.to_deg, m.from_deg, from),
-        ] {
-            let runs = simulate_pair(
-                [&plants[0], &plants[1]],
-                &pd,
-                |_, _| JointReference::hold(target),
-                starts,
-                ticks,
-                config,
-            );
-            let [full, simplified] = runs;
-            let diff = |a: &Vector3<f64>, b: &Vector3<f64>| degrees(&(a - b));
-            let end_diff = match (full.q.last(), simplified.q.last()) {
-                (Some(a), Some(b)) => diff(a, b),
-                _ => [f64::NAN; 3],
-            };
-            let predicted = pd_equilibrium(leg, gains, &target)
-                .map_or([f64::NAN; 3], |q_eq| degrees(&(q_eq - target)));
-            let mut max_abs = [0.0f64; 3];
-            for (a, b) in full.q.iter().zip(&simplified.q) {
-                for (j, d) in diff(a, b).iter().enumerate() {
-                    max_abs[j] = max_abs[j].max(d.abs());
-                }
-            }
-            let commanded_from = radians(&start_cmd);
-            let lag_ms = [0usize, 1, 2].map(|j| {
-                if (target[j] - commanded_from[j]).abs() < 1e-12 {
-                    return None;
-                }
-                let t90 = |run: &Trajectory, start: &State| {
-                    let qj: Vec<f64> = run.q.iter().map(|q| q[j]).collect();
-                    time_to_fraction(&run.t, &qj, start.q[j], target[j], 0.9)
-                };
-                Some((t90(&full, &starts[0])? - t90(&simplified, &starts[1])?) * 1e3)
-            });
-            let ends = [full.final_state(), simplified.final_state()];
-            steps.push(StepResult {
-                manoeuvre: m.number,
-                step,
-                from_deg: start_cmd,
-                to_deg: target_deg,
-                steady_state_diff_deg: end_diff,
-                predicted_steady_state_diff_deg: predicted,
-                max_abs_diff_deg: max_abs,
-                lag_ms,
-                full,
-                simplified,
-            });
-            for (start, end) in starts.iter_mut().zip(ends) {
-                if let Some(end) = end {
-                    *start = end;
-                }
+    steps.extend(manoeuvres_in_lockstep::<2, 4>(leg, gains, &pd, 0, config));
+    steps.extend(manoeuvres_in_lockstep::<1, 2>(leg, gains, &pd, 2, config));
+    steps
+}
+
+/// The two steps of the `M` manoeuvres from index `first` on, their `L = 2M` runs in
+/// lockstep.
+fn manoeuvres_in_lockstep<const M: usize, const L: usize>(
+    leg: &Leg<f64>,
+    gains: &PdGains<f64>,
+    pd: &Pd<f64>,
+    first: usize,
+    config: LoopConfig,
+) -> Vec<StepResult> {
+    debug_assert_eq!(L, 2 * M, "two runs per manoeuvre");
+    let models = [Model::Full, Model::Simplified];
+    let plants: [Plant<'_>; L] = core::array::from_fn(|i| Plant::unloaded(leg, models[i % 2]));
+    let manoeuvres: [Manoeuvre; L] = core::array::from_fn(|i| {
+        PAPER_MANOEUVRES
+            .get(first + i / 2)
+            .copied()
+            .unwrap_or(PAPER_MANOEUVRES[0])
+    });
+    let ticks = (STEP_DURATION * config.rate).round() as usize;
+    let from = manoeuvres.map(|m| radians(&m.from_deg));
+    let to = manoeuvres.map(|m| radians(&m.to_deg));
+    let rest: [Vector3<f64>; L] = core::array::from_fn(|i| rest_point(&plants[i], gains, &from[i]));
+    let mut starts = settle_lanes(plants, pd, from, rest, config);
+    let mut phases = Vec::new();
+    for (step, targets) in [(1u32, to), (2, from)] {
+        let references = targets.map(JointReference::hold);
+        let runs = simulate_lanes(plants, pd, |_, _| references, starts, ticks, config);
+        let ends = runs.each_ref().map(Trajectory::final_state);
+        phases.push((step, starts, targets, runs.map(Some)));
+        for (start, end) in starts.iter_mut().zip(ends) {
+            if let Some(end) = end {
+                *start = end;
             }
         }
     }
+    let mut steps = Vec::new();
+    for m in 0..M {
+        let (full, simplified) = (2 * m, 2 * m + 1);
+        for (step, starts, targets, runs) in &mut phases {
+            let mut take = |lane: usize| runs.get_mut(lane).and_then(Option::take);
+            let (Some(full_run), Some(simplified_run)) = (take(full), take(simplified)) else {
+                continue;
+            };
+            steps.push(step_result(
+                leg,
+                gains,
+                manoeuvres[full],
+                *step,
+                &targets[full],
+                [&starts[full], &starts[simplified]],
+                [full_run, simplified_run],
+            ));
+        }
+    }
     steps
+}
+
+/// The metrics of one step of manoeuvre `m` toward `target`, from the runs of the two plants
+/// started at `starts`.
+fn step_result(
+    leg: &Leg<f64>,
+    gains: &PdGains<f64>,
+    m: Manoeuvre,
+    step: u32,
+    target: &Vector3<f64>,
+    starts: [&State; 2],
+    [full, simplified]: [Trajectory; 2],
+) -> StepResult {
+    let (start_cmd, target_deg) = if step == 1 {
+        (m.from_deg, m.to_deg)
+    } else {
+        (m.to_deg, m.from_deg)
+    };
+    let diff = |a: &Vector3<f64>, b: &Vector3<f64>| degrees(&(a - b));
+    let end_diff = match (full.q.last(), simplified.q.last()) {
+        (Some(a), Some(b)) => diff(a, b),
+        _ => [f64::NAN; 3],
+    };
+    let predicted =
+        pd_equilibrium(leg, gains, target).map_or([f64::NAN; 3], |q_eq| degrees(&(q_eq - target)));
+    let mut max_abs = [0.0f64; 3];
+    for (a, b) in full.q.iter().zip(&simplified.q) {
+        for (j, d) in diff(a, b).iter().enumerate() {
+            max_abs[j] = max_abs[j].max(d.abs());
+        }
+    }
+    let commanded_from = radians(&start_cmd);
+    let lag_ms = [0usize, 1, 2].map(|j| {
+        if (target[j] - commanded_from[j]).abs() < 1e-12 {
+            return None;
+        }
+        let t90 = |run: &Trajectory, start: &State| {
+            let qj: Vec<f64> = run.q.iter().map(|q| q[j]).collect();
+            time_to_fraction(&run.t, &qj, start.q[j], target[j], 0.9)
+        };
+        Some((t90(&full, starts[0])? - t90(&simplified, starts[1])?) * 1e3)
+    });
+    StepResult {
+        manoeuvre: m.number,
+        step,
+        from_deg: start_cmd,
+        to_deg: target_deg,
+        steady_state_diff_deg: end_diff,
+        predicted_steady_state_diff_deg: predicted,
+        max_abs_diff_deg: max_abs,
+        lag_ms,
+        full,
+        simplified,
+    }
 }
 
 /// Median over 15 batches of the cost of one forward-dynamics evaluation of each model, on

@@ -3,7 +3,7 @@
 use leg_dynamics::control::{ControlOutput, Controller, JointReference, JointState, Pd, PdGains};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
-use leg_sim::simulate::simulate_pair;
+use leg_sim::simulate::simulate_lanes;
 use leg_sim::{Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, paper_study, simulate};
 
 /// A leg with viscous friction on the yaw joint only.
@@ -256,7 +256,7 @@ fn semi_implicit_euler_is_first_order_but_close() {
 }
 
 #[test]
-fn paired_simulation_is_bit_for_bit_the_single_one() {
+fn lockstep_simulation_is_bit_for_bit_the_single_one() {
     let leg = Leg::new(LegParams {
         viscous: Vector3::new(0.01, 0.02, 0.005),
         ..LegParams::paper_default()
@@ -271,19 +271,28 @@ fn paired_simulation_is_bit_for_bit_the_single_one() {
         State::at_rest(Vector3::new(0.0, 0.1, 1.4)),
         State::at_rest(Vector3::new(0.2, 0.0, 1.5)),
     ];
-    let target = Vector3::new(0.7, 0.4, 1.0);
-    let reference = |_, _| JointReference::hold(target);
+    let targets = [Vector3::new(0.7, 0.4, 1.0), Vector3::new(-0.3, 0.6, 0.8)];
+    let references = targets.map(JointReference::hold);
     let config = LoopConfig::default();
-    let paired = simulate_pair(
-        [&plants[0], &plants[1]],
-        &pd,
-        reference,
-        starts,
-        300,
-        config,
-    );
+    let together = simulate_lanes(plants, &pd, |_, _| references, starts, 300, config);
+    // The reference: the loop written out with the scalar controller and integrator.
     for i in 0..2 {
-        let alone = simulate(&plants[i], &pd, reference, starts[i], 300, config);
-        assert_eq!(paired[i], alone, "plant {i}");
+        let period = 1.0 / config.rate;
+        let mut state = starts[i];
+        for k in 0..=300 {
+            let t = k as f64 * period;
+            let tau = pd
+                .torque(
+                    &JointState {
+                        q: state.q,
+                        qd: state.qd,
+                    },
+                    &references[i],
+                )
+                .torque;
+            assert_eq!(together[i].q[k], state.q, "plant {i}, tick {k}");
+            assert_eq!(together[i].tau[k], tau, "plant {i}, tick {k}");
+            state = plants[i].advance(&state, &tau, t, period, config.integrator);
+        }
     }
 }
