@@ -192,6 +192,21 @@ impl Real for f64 {
     }
 }
 
+/// `a b + c`: fused (one rounding) where the target has FMA instructions, else a multiply
+/// and an add. Fusing shortens the kernels' dependency chains; results then differ from a
+/// build without FMA in the last bit.
+#[inline(always)]
+fn fma(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(feature = "std", target_feature = "fma"))]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(all(feature = "std", target_feature = "fma")))]
+    {
+        a * b + c
+    }
+}
+
 #[inline(always)]
 fn sin_cos_f64_reduced(x: f64) -> (f64, f64) {
     const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
@@ -212,23 +227,23 @@ fn sin_cos_f64_reduced(x: f64) -> (f64, f64) {
     const C5: f64 = 2.087_572_321_298_175e-9;
     const C6: f64 = -1.135_964_755_778_819_5e-11;
 
-    let shifted = x * FRAC_2_PI + ROUND;
+    let shifted = fma(x, FRAC_2_PI, ROUND);
     let k = shifted - ROUND;
     // The low mantissa bits of `shifted` hold k mod 2^51 in two's complement.
     let n = shifted.to_bits() as u32;
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let r = fma(-k, PIO2_LO, fma(-k, PIO2_HI, x));
     let z = r * r;
     // Estrin's scheme: the polynomials in z = r² evaluated as a tree, not Horner's chain,
     // which halves the latency of the longest dependency chain.
     let z2 = z * z;
     let z4 = z2 * z2;
-    let sin_poly = (S1 + z * S2) + z2 * (S3 + z * S4) + z4 * (S5 + z * S6);
-    let cos_poly = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
-    let sr = r + r * z * sin_poly;
+    let sin_poly = fma(z4, fma(z, S6, S5), fma(z2, fma(z, S4, S3), fma(z, S2, S1)));
+    let cos_poly = fma(z4, fma(z, C6, C5), fma(z2, fma(z, C4, C3), fma(z, C2, C1)));
+    let sr = fma(r * z, sin_poly, r);
     let hz = 0.5 * z;
     let one_minus_hz = 1.0 - hz;
     // fdlibm's compensation keeps 1 − z/2 accurate to the last bit.
-    let cr = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z2 * cos_poly);
+    let cr = one_minus_hz + fma(z2, cos_poly, (1.0 - one_minus_hz) - hz);
     quadrant!(n, sr, cr, f64, u64, 1u64 << 63)
 }
 
