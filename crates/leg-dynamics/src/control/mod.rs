@@ -187,17 +187,15 @@ fn nan_probe<T: Real>(v: &Vector3<T>) -> Vector3<T> {
     v - v
 }
 
-/// Clamps each component of `v` to `[lower, upper]` (finite inputs).
+/// Clamps each component of `v` to `[lower, upper]`; a NaN stays NaN.
+///
+/// Two independent selects rather than an if-else chain: each is one `maxsd`/`minsd` on
+/// x86 (whose NaN rule this order matches), with no branch.
 #[inline(always)]
 fn clamp<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> Vector3<T> {
     let one = |x: T, lo: T, hi: T| {
-        if x < lo {
-            lo
-        } else if x > hi {
-            hi
-        } else {
-            x
-        }
+        let above_lower = if x < lo { lo } else { x };
+        if above_lower > hi { hi } else { above_lower }
     };
     Vector3::new(
         one(v.x, lower.x, upper.x),
