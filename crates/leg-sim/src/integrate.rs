@@ -297,12 +297,16 @@ impl<'a, const N: usize> PlantLanes<'a, N> {
         integrator: Integrator,
     ) -> [State; N] {
         let loaded = self.plants.iter().any(|p| p.foot_force_at(t).is_some());
-        let Integrator::Rk4 { substeps } = integrator else {
-            return self.one_by_one(states, torques, t, period, integrator);
+        let substeps = match integrator {
+            Integrator::Rk4 { substeps } if !loaded => substeps,
+            _ => {
+                let mut out = *states;
+                for ((o, plant), tau) in out.iter_mut().zip(&self.plants).zip(torques) {
+                    *o = plant.advance(o, tau, t, period, integrator);
+                }
+                return out;
+            }
         };
-        if loaded {
-            return self.one_by_one(states, torques, t, period, integrator);
-        }
         let n = substeps.max(1);
         let h = period / f64::from(n);
         let tau = to_lanes(torques);
@@ -315,21 +319,6 @@ impl<'a, const N: usize> PlantLanes<'a, N> {
         let mut out = *states;
         for ((o, q), qd) in out.iter_mut().zip(q).zip(qd) {
             *o = State { q, qd };
-        }
-        out
-    }
-
-    fn one_by_one(
-        &self,
-        states: &[State; N],
-        torques: &[Vector3<f64>; N],
-        t: f64,
-        period: f64,
-        integrator: Integrator,
-    ) -> [State; N] {
-        let mut out = *states;
-        for ((o, plant), tau) in out.iter_mut().zip(&self.plants).zip(torques) {
-            *o = plant.advance(o, tau, t, period, integrator);
         }
         out
     }
