@@ -120,6 +120,10 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
     let (s, r) = (&state, &reference);
     let mut group = c.benchmark_group(format!("{scalar}/controllers"));
     step(&mut group, "pd", &Pd::new(&leg, gains), s, r);
+    // The law alone, no guard and no saturation: what the guard costs on top of it.
+    group.bench_function("pd_law_unguarded", |b| {
+        b.iter(|| gains.pd_torque(black_box(s), black_box(r)))
+    });
     for (name, model) in [("full", Model::Full), ("simplified", Model::Simplified)] {
         step(
             &mut group,
