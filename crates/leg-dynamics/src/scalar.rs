@@ -72,7 +72,12 @@ pub trait Real: RealField + Copy + Arithmetic + sealed::Sealed {
     fn as_f64(self) -> f64;
 
     /// `(sin x, cos x)` of three angles at once (rad), accurate to about one ulp.
-    fn sin_cos3(x: [Self; 3]) -> ([Self; 3], [Self; 3]);
+    #[inline(always)]
+    fn sin_cos3(x: [Self; 3]) -> ([Self; 3], [Self; 3]) {
+        let ([s1, s2], [c1, c2]) = Self::sin_cos2([x[0], x[1]]);
+        let ([s3, _], [c3, _]) = Self::sin_cos2([x[2], x[2]]);
+        ([s1, s2, s3], [c1, c2, c3])
+    }
 
     /// `(sin x, cos x)` of two angles at once (rad): one pass of two SIMD lanes.
     #[inline(always)]
@@ -128,6 +133,29 @@ pub(crate) fn lit<T: Real>(x: f64) -> T {
     <T as Real>::cast_f64(x)
 }
 
+/// `(sin, cos)` of each of `x` by the reduced `kernel` when every |x| is within
+/// [`Real::FAST_TRIG_LIMIT`] (one branch for all lanes, so that they vectorise), else by the
+/// platform's functions.
+#[inline(always)]
+fn sin_cos_each<F: Real, const N: usize>(
+    x: [F; N],
+    kernel: impl Fn(F) -> (F, F),
+) -> ([F; N], [F; N]) {
+    let limit = F::cast_f64(F::FAST_TRIG_LIMIT);
+    let mut s = x;
+    let mut c = x;
+    if x.iter().all(|v| v.abs() <= limit) {
+        for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+            (*s, *c) = kernel(v);
+        }
+    } else {
+        for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+            (*s, *c) = (v.sin(), v.cos());
+        }
+    }
+    (s, c)
+}
+
 /// Applies the quadrant `n mod 4` to `(sin r, cos r)`.
 macro_rules! quadrant {
     ($n:expr, $sr:expr, $cr:expr, $float:ty, $bits:ty, $sign:expr) => {{
@@ -159,13 +187,6 @@ impl Real for f64 {
     }
 
     #[inline(always)]
-    fn sin_cos3(x: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-        let ([s1, s2], [c1, c2]) = Self::sin_cos2([x[0], x[1]]);
-        let ([s3, _], [c3, _]) = Self::sin_cos2([x[2], x[2]]);
-        ([s1, s2, s3], [c1, c2, c3])
-    }
-
-    #[inline(always)]
     fn choose(choose_a: bool, a: Self, b: Self) -> Self {
         let mask = u64::from(choose_a).wrapping_neg();
         Self::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
@@ -173,22 +194,7 @@ impl Real for f64 {
 
     #[inline(always)]
     fn sin_cos_n<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-        let limit = Self::FAST_TRIG_LIMIT;
-        let mut s = x;
-        let mut c = x;
-        if x.iter().all(|v| v.abs() <= limit) {
-            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
-                (*s, *c) = sin_cos_f64_reduced(v);
-            }
-        } else {
-            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
-                (*s, *c) = (
-                    <f64 as nalgebra::ComplexField>::sin(v),
-                    <f64 as nalgebra::ComplexField>::cos(v),
-                );
-            }
-        }
-        (s, c)
+        sin_cos_each(x, sin_cos_f64_reduced)
     }
 }
 
@@ -262,13 +268,6 @@ impl Real for f32 {
     }
 
     #[inline(always)]
-    fn sin_cos3(x: [f32; 3]) -> ([f32; 3], [f32; 3]) {
-        let ([s1, s2], [c1, c2]) = Self::sin_cos2([x[0], x[1]]);
-        let ([s3, _], [c3, _]) = Self::sin_cos2([x[2], x[2]]);
-        ([s1, s2, s3], [c1, c2, c3])
-    }
-
-    #[inline(always)]
     fn choose(choose_a: bool, a: Self, b: Self) -> Self {
         let mask = u32::from(choose_a).wrapping_neg();
         Self::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
@@ -276,22 +275,7 @@ impl Real for f32 {
 
     #[inline(always)]
     fn sin_cos_n<const N: usize>(x: [f32; N]) -> ([f32; N], [f32; N]) {
-        let limit = Self::FAST_TRIG_LIMIT as f32;
-        let mut s = x;
-        let mut c = x;
-        if x.iter().all(|v| v.abs() <= limit) {
-            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
-                (*s, *c) = sin_cos_f32_reduced(v);
-            }
-        } else {
-            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
-                (*s, *c) = (
-                    <f32 as nalgebra::ComplexField>::sin(v),
-                    <f32 as nalgebra::ComplexField>::cos(v),
-                );
-            }
-        }
-        (s, c)
+        sin_cos_each(x, sin_cos_f32_reduced)
     }
 }
 
