@@ -138,7 +138,9 @@ impl<T: Real, const N: usize> Arithmetic for Lanes<T, N> {
 /// `N` legs, each with the model its dynamics use, evaluated in lockstep (the same leg `N`
 /// times with [`LegLanes::splat`]).
 ///
-/// Lane `i` of every result equals, bit for bit, the scalar call on leg `i` with model `i`.
+/// Lane `i` of every result equals, bit for bit, the scalar call on leg `i` with model `i`
+/// (but for the sign of a zero torque term where lanes mix level and tilted gravity: a
+/// level lane then takes the tilted path, which is exact for it too).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegLanes<T, const N: usize> {
     k: Coefficients<Lanes<T, N>>,
