@@ -209,6 +209,27 @@ fn torque_saturates_at_the_actuator_limit() {
 }
 
 #[test]
+fn huge_finite_inputs_whose_sum_overflows_are_nominal() {
+    // The guard probes the sum of the inputs; here it overflows although every input and the
+    // torque are finite, so the exact test behind the probe must keep the nominal output.
+    let leg = Leg::paper_default();
+    let huge = Vector3::repeat(1.7e308);
+    let state = JointState {
+        q: Vector3::zeros(),
+        qd: huge,
+    };
+    let reference = JointReference {
+        q: Vector3::zeros(),
+        qd: huge,
+        qdd: huge,
+    };
+    let out = Pd::new(&leg, gains()).torque(&state, &reference);
+    assert_eq!(out.fault, None);
+    assert_eq!(out.torque, Vector3::zeros());
+    assert!(!out.saturated && !out.reference_clamped);
+}
+
+#[test]
 fn reference_beyond_joint_limits_is_clamped() {
     let leg = Leg::new(LegParams {
         joint_lower: Vector3::new(-1.0, -1.0, 0.0),

@@ -207,8 +207,9 @@ fn clamp<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> Vec
 /// The guard of the module documentation around a control `law`.
 ///
 /// The nominal path is branch-free but for one test: the law runs on the clamped reference,
-/// and a single probe tells whether every input and the torque were finite. Only when not
-/// is the fault classified and the fallback computed.
+/// and a single probe, `x − x` of the sum of the inputs and of the torque, is zero when every
+/// one of them is finite. Only when it is not are they tested one by one, and the fault
+/// classified and the fallback computed if one was not finite.
 #[inline(always)]
 pub(crate) fn guarded<T: Real>(
     gains: &PdGains<T>,
@@ -217,28 +218,53 @@ pub(crate) fn guarded<T: Real>(
     reference: &JointReference<T>,
     law: impl FnOnce(&JointReference<T>) -> Vector3<T>,
 ) -> ControlOutput<T> {
-    let inputs = nan_probe(&state.q)
-        + nan_probe(&state.qd)
-        + nan_probe(&reference.q)
-        + nan_probe(&reference.qd)
-        + nan_probe(&reference.qdd);
+    // A sum with a NaN or an infinity in it is not finite; so is one that overflows, which
+    // the exact test behind the probe then tells apart.
+    let inputs = nan_probe(&(state.q + state.qd + reference.q + reference.qd + reference.qdd));
     let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
     let torque = law(&JointReference {
         q: clamped_q,
         ..*reference
     });
     let probe = inputs + nan_probe(&torque);
-    if !((probe.x == T::zero()) & (probe.y == T::zero()) & (probe.z == T::zero())) {
+    let probe_clear = (probe.x == T::zero()) & (probe.y == T::zero()) & (probe.z == T::zero());
+    if !probe_clear && !all_finite(state, reference, &torque) {
         return fallback(gains, limits, state, reference);
     }
     let limit = &limits.torque;
     let saturated_torque = clamp(&torque, &(-limit), limit);
     ControlOutput {
-        saturated: saturated_torque != torque,
-        reference_clamped: clamped_q != reference.q,
+        saturated: changed(&torque, &saturated_torque),
+        reference_clamped: changed(&reference.q, &clamped_q),
         torque: saturated_torque,
         fault: None,
     }
+}
+
+/// Whether clamping changed the finite `before` into `after`: one comparison of the summed
+/// magnitudes of the changes, where comparing the vectors costs a NaN-aware test per
+/// component.
+#[inline(always)]
+fn changed<T: Real>(before: &Vector3<T>, after: &Vector3<T>) -> bool {
+    let d = before - after;
+    d.x.abs() + d.y.abs() + d.z.abs() > T::zero()
+}
+
+/// Whether every measured and reference component and the torque are finite: the exact
+/// test, run only when the probe was not clear (inline: a call would make the nominal path
+/// save registers for it).
+#[inline(always)]
+fn all_finite<T: Real>(
+    state: &JointState<T>,
+    reference: &JointReference<T>,
+    torque: &Vector3<T>,
+) -> bool {
+    finite(&state.q)
+        & finite(&state.qd)
+        & finite(&reference.q)
+        & finite(&reference.qd)
+        & finite(&reference.qdd)
+        & finite(torque)
 }
 
 /// The safe output for a step whose inputs or torque were not all finite.
