@@ -233,29 +233,23 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
 pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
     let pd = Pd::new(leg, *gains);
     let mut steps = Vec::new();
-    steps.extend(manoeuvres_in_lockstep::<2, 4>(leg, gains, &pd, 0, config));
-    steps.extend(manoeuvres_in_lockstep::<1, 2>(leg, gains, &pd, 2, config));
+    steps.extend(manoeuvres_in_lockstep::<4>(leg, gains, &pd, 0, config));
+    steps.extend(manoeuvres_in_lockstep::<2>(leg, gains, &pd, 2, config));
     steps
 }
 
-/// The two steps of the `M` manoeuvres from index `first` on, their `L = 2M` runs in
+/// The two steps of the `L / 2` manoeuvres from index `first` on, their `L` runs in
 /// lockstep.
-fn manoeuvres_in_lockstep<const M: usize, const L: usize>(
+fn manoeuvres_in_lockstep<const L: usize>(
     leg: &Leg<f64>,
     gains: &PdGains<f64>,
     pd: &Pd<f64>,
     first: usize,
     config: LoopConfig,
 ) -> Vec<StepResult> {
-    debug_assert_eq!(L, 2 * M, "two runs per manoeuvre");
     let models = [Model::Full, Model::Simplified];
     let plants: [Plant<'_>; L] = core::array::from_fn(|i| Plant::unloaded(leg, models[i % 2]));
-    let manoeuvres: [Manoeuvre; L] = core::array::from_fn(|i| {
-        PAPER_MANOEUVRES
-            .get(first + i / 2)
-            .copied()
-            .unwrap_or(PAPER_MANOEUVRES[0])
-    });
+    let manoeuvres: [Manoeuvre; L] = core::array::from_fn(|i| PAPER_MANOEUVRES[first + i / 2]);
     let ticks = (STEP_DURATION * config.rate).round() as usize;
     let from = manoeuvres.map(|m| radians(&m.from_deg));
     let to = manoeuvres.map(|m| radians(&m.to_deg));
@@ -266,7 +260,7 @@ fn manoeuvres_in_lockstep<const M: usize, const L: usize>(
         let references = targets.map(JointReference::hold);
         let runs = simulate_lanes(plants, pd, |_, _| references, starts, ticks, config);
         let ends = runs.each_ref().map(Trajectory::final_state);
-        phases.push((step, starts, targets, runs.map(Some)));
+        phases.push((step, starts, targets, runs));
         for (start, end) in starts.iter_mut().zip(ends) {
             if let Some(end) = end {
                 *start = end;
@@ -274,13 +268,11 @@ fn manoeuvres_in_lockstep<const M: usize, const L: usize>(
         }
     }
     let mut steps = Vec::new();
-    for m in 0..M {
+    for m in 0..L / 2 {
         let (full, simplified) = (2 * m, 2 * m + 1);
         for (step, starts, targets, runs) in &mut phases {
-            let mut take = |lane: usize| runs.get_mut(lane).and_then(Option::take);
-            let (Some(full_run), Some(simplified_run)) = (take(full), take(simplified)) else {
-                continue;
-            };
+            let full_run = std::mem::take(&mut runs[full]);
+            let simplified_run = std::mem::take(&mut runs[simplified]);
             steps.push(step_result(
                 leg,
                 gains,
