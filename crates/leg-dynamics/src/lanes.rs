@@ -191,12 +191,6 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
         Self::new([leg; N], models)
     }
 
-    /// The model of each lane.
-    pub fn models(&self) -> [Model; N] {
-        self.full
-            .map(|full| if full { Model::Full } else { Model::Simplified })
-    }
-
     /// Joint accelerations `q̈` (rad/s², 3 lanes of `N`) of each lane's leg at `(q, q̇)` (rad,
     /// rad/s) under the actuator torques `tau` (N m), without foot force:
     /// `q̈ = D⁻¹ (u + τ_f − C q̇ − G)` for a full lane, `D⁻¹ (u + τ_f)` for a simplified one;

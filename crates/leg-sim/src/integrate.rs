@@ -280,11 +280,6 @@ impl<'a, const N: usize> PlantLanes<'a, N> {
         }
     }
 
-    /// The plants.
-    pub fn plants(&self) -> &[Plant<'a>; N] {
-        &self.plants
-    }
-
     /// Advances each `states[i]` by `period` (s) from time `t` under the constant torque
     /// `torques[i]`, as [`Plant::advance`]; in lockstep for RK4 without foot force, plant by
     /// plant otherwise.
