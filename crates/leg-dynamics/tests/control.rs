@@ -27,17 +27,25 @@ fn limited_leg(tau_max: f64) -> Leg<f64> {
 
 /// Every controller kind, with both internal models, on `leg`.
 fn all_controllers(leg: &Leg<f64>) -> Vec<(&'static str, Box<dyn Controller<f64>>)> {
+    all_controllers_with(leg, gains())
+}
+
+/// [`all_controllers`] with the given gains.
+fn all_controllers_with(
+    leg: &Leg<f64>,
+    gains: PdGains<f64>,
+) -> Vec<(&'static str, Box<dyn Controller<f64>>)> {
     let mut all: Vec<(&'static str, Box<dyn Controller<f64>>)> =
-        vec![("pd", Box::new(Pd::new(leg, gains())))];
+        vec![("pd", Box::new(Pd::new(leg, gains)))];
     for model in [Model::Full, Model::Simplified] {
-        all.push(("pd_gravity", Box::new(PdGravity::new(*leg, model, gains()))));
+        all.push(("pd_gravity", Box::new(PdGravity::new(*leg, model, gains))));
         all.push((
             "feedforward",
-            Box::new(Feedforward::new(*leg, model, gains())),
+            Box::new(Feedforward::new(*leg, model, gains)),
         ));
         all.push((
             "computed_torque",
-            Box::new(ComputedTorque::new(*leg, model, gains())),
+            Box::new(ComputedTorque::new(*leg, model, gains)),
         ));
     }
     all
@@ -148,6 +156,50 @@ fn non_finite_state_gives_damping_or_zero_torque() {
             (Some(Fault::NonFiniteState), Vector3::zeros()),
             "{name}"
         );
+    }
+}
+
+/// Each single NaN or infinity, in each component of each input, is told apart by its
+/// source, for every controller, with damping gains and without (where `K_d q̇` is `0 · ∞`):
+/// the guard's one probe must miss none of them. With finite joint limits an infinite
+/// reference angle clamps to a finite one, so the torque alone would not show it.
+#[test]
+fn every_single_non_finite_input_is_a_fault_of_its_source() {
+    let leg = limited_leg(5.0);
+    let no_damping = PdGains::new(*gains().kp(), Vector3::zeros()).unwrap();
+    let state = JointState {
+        q: Vector3::new(0.1, 0.2, 1.0),
+        qd: Vector3::new(1.0, 0.5, -1.0),
+    };
+    let reference = JointReference {
+        q: Vector3::new(0.0, 0.3, 0.9),
+        qd: Vector3::new(0.2, 0.0, 0.1),
+        qdd: Vector3::new(1.0, -1.0, 2.0),
+    };
+    for gains in [gains(), no_damping] {
+        for (name, controller) in all_controllers_with(&leg, gains) {
+            for (input, joint, bad) in (0..5)
+                .flat_map(|input| (0..3).map(move |joint| (input, joint)))
+                .flat_map(|(i, j)| [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].map(|b| (i, j, b)))
+            {
+                let (mut s, mut r) = (state, reference);
+                let slot = [&mut s.q, &mut s.qd, &mut r.q, &mut r.qd, &mut r.qdd];
+                slot.into_iter().nth(input).unwrap()[joint] = bad;
+                let out = controller.torque(&s, &r);
+                let expected = if input < 2 {
+                    Fault::NonFiniteState
+                } else {
+                    Fault::NonFiniteReference
+                };
+                assert_eq!(
+                    out.fault,
+                    Some(expected),
+                    "{name}, kd = {:?}: input {input}, joint {joint} = {bad}",
+                    gains.kd()
+                );
+                assert_safe(&out, &leg);
+            }
+        }
     }
 }
 

@@ -179,12 +179,14 @@ fn finite<T: Real>(v: &Vector3<T>) -> bool {
     v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
 }
 
-/// `x − x` is zero for every finite `x` and NaN otherwise: summed over vectors, one
-/// comparison tells whether all of them were finite, with no per-component classification.
+/// Whether the sum of the components of `v` is finite, by `x − x`: zero for a finite `x`,
+/// NaN otherwise. A sum with a NaN or an infinity in it is not finite (nor is one that
+/// overflows), so one comparison covers every component.
 #[inline(always)]
 #[allow(clippy::eq_op)] // x − x is the point: 0 or NaN
-fn nan_probe<T: Real>(v: &Vector3<T>) -> Vector3<T> {
-    v - v
+fn sum_is_finite<T: Real>(v: &Vector3<T>) -> bool {
+    let sum = v.x + v.y + v.z;
+    sum - sum == T::zero()
 }
 
 /// Clamps each component of `v` to `[lower, upper]`; a NaN stays NaN.
@@ -207,9 +209,16 @@ fn clamp<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> Vec
 /// The guard of the module documentation around a control `law`.
 ///
 /// The nominal path is branch-free but for one test: the law runs on the clamped reference,
-/// and a single probe, `x − x` of the sum of the inputs and of the torque, is zero when every
-/// one of them is finite. Only when it is not are they tested one by one, and the fault
-/// classified and the fallback computed if one was not finite.
+/// and a single probe, [`sum_is_finite`] of the torque plus the reference's angles and
+/// accelerations, holds when every one of them is finite. Only when it does not are the
+/// inputs tested one by one, and the fault classified and the fallback computed if one was
+/// not finite.
+///
+/// The measured `q`, `q̇` and the reference `q̇_d` need no probe of their own: every `law`
+/// here contains the PD term `K_p (q_d − q) + K_d (q̇_d − q̇)` (with `K_p > 0`, `K_d ≥ 0`),
+/// added to the torque or multiplied by D(q) (positive diagonal), so a NaN or an infinity in
+/// any of them makes the torque non-finite (`0 · ∞` is NaN). The reference angle does need
+/// one, since an infinity clamps to a finite limit, and so does `q̈_d`, which PD does not read.
 #[inline(always)]
 pub(crate) fn guarded<T: Real>(
     gains: &PdGains<T>,
@@ -218,16 +227,13 @@ pub(crate) fn guarded<T: Real>(
     reference: &JointReference<T>,
     law: impl FnOnce(&JointReference<T>) -> Vector3<T>,
 ) -> ControlOutput<T> {
-    // A sum with a NaN or an infinity in it is not finite; so is one that overflows, which
-    // the exact test behind the probe then tells apart.
-    let inputs = nan_probe(&(state.q + state.qd + reference.q + reference.qd + reference.qdd));
     let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
     let torque = law(&JointReference {
         q: clamped_q,
         ..*reference
     });
-    let probe = inputs + nan_probe(&torque);
-    let probe_clear = (probe.x == T::zero()) & (probe.y == T::zero()) & (probe.z == T::zero());
+    // A sum that overflows fails the probe too; the exact test behind it tells it apart.
+    let probe_clear = sum_is_finite(&(torque + reference.q + reference.qdd));
     if !probe_clear && !all_finite(state, reference, &torque) {
         return fallback(gains, limits, state, reference);
     }
