@@ -14,7 +14,7 @@ use leg_dynamics::control::{
 use leg_dynamics::lanes::to_lanes;
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegLanes, Model, Real};
-use quadleg_benches::sample_state;
+use quadleg_benches::{naive, sample_state};
 
 fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
     // Opaque to the optimiser, as a leg loaded from configuration would be: no parameter is
@@ -71,6 +71,28 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
             )
         })
     });
+    group.finish();
+}
+
+/// The naive closed form of [`quadleg_benches::naive`] on the same state (f64 only): what
+/// the speed targets are set against.
+fn naive_baseline(c: &mut Criterion) {
+    let params = black_box(*Leg::<f64>::paper_default().params());
+    let [q, qd, tau, _] = sample_state::<f64>();
+    let mut group = c.benchmark_group("f64/algorithms");
+    for (name, model) in [("full", Model::Full), ("simplified", Model::Simplified)] {
+        group.bench_function(format!("forward_dynamics_naive_{name}"), |b| {
+            b.iter(|| {
+                naive::forward_dynamics(
+                    &params,
+                    black_box(&q),
+                    black_box(&qd),
+                    black_box(&tau),
+                    model,
+                )
+            })
+        });
+    }
     group.finish();
 }
 
@@ -153,6 +175,7 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
 
 fn all(c: &mut Criterion) {
     algorithms::<f64>(c, "f64");
+    naive_baseline(c);
     algorithms::<f32>(c, "f32");
     controllers::<f64>(c, "f64");
     controllers::<f32>(c, "f32");
