@@ -8,7 +8,15 @@ use crate::params::LegParams;
 use crate::scalar::{Real, lit};
 
 /// Which model of the leg's dynamics (SPEC §3) a computation uses.
+///
+/// Its text form, in [`core::str::FromStr`], [`core::fmt::Display`] and serde, is `"full"`
+/// or `"simplified"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Model {
     /// `D q̈ + C q̇ + G = u + τ_f + Jᵀ F_e`.
     #[default]
@@ -16,6 +24,48 @@ pub enum Model {
     /// The paper's simplification: `D q̈ = u + τ_f + Jᵀ F_e` (C and G dropped; armature and
     /// friction stay).
     Simplified,
+}
+
+impl Model {
+    /// Both models, full first.
+    pub const ALL: [Self; 2] = [Self::Full, Self::Simplified];
+
+    /// `"full"` or `"simplified"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Full => "full",
+            Self::Simplified => "simplified",
+        }
+    }
+}
+
+impl core::fmt::Display for Model {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not `"full"` or `"simplified"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnknownModel;
+
+impl core::fmt::Display for UnknownModel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("a model is \"full\" or \"simplified\"")
+    }
+}
+
+impl core::error::Error for UnknownModel {}
+
+impl core::str::FromStr for Model {
+    type Err = UnknownModel;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or(UnknownModel)
+    }
 }
 
 /// A leg: validated [`LegParams`] and the parameter combinations of the closed-form D, C

@@ -68,7 +68,7 @@ pub use configuration::{Configuration, JointTrig};
 pub use error::LegError;
 pub use kinematics::KneeBend;
 pub use lanes::{Lanes, LegLanes};
-pub use leg::{Leg, Model};
+pub use leg::{Leg, Model, UnknownModel};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
 pub use scalar::{Arithmetic, Real};

@@ -14,7 +14,25 @@ use crate::scalar::{Real, lit};
 /// (x along the link, y along `a`, z = x × y; link 1's x is `(cos q1, sin q1, 0)`).
 ///
 /// Build a [`crate::Leg`] from it with [`crate::Leg::new`], which validates every field.
+///
+/// With the `serde` feature it is the one schema of a leg for every format and front end
+/// (scenario files, reports, Python): the field names below, vectors as 3-element arrays, a
+/// missing field taking the paper's value ([`LegParams::paper_default`]) and an unknown one
+/// an error. A `torque_limit` component may be `null` (JSON's spelling of `+inf`, "no
+/// limit"). Deserializing does not validate: [`crate::Leg::new`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        default,
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct LegParams<T> {
     /// Length of link 1 along z_H, hip yaw to hip pitch (m).
     pub d1: T,
@@ -49,6 +67,10 @@ pub struct LegParams<T> {
     /// Speed `ω_s` (rad/s) of the smooth Coulomb model `f_c tanh(q̇/ω_s)`.
     pub friction_smoothing: T,
     /// Actuator torque limit `τ_max` per joint (N m); `+inf` for none.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "unlimited_as_null::deserialize")
+    )]
     pub torque_limit: Vector3<T>,
     /// Lower joint limit per joint (rad).
     pub joint_lower: Vector3<T>,
@@ -169,6 +191,26 @@ impl<T: Real> LegParams<T> {
             }
         }
         Ok(())
+    }
+}
+
+/// `null` for `+inf` in a torque limit: JSON has no infinity and writes it as `null`.
+#[cfg(feature = "serde")]
+mod unlimited_as_null {
+    use nalgebra::Vector3;
+    use serde::{Deserialize, Deserializer};
+
+    use crate::scalar::{Real, lit};
+
+    pub(super) fn deserialize<'de, D, T>(deserializer: D) -> Result<Vector3<T>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Real + Deserialize<'de>,
+    {
+        let limits = <[Option<T>; 3]>::deserialize(deserializer)?;
+        Ok(Vector3::from(
+            limits.map(|x| x.unwrap_or_else(|| lit(f64::INFINITY))),
+        ))
     }
 }
 
