@@ -1,6 +1,7 @@
 //! LegParams and Model through serde: the schema every front end reads.
 #![cfg(feature = "serde")]
 
+use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{LegParams, Model};
 
 #[test]
@@ -21,10 +22,7 @@ fn missing_fields_take_the_papers_values() {
         serde_json::from_str(r#"{"a2": 0.2, "gravity": [0, 1, 9]}"#).unwrap();
     let paper = LegParams::<f64>::paper_default();
     assert_eq!(params.a2, 0.2);
-    assert_eq!(
-        params.gravity,
-        leg_dynamics::nalgebra::Vector3::new(0.0, 1.0, 9.0)
-    );
+    assert_eq!(params.gravity, Vector3::new(0.0, 1.0, 9.0));
     assert_eq!(params.a3, paper.a3);
     assert_eq!(params.inertia2, paper.inertia2);
     let empty: LegParams<f32> = serde_json::from_str("{}").unwrap();
