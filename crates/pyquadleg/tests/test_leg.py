@@ -192,3 +192,35 @@ def test_parameters_round_trip_and_default():
     assert ql.Leg(p).params.inertia2 == p.inertia2
     with pytest.raises(TypeError):
         ql.LegParams(0.03)  # keywords only
+
+
+def test_parameters_behave_like_python_values():
+    import copy
+    import pickle
+
+    p = ql.LegParams(m2=1.1, torque_limit=(3.0, 9.0, 4.0))
+    fields = p.to_dict()
+    # Every field of the core's schema, once, in repr, attributes and the dict.
+    assert len(fields) == 19 and fields["m2"] == 1.1 and fields["torque_limit"] == (3.0, 9.0, 4.0)
+    assert all(f"{name}=" in repr(p) for name in fields)
+    assert all(getattr(p, name) == value for name, value in fields.items())
+    assert p == ql.LegParams(**fields) == ql.LegParams.from_dict(fields)
+    assert p != ql.LegParams.paper_default()
+    for twin in (pickle.loads(pickle.dumps(p)), copy.copy(p), copy.deepcopy(p)):
+        assert twin == p
+    assert p.replace(m3=0.6) == ql.LegParams(m2=1.1, m3=0.6, torque_limit=(3.0, 9.0, 4.0))
+    assert p.replace(m3=0.6).m2 == 1.1 and p.m3 == ql.LegParams.paper_default().m3
+    leg = ql.Leg(p)
+    assert pickle.loads(pickle.dumps(leg)) == leg and leg != ql.Leg(ql.LegParams.paper_default())
+    assert np.array_equal(pickle.loads(pickle.dumps(leg)).mass_matrix(GOOD), leg.mass_matrix(GOOD))
+
+
+@pytest.mark.parametrize("keywords, named", [
+    ({"mass2": 1.0}, "mass2"), ({"m2": "heavy"}, "m2"), ({"gravity": (0.0, 9.81)}, "gravity"),
+    ({"inertia1": [1e-4, 1e-4, 1e-4, 1e-4]}, "inertia1"), ({"torque_limit": "big"}, "torque_limit"),
+])
+def test_malformed_parameters_raise_value_error_naming_them(keywords, named):
+    with pytest.raises(ValueError, match=named):
+        ql.LegParams(**keywords)
+    with pytest.raises(ValueError, match=named):
+        ql.LegParams.paper_default().replace(**keywords)

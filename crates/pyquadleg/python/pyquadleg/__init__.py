@@ -10,8 +10,20 @@ and returns (3,), (3, 3), (N, 3) or (N, 3, 3) arrays. Wrong shapes, NaN or infin
 invalid parameters and unknown model names raise ValueError naming the argument.
 """
 
+import operator
+
 from ._pyquadleg import Leg, LegParams
 from .simulation import SimulationResult, simulate
 from .study import compare_controllers, monte_carlo, paper_study, paper_study_runs
 
 __all__ = ["Leg", "LegParams", "SimulationResult", "compare_controllers", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
+
+
+def _expose_fields() -> None:
+    """One read-only attribute per field of the core's schema, so the field list lives in
+    the Rust crate alone."""
+    for name in LegParams.paper_default().to_dict():
+        setattr(LegParams, name, property(operator.methodcaller("_field", name)))
+
+
+_expose_fields()

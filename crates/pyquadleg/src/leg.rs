@@ -1,0 +1,243 @@
+//! `Leg`: the model of docs/model.md §5–§11 on numpy arrays, one state `(3,)` or a batch
+//! `(N, 3)`, batches computed with the GIL released.
+
+use leg_dynamics::Model;
+use leg_dynamics::nalgebra::Vector3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::arrays::{ArrayArg, Rows, array_out, matrix_row, row_count, vector_row};
+use crate::errors::{parse, value_error};
+use crate::params::LegParams;
+
+/// A leg: the closed-form model of `LegParams` (SPEC §3, §7).
+#[pyclass(module = "pyquadleg._pyquadleg", frozen, eq)]
+#[derive(Debug, PartialEq)]
+pub struct Leg {
+    pub inner: leg_dynamics::Leg<f64>,
+}
+
+impl Leg {
+    /// Checks the named arguments, then evaluates `f` row by row with the GIL released,
+    /// writing its `W` outputs per row into one buffer; returns it and whether it is a batch.
+    fn rows<const W: usize>(
+        &self,
+        py: Python<'_>,
+        args: &[(&str, &ArrayArg<'_>)],
+        f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
+    ) -> PyResult<(Vec<f64>, bool)> {
+        let parsed: Vec<(&str, Rows<'_>)> = args
+            .iter()
+            .map(|(name, a)| Ok((*name, Rows::from_array(name, a)?)))
+            .collect::<PyResult<_>>()?;
+        let refs: Vec<(&str, &Rows<'_>)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
+        let (n, batch) = row_count(&refs)?;
+        let leg = &self.inner;
+        let inputs: Vec<&Rows<'_>> = parsed.iter().map(|(_, r)| r).collect();
+        let eval = |i: usize, out: &mut [f64]| {
+            let mut row = [Vector3::zeros(); 4];
+            for (slot, r) in row.iter_mut().zip(&inputs) {
+                *slot = r.get(i);
+            }
+            out.copy_from_slice(&f(leg, &row[..inputs.len()]));
+        };
+        let mut out = vec![0.0; n * W];
+        // Below this many rows, threads cost more than they save.
+        const PARALLEL_ROWS: usize = 4096;
+        py.detach(|| {
+            if n >= PARALLEL_ROWS {
+                use rayon::prelude::*;
+                out.par_chunks_mut(W)
+                    .enumerate()
+                    .for_each(|(i, chunk)| eval(i, chunk));
+            } else {
+                out.chunks_mut(W)
+                    .enumerate()
+                    .for_each(|(i, chunk)| eval(i, chunk));
+            }
+        });
+        Ok((out, batch))
+    }
+}
+
+/// The signature shared by forward and inverse dynamics: `(q, q̇, τ or q̈, F_e, model)`.
+type DynamicsFn = fn(
+    &leg_dynamics::Leg<f64>,
+    &Vector3<f64>,
+    &Vector3<f64>,
+    &Vector3<f64>,
+    Option<&Vector3<f64>>,
+    Model,
+) -> Vector3<f64>;
+
+impl Leg {
+    /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`.
+    #[allow(clippy::too_many_arguments)]
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &ArrayArg<'py>,
+        qd: &ArrayArg<'py>,
+        third: (&str, &ArrayArg<'py>),
+        f_ext: Option<&ArrayArg<'py>>,
+        model: &str,
+        call: DynamicsFn,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model: Model = parse("model", model)?;
+        let mut args = vec![("q", q), ("qd", qd), third];
+        args.extend(f_ext.map(|f| ("f_ext", f)));
+        let (v, batch) = self.rows(py, &args, |leg, r| {
+            vector_row(call(leg, &r[0], &r[1], &r[2], r.get(3), model))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+}
+
+#[pymethods]
+impl Leg {
+    #[new]
+    fn new(params: LegParams) -> PyResult<Self> {
+        Ok(Self {
+            inner: leg_dynamics::Leg::new(params.inner).map_err(value_error)?,
+        })
+    }
+
+    fn __getnewargs__(&self) -> (LegParams,) {
+        (self.params(),)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!("Leg({})", self.params().into_pyobject(py)?.repr()?))
+    }
+
+    /// The parameters.
+    #[getter]
+    fn params(&self) -> LegParams {
+        LegParams {
+            inner: *self.inner.params(),
+        }
+    }
+
+    /// Foot position in H (m): (3,) or (N, 3).
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            vector_row(leg.forward_kinematics(&r[0]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// Foot Jacobian ∂foot/∂q (m/rad): (3, 3) or (N, 3, 3).
+    fn jacobian<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| matrix_row(leg.jacobian(&r[0])))?;
+        array_out(py, m, 9, batch)
+    }
+
+    /// Mass matrix D (kg m²): (3, 3) or (N, 3, 3).
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            matrix_row(leg.mass_matrix(&r[0]))
+        })?;
+        array_out(py, m, 9, batch)
+    }
+
+    /// Coriolis matrix C in Christoffel form (N m s/rad): (3, 3) or (N, 3, 3).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+            matrix_row(leg.coriolis_matrix(&r[0], &r[1]))
+        })?;
+        array_out(py, m, 9, batch)
+    }
+
+    /// Gravity torque G (N m): (3,) or (N, 3).
+    fn gravity_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+            vector_row(leg.gravity_torque(&r[0]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// Joint accelerations q̈ (rad/s²) under torques `tau` (N m) and foot force `f_ext` (N,
+    /// in H): (3,) or (N, 3). `model` is "full" or "simplified".
+    #[pyo3(signature = (q, qd, tau, f_ext=None, model="full"))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+        tau: ArrayArg<'py>,
+        f_ext: Option<ArrayArg<'py>>,
+        model: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let third = ("tau", &tau);
+        self.dynamics(
+            py,
+            &q,
+            &qd,
+            third,
+            f_ext.as_ref(),
+            model,
+            leg_dynamics::Leg::forward_dynamics,
+        )
+    }
+
+    /// Actuator torques u (N m) for accelerations `qdd` (rad/s²) with foot force `f_ext`:
+    /// (3,) or (N, 3). `model` is "full" or "simplified".
+    #[pyo3(signature = (q, qd, qdd, f_ext=None, model="full"))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+        qdd: ArrayArg<'py>,
+        f_ext: Option<ArrayArg<'py>>,
+        model: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let third = ("qdd", &qdd);
+        self.dynamics(
+            py,
+            &q,
+            &qd,
+            third,
+            f_ext.as_ref(),
+            model,
+            leg_dynamics::Leg::inverse_dynamics,
+        )
+    }
+
+    /// (kinetic, potential) energy (J): two floats, or two (N,) arrays.
+    fn energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: ArrayArg<'py>,
+        qd: ArrayArg<'py>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (e, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+            let (kinetic, potential) = leg.energy(&r[0], &r[1]);
+            [kinetic, potential]
+        })?;
+        if batch {
+            let kinetic = PyArray1::from_vec(py, e.iter().step_by(2).copied().collect());
+            let potential = PyArray1::from_vec(py, e.iter().skip(1).step_by(2).copied().collect());
+            Ok((kinetic, potential).into_pyobject(py)?.into_any())
+        } else {
+            let (k, v) = (
+                e.first().copied().unwrap_or(0.0),
+                e.get(1).copied().unwrap_or(0.0),
+            );
+            Ok((k, v).into_pyobject(py)?.into_any())
+        }
+    }
+}
