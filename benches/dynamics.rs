@@ -150,18 +150,18 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
         step(
             &mut group,
             &format!("pd_gravity_{name}"),
-            &PdGravity::new(leg, model, gains),
+            &PdGravity::new(&leg, model, gains),
             s,
             r,
         );
         step(
             &mut group,
             &format!("feedforward_{name}"),
-            &Feedforward::new(leg, model, gains),
+            &Feedforward::new(&leg, model, gains),
             s,
             r,
         );
-        let computed = ComputedTorque::new(leg, model, gains);
+        let computed = ComputedTorque::new(&leg, model, gains);
         step(
             &mut group,
             &format!("computed_torque_{name}"),

@@ -38,14 +38,11 @@ fn all_controllers_with(
     let mut all: Vec<(&'static str, Box<dyn Controller<f64>>)> =
         vec![("pd", Box::new(Pd::new(leg, gains)))];
     for model in [Model::Full, Model::Simplified] {
-        all.push(("pd_gravity", Box::new(PdGravity::new(*leg, model, gains))));
-        all.push((
-            "feedforward",
-            Box::new(Feedforward::new(*leg, model, gains)),
-        ));
+        all.push(("pd_gravity", Box::new(PdGravity::new(leg, model, gains))));
+        all.push(("feedforward", Box::new(Feedforward::new(leg, model, gains))));
         all.push((
             "computed_torque",
-            Box::new(ComputedTorque::new(*leg, model, gains)),
+            Box::new(ComputedTorque::new(leg, model, gains)),
         ));
     }
     all
@@ -89,7 +86,7 @@ fn pd_is_equation_30() {
 proptest! {
     #[test]
     fn gravity_compensation_holds_the_leg_at_the_reference(leg in leg(), q in angles()) {
-        let out = PdGravity::new(leg, Model::Full, gains()).torque(&JointState { q, qd: Vector3::zeros() }, &JointReference::hold(q));
+        let out = PdGravity::new(&leg, Model::Full, gains()).torque(&JointState { q, qd: Vector3::zeros() }, &JointReference::hold(q));
         let qdd = leg.forward_dynamics(&q, &Vector3::zeros(), &out.torque, None, Model::Full);
         prop_assert!(qdd.amax() < 1e-9, "q̈ = {}", qdd);
     }
@@ -98,7 +95,7 @@ proptest! {
     fn feedforward_on_the_reference_produces_its_acceleration(
         leg in leg(), q in angles(), qd in velocities(), qdd in accelerations(),
     ) {
-        let out = Feedforward::new(leg, Model::Full, gains()).torque(&JointState { q, qd }, &JointReference { q, qd, qdd });
+        let out = Feedforward::new(&leg, Model::Full, gains()).torque(&JointState { q, qd }, &JointReference { q, qd, qdd });
         let achieved = leg.forward_dynamics(&q, &qd, &out.torque, None, Model::Full);
         assert_relative_eq!(achieved, qdd, epsilon = 1e-9, max_relative = 1e-9);
     }
@@ -108,7 +105,7 @@ proptest! {
         leg in leg_with_friction(), q in angles(), qd in velocities(), reference in angles(), qdd_d in accelerations(),
     ) {
         let r = JointReference { q: reference, qd: Vector3::zeros(), qdd: qdd_d };
-        let out = ComputedTorque::new(leg, Model::Full, gains()).torque(&JointState { q, qd }, &r);
+        let out = ComputedTorque::new(&leg, Model::Full, gains()).torque(&JointState { q, qd }, &r);
         let achieved = leg.forward_dynamics(&q, &qd, &out.torque, None, Model::Full);
         // ë + Kd ė + Kp e = 0 with e = q_d − q: q̈ = q̈_d + Kp e + Kd ė.
         let expected = qdd_d + gains().kp().component_mul(&(reference - q)) - gains().kd().component_mul(&qd);
@@ -240,7 +237,7 @@ fn overflowing_model_gives_non_finite_torque_fault() {
         q: Vector3::new(0.0, 0.3, 1.0),
         qd: Vector3::new(1e160, 1e160, 1e160),
     };
-    let out = ComputedTorque::new(leg, Model::Full, gains())
+    let out = ComputedTorque::new(&leg, Model::Full, gains())
         .torque(&state, &JointReference::hold(Vector3::zeros()));
     assert_eq!(out.fault, Some(Fault::NonFiniteTorque));
     assert!(out.torque.iter().all(|t| t.is_finite()));
@@ -308,9 +305,9 @@ fn simplified_gravity_compensation_is_plain_pd() {
     };
     let reference = JointReference::hold(Vector3::new(0.0, 0.5, 1.0));
     let pd = Pd::new(&leg, gains()).torque(&state, &reference);
-    let simplified = PdGravity::new(leg, Model::Simplified, gains()).torque(&state, &reference);
+    let simplified = PdGravity::new(&leg, Model::Simplified, gains()).torque(&state, &reference);
     assert_eq!(pd, simplified);
-    let full = PdGravity::new(leg, Model::Full, gains()).torque(&state, &reference);
+    let full = PdGravity::new(&leg, Model::Full, gains()).torque(&state, &reference);
     assert_relative_eq!(
         full.torque - pd.torque,
         leg.gravity_torque(&state.q),
@@ -322,7 +319,7 @@ fn simplified_gravity_compensation_is_plain_pd() {
 fn f32_controllers_are_safe_too() {
     let leg = Leg::<f32>::paper_default();
     let gains = PdGains::<f32>::paper_default();
-    let c = ComputedTorque::new(leg, Model::Full, gains);
+    let c = ComputedTorque::new(&leg, Model::Full, gains);
     let out = c.torque(
         &JointState {
             q: Vector3::new(f32::NAN, 0.0, 0.0),

@@ -111,21 +111,17 @@ pub fn all_controllers(leg: &Leg<f64>) -> Vec<(&'static str, Option<Model>, AnyC
         all.push((
             "pd_gravity",
             Some(model),
-            AnyController::PdGravity(PdGravity::new(*leg, model, gains)),
+            AnyController::PdGravity(PdGravity::new(leg, model, gains)),
         ));
         all.push((
             "feedforward",
             Some(model),
-            AnyController::Feedforward(Feedforward::new(*leg, model, gains)),
+            AnyController::Feedforward(Feedforward::new(leg, model, gains)),
         ));
         all.push((
             "computed_torque",
             Some(model),
-            AnyController::ComputedTorque(ComputedTorque::new(
-                *leg,
-                model,
-                computed_torque_gains(),
-            )),
+            AnyController::ComputedTorque(ComputedTorque::new(leg, model, computed_torque_gains())),
         ));
     }
     all

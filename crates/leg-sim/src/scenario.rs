@@ -320,13 +320,13 @@ impl Scenario {
         let controller = match file.controller.kind {
             ControllerKind::Pd => AnyController::Pd(Pd::new(&leg, gains)),
             ControllerKind::PdGravity => {
-                AnyController::PdGravity(PdGravity::new(leg, model, gains))
+                AnyController::PdGravity(PdGravity::new(&leg, model, gains))
             }
             ControllerKind::Feedforward => {
-                AnyController::Feedforward(Feedforward::new(leg, model, gains))
+                AnyController::Feedforward(Feedforward::new(&leg, model, gains))
             }
             ControllerKind::ComputedTorque => {
-                AnyController::ComputedTorque(ComputedTorque::new(leg, model, gains))
+                AnyController::ComputedTorque(ComputedTorque::new(&leg, model, gains))
             }
         };
         let rate = positive(file.loop_.rate_hz.unwrap_or(1000.0), "loop.rate_hz")?;

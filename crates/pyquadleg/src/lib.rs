@@ -664,9 +664,11 @@ fn simulate_raw<'py>(
     let l = leg.inner;
     let law = match controller {
         "pd" => AnyController::Pd(Pd::new(&l, gains)),
-        "pd_gravity" => AnyController::PdGravity(PdGravity::new(l, internal, gains)),
-        "feedforward" => AnyController::Feedforward(Feedforward::new(l, internal, gains)),
-        "computed_torque" => AnyController::ComputedTorque(ComputedTorque::new(l, internal, gains)),
+        "pd_gravity" => AnyController::PdGravity(PdGravity::new(&l, internal, gains)),
+        "feedforward" => AnyController::Feedforward(Feedforward::new(&l, internal, gains)),
+        "computed_torque" => {
+            AnyController::ComputedTorque(ComputedTorque::new(&l, internal, gains))
+        }
         other => {
             return Err(PyValueError::new_err(format!(
                 "controller must be \"pd\", \"pd_gravity\", \"feedforward\" or \"computed_torque\", got {other:?}"

@@ -1,31 +1,91 @@
 //! Joint controllers (SPEC §4): PD (Eq. 30) and the model-based laws beyond the paper.
 //!
-//! Every controller is a small `Copy` type whose [`Controller::torque`] step is
-//! allocation-free and cannot panic. Each step runs the same guard around its control law:
+//! A controller is a *control law* ([`ControlLaw`]: the bare equation, which may return
+//! anything, NaN included) inside a [`Guard`], paired by [`Guarded`]. The pair implements
+//! [`Controller`], whose step is allocation-free and cannot panic. The crate's four
+//! controllers are such pairs:
 //!
-//! 1. A measured state with a NaN or infinite component: fault [`Fault::NonFiniteState`];
-//!    the output is pure damping `−K_d q̇` if `q̇` is finite, else zero torque.
-//! 2. A reference with a NaN or infinite component: fault [`Fault::NonFiniteReference`];
-//!    the output is pure damping `−K_d q̇`.
-//! 3. A reference angle beyond the joint limits is clamped into them
+//! | controller          | law                        | equation (N m)                                      |
+//! |---------------------|----------------------------|-----------------------------------------------------|
+//! | [`Pd`]              | [`PdLaw`]                  | `K_p e + K_d ė` (Eq. 30)                            |
+//! | [`PdGravity`]       | [`GravityCompensationLaw`] | `K_p e + K_d ė + Ĝ(q)`                              |
+//! | [`Feedforward`]     | [`FeedforwardLaw`]         | `ID(q_d, q̇_d, q̈_d) + K_p e + K_d ė`                 |
+//! | [`ComputedTorque`]  | [`ComputedTorqueLaw`]      | `ID(q, q̇, q̈_d + K_p e + K_d ė)`                     |
+//!
+//! with `e = q_d − q` (rad) and `ė = q̇_d − q̇` (rad/s), all vectors of the three joints in
+//! joint order 1–3, and [`PdGains`] `K_p`, `K_d`.
+//!
+//! # Ownership
+//!
+//! Every constructor takes the leg as `&Leg<T>` and copies what it needs ([`crate::Leg`] is
+//! `Copy`): the limits it enforces and, for the model-based laws, the whole leg as the
+//! internal model. A controller borrows nothing, so it is `Copy` and may outlive the leg.
+//!
+//! # The guard
+//!
+//! Every step, for any law, runs the same guard around it:
+//!
+//! 1. A measured state (`q`, `q̇`) with a NaN or infinite component: fault
+//!    [`Fault::NonFiniteState`]; the output is pure damping `−b ⊙ q̇` (with the guard's
+//!    [`Guard::damping`] `b`, N m s/rad) if `q̇` is finite, else zero torque.
+//! 2. A reference (`q_d`, `q̇_d`, `q̈_d`) with a NaN or infinite component: fault
+//!    [`Fault::NonFiniteReference`]; the output is pure damping `−b ⊙ q̇`.
+//! 3. A reference angle beyond the joint limits is clamped into them before the law sees it
 //!    ([`ControlOutput::reference_clamped`]).
-//! 4. A control law that yields a non-finite torque (an internal model overflowing): fault
-//!    [`Fault::NonFiniteTorque`]; the output is pure damping.
+//! 4. A law that yields a non-finite torque (an internal model overflowing, a user law's
+//!    division by zero): fault [`Fault::NonFiniteTorque`]; the output is pure damping.
 //! 5. Each finite torque is saturated to `[−τ_max, τ_max]` ([`ControlOutput::saturated`]).
 //!
-//! So the output torque is always finite and within `±τ_max`.
+//! So the output torque is always finite and within `±τ_max`, whatever the law returns:
+//! the guard tests every input and the law's torque itself, and assumes nothing of the law's
+//! form. (A damping fallback that itself overflows, `|b q̇|` beyond the float range, gives
+//! zero torque.)
+//!
+//! The law runs before the tests, on whatever it is given, so that the nominal path is
+//! the law and one comparison: [`ControlLaw::torque`] must not panic on non-finite input
+//! (its result is then discarded).
+//!
+//! # A law of your own
+//!
+//! ```
+//! use leg_dynamics::control::{
+//!     ControlLaw, Controller, Fault, Guard, Guarded, JointReference, JointState, Limits,
+//! };
+//! use leg_dynamics::nalgebra::Vector3;
+//! use leg_dynamics::Leg;
+//!
+//! /// Velocity tracking only: `u = k (q̇_d − q̇)` (N m), with `k` in N m s/rad.
+//! struct VelocityLaw {
+//!     k: f64,
+//! }
+//!
+//! impl ControlLaw<f64> for VelocityLaw {
+//!     fn torque(&self, state: &JointState<f64>, reference: &JointReference<f64>) -> Vector3<f64> {
+//!         (reference.qd - state.qd) * self.k
+//!     }
+//! }
+//!
+//! let leg = Leg::<f64>::paper_default();
+//! let guard = Guard::new(Limits::of(&leg), Vector3::repeat(0.5))?;
+//! let controller = Guarded::from_parts(VelocityLaw { k: 0.5 }, guard);
+//! // The law never reads q, yet a NaN angle is still a fault of the state:
+//! let state = JointState { q: Vector3::new(f64::NAN, 0.0, 0.0), qd: Vector3::zeros() };
+//! let out = controller.torque(&state, &JointReference::hold(Vector3::zeros()));
+//! assert_eq!(out.fault, Some(Fault::NonFiniteState));
+//! # Ok::<(), leg_dynamics::LegError>(())
+//! ```
 
 mod computed_torque;
 mod feedforward;
-mod model_based;
+mod guard;
 mod pd;
 mod pd_gravity;
 
 pub use computed_torque::{ComputedTorque, ComputedTorqueLaw};
-pub use feedforward::{Feedforward, InverseDynamicsFeedforward};
-pub use model_based::ModelBased;
-pub use pd::Pd;
-pub use pd_gravity::{GravityCompensation, PdGravity};
+pub use feedforward::{Feedforward, FeedforwardLaw};
+pub use guard::{Guard, Guarded};
+pub use pd::{Pd, PdLaw};
+pub use pd_gravity::{GravityCompensationLaw, PdGravity};
 
 use nalgebra::Vector3;
 
@@ -33,7 +93,8 @@ use crate::error::LegError;
 use crate::leg::Leg;
 use crate::scalar::{Real, lit};
 
-/// Measured joint state: angles `q` (rad) and velocities `qd` (rad/s).
+/// Measured joint state: angles `q` (rad) and velocities `qd` (rad/s), 3-vectors in joint
+/// order 1–3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointState<T> {
     /// Joint angles (rad).
@@ -42,7 +103,8 @@ pub struct JointState<T> {
     pub qd: Vector3<T>,
 }
 
-/// Desired joint trajectory at one instant: `q_d` (rad), `q̇_d` (rad/s), `q̈_d` (rad/s²).
+/// Desired joint trajectory at one instant: `q_d` (rad), `q̇_d` (rad/s), `q̈_d` (rad/s²),
+/// 3-vectors in joint order 1–3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointReference<T> {
     /// Desired angles (rad).
@@ -54,7 +116,8 @@ pub struct JointReference<T> {
 }
 
 impl<T: Real> JointReference<T> {
-    /// Hold the angles `q` still (zero desired velocity and acceleration): the paper's steps.
+    /// Hold the angles `q` (rad, 3) still (zero desired velocity and acceleration): the
+    /// paper's steps.
     pub fn hold(q: Vector3<T>) -> Self {
         Self {
             q,
@@ -64,8 +127,26 @@ impl<T: Real> JointReference<T> {
     }
 }
 
-/// Diagonal PD gains (SPEC §4): `K_p` (N m/rad, positive) and `K_d` (N m s/rad,
-/// non-negative) per joint.
+/// Checks that each component of each named 3-vector of gains is finite and positive
+/// (`positive`) or non-negative.
+pub(crate) fn validate_gains<T: Real>(
+    gains: &[(&'static str, &Vector3<T>, bool)],
+) -> Result<(), LegError> {
+    for &(name, gains, positive) in gains {
+        for (joint, g) in gains.iter().enumerate() {
+            let value = g.as_f64();
+            let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+            if !ok {
+                return Err(LegError::InvalidGain { name, joint, value });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Diagonal PD gains (SPEC §4) of the torque laws [`Pd`], [`PdGravity`] and
+/// [`Feedforward`]: `K_p` (N m/rad, positive) and `K_d` (N m s/rad, non-negative), one per
+/// joint (3-vectors).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PdGains<T> {
     kp: Vector3<T>,
@@ -73,21 +154,13 @@ pub struct PdGains<T> {
 }
 
 impl<T: Real> PdGains<T> {
-    /// Validated gains.
+    /// Validated gains: `kp` (N m/rad, 3) and `kd` (N m s/rad, 3).
     ///
     /// # Errors
-    /// [`LegError::InvalidGain`] for a non-finite gain, a `kp` that is not positive or a
-    /// negative `kd`.
+    /// [`LegError::InvalidGain`] naming `"kp"` or `"kd"`, the joint and the value, for a
+    /// non-finite gain, a `kp` that is not positive or a negative `kd`.
     pub fn new(kp: Vector3<T>, kd: Vector3<T>) -> Result<Self, LegError> {
-        for (name, gains, positive) in [("kp", &kp, true), ("kd", &kd, false)] {
-            for (joint, g) in gains.iter().enumerate() {
-                let value = g.as_f64();
-                let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
-                if !ok {
-                    return Err(LegError::InvalidGain { name, joint, value });
-                }
-            }
-        }
+        validate_gains(&[("kp", &kp, true), ("kd", &kd, false)])?;
         Ok(Self { kp, kd })
     }
 
@@ -100,17 +173,18 @@ impl<T: Real> PdGains<T> {
         }
     }
 
-    /// `K_p` (diagonal).
+    /// `K_p` (N m/rad, the diagonal).
     pub fn kp(&self) -> &Vector3<T> {
         &self.kp
     }
 
-    /// `K_d` (diagonal).
+    /// `K_d` (N m s/rad, the diagonal).
     pub fn kd(&self) -> &Vector3<T> {
         &self.kd
     }
 
-    /// `K_p (q_d − q) + K_d (q̇_d − q̇)` (N m).
+    /// The PD torque `K_p ⊙ (q_d − q) + K_d ⊙ (q̇_d − q̇)` (N m, 3) of `state` toward
+    /// `reference` (its acceleration unread).
     #[inline(always)]
     pub fn pd_torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> Vector3<T> {
         self.kp.component_mul(&(reference.q - state.q))
@@ -118,19 +192,20 @@ impl<T: Real> PdGains<T> {
     }
 }
 
-/// The actuator and joint limits a controller enforces, copied from [`crate::LegParams`].
+/// The actuator and joint limits a controller enforces, usually copied from
+/// [`crate::LegParams`] by [`Limits::of`]; [`Guard::new`] validates them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits<T> {
-    /// `τ_max` per joint (N m).
+    /// `τ_max` per joint (N m, 3; positive, `+inf` for none).
     pub torque: Vector3<T>,
-    /// Lower joint limits (rad).
+    /// Lower joint limits (rad, 3).
     pub lower: Vector3<T>,
-    /// Upper joint limits (rad).
+    /// Upper joint limits (rad, 3), each above its lower limit.
     pub upper: Vector3<T>,
 }
 
 impl<T: Real> Limits<T> {
-    /// The torque and joint limits of `leg`.
+    /// The torque and joint limits of `leg` (validated with it).
     pub fn of(leg: &Leg<T>) -> Self {
         let p = leg.params();
         Self {
@@ -150,161 +225,53 @@ pub enum Fault {
     NonFiniteState,
     /// A reference angle, velocity or acceleration is NaN or infinite.
     NonFiniteReference,
-    /// The control law produced a NaN or infinite torque.
+    /// The control law produced a NaN or infinite torque from finite input.
     NonFiniteTorque,
 }
 
 /// One control step's result.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput<T> {
-    /// Actuator torques (N m), finite and within `±τ_max`.
+    /// Actuator torques (N m, 3), finite and within `±τ_max`.
     pub torque: Vector3<T>,
     /// Why the safe fallback was used, if it was.
     pub fault: Option<Fault>,
-    /// Whether any joint's torque was limited to `τ_max`.
+    /// Whether any joint's torque was limited to `±τ_max`.
     pub saturated: bool,
     /// Whether any reference angle was clamped into the joint limits.
     pub reference_clamped: bool,
 }
 
-/// A joint-torque controller, stepped once per control tick.
+/// A joint-torque controller, stepped once per control tick: a [`Guarded`] law.
 pub trait Controller<T: Real> {
-    /// The torques (N m) to apply for the measured `state` and the `reference`, guarded as in
-    /// the module documentation. Never panics, never allocates.
+    /// The torques (N m, 3) to apply for the measured `state` and the `reference`, guarded
+    /// as in the module documentation: finite, within `±τ_max`, with the fault if any.
+    /// Never panics, never allocates.
     fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> ControlOutput<T>;
 }
 
-#[inline(always)]
-fn finite<T: Real>(v: &Vector3<T>) -> bool {
-    v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
-}
-
-/// Whether the sum of the components of `v` is finite, by `x − x`: zero for a finite `x`,
-/// NaN otherwise. A sum with a NaN or an infinity in it is not finite (nor is one that
-/// overflows), so one comparison covers every component.
-#[inline(always)]
-#[allow(clippy::eq_op)] // x − x is the point: 0 or NaN
-fn sum_is_finite<T: Real>(v: &Vector3<T>) -> bool {
-    let sum = v.x + v.y + v.z;
-    sum - sum == T::zero()
-}
-
-/// Clamps each component of `v` to `[lower, upper]`; a NaN stays NaN.
+/// A bare control law: the torque `u(q, q̇, q_d, q̇_d, q̈_d)` (N m, 3) of an equation, with
+/// no guard. Wrap it in [`Guarded`] to make a [`Controller`].
 ///
-/// Two independent selects rather than an if-else chain: each is one `maxsd`/`minsd` on
-/// x86 (whose NaN rule this order matches), with no branch.
-#[inline(always)]
-fn clamp<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> Vector3<T> {
-    let one = |x: T, lo: T, hi: T| {
-        let above_lower = if x < lo { lo } else { x };
-        if above_lower > hi { hi } else { above_lower }
-    };
-    Vector3::new(
-        one(v.x, lower.x, upper.x),
-        one(v.y, lower.y, upper.y),
-        one(v.z, lower.z, upper.z),
-    )
-}
-
-/// The guard of the module documentation around a control `law`.
+/// The reference it receives has its angles already clamped into the joint limits of the
+/// guard. Its inputs may hold NaNs or infinities (the guard tests them after the law, to
+/// keep the nominal path short), and it may return anything for any input, NaN included:
+/// the guard classifies and replaces a non-finite result. It must not panic, though, and
+/// should not allocate, for the step to keep those promises.
 ///
-/// The nominal path is branch-free but for one test: the law runs on the clamped reference,
-/// and a single probe, [`sum_is_finite`] of the torque plus the reference's angles and
-/// accelerations, holds when every one of them is finite. Only when it does not are the
-/// inputs tested one by one, and the fault classified and the fallback computed if one was
-/// not finite.
-///
-/// The measured `q`, `q̇` and the reference `q̇_d` need no probe of their own: every `law`
-/// here contains the PD term `K_p (q_d − q) + K_d (q̇_d − q̇)` (with `K_p > 0`, `K_d ≥ 0`),
-/// added to the torque or multiplied by D(q) (positive diagonal), so a NaN or an infinity in
-/// any of them makes the torque non-finite (`0 · ∞` is NaN). The reference angle does need
-/// one, since an infinity clamps to a finite limit, and so does `q̈_d`, which PD does not read.
-#[inline(always)]
-pub(crate) fn guarded<T: Real>(
-    gains: &PdGains<T>,
-    limits: &Limits<T>,
-    state: &JointState<T>,
-    reference: &JointReference<T>,
-    law: impl FnOnce(&JointReference<T>) -> Vector3<T>,
-) -> ControlOutput<T> {
-    let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
-    let torque = law(&JointReference {
-        q: clamped_q,
-        ..*reference
-    });
-    // A sum that overflows fails the probe too; the exact test behind it tells it apart.
-    let probe_clear = sum_is_finite(&(torque + reference.q + reference.qdd));
-    if !probe_clear && !all_finite(state, reference, &torque) {
-        return fallback(gains, limits, state, reference);
-    }
-    let limit = &limits.torque;
-    let saturated_torque = clamp(&torque, &(-limit), limit);
-    ControlOutput {
-        saturated: changed(&torque, &saturated_torque),
-        reference_clamped: changed(&reference.q, &clamped_q),
-        torque: saturated_torque,
-        fault: None,
-    }
+/// Closures `Fn(&JointState<T>, &JointReference<T>) -> Vector3<T>` are laws.
+pub trait ControlLaw<T: Real> {
+    /// The law's torque (N m, 3) for the measured `state` (rad, rad/s) and the `reference`
+    /// (rad, rad/s, rad/s²; angles within the joint limits).
+    fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> Vector3<T>;
 }
 
-/// Whether clamping changed the finite `before` into `after`: one comparison of the summed
-/// magnitudes of the changes, where comparing the vectors costs a NaN-aware test per
-/// component.
-#[inline(always)]
-fn changed<T: Real>(before: &Vector3<T>, after: &Vector3<T>) -> bool {
-    let d = before - after;
-    d.x.abs() + d.y.abs() + d.z.abs() > T::zero()
-}
-
-/// Whether every measured and reference component and the torque are finite: the exact
-/// test, run only when the probe was not clear (inline: a call would make the nominal path
-/// save registers for it).
-#[inline(always)]
-fn all_finite<T: Real>(
-    state: &JointState<T>,
-    reference: &JointReference<T>,
-    torque: &Vector3<T>,
-) -> bool {
-    finite(&state.q)
-        & finite(&state.qd)
-        & finite(&reference.q)
-        & finite(&reference.qd)
-        & finite(&reference.qdd)
-        & finite(torque)
-}
-
-/// The safe output for a step whose inputs or torque were not all finite.
-#[cold]
-#[inline(never)]
-fn fallback<T: Real>(
-    gains: &PdGains<T>,
-    limits: &Limits<T>,
-    state: &JointState<T>,
-    reference: &JointReference<T>,
-) -> ControlOutput<T> {
-    let fault = if !(finite(&state.q) & finite(&state.qd)) {
-        Fault::NonFiniteState
-    } else if !(finite(&reference.q) & finite(&reference.qd) & finite(&reference.qdd)) {
-        Fault::NonFiniteReference
-    } else {
-        Fault::NonFiniteTorque
-    };
-    let torque = if finite(&state.qd) {
-        let limit = &limits.torque;
-        clamp(&(-gains.kd.component_mul(&state.qd)), &(-limit), limit)
-    } else {
-        Vector3::zeros()
-    };
-    // Pure damping can itself overflow (|Kd q̇| beyond the float range with no torque limit).
-    let torque = if finite(&torque) {
-        torque
-    } else {
-        Vector3::zeros()
-    };
-    ControlOutput {
-        torque,
-        fault: Some(fault),
-        saturated: false,
-        reference_clamped: false,
+impl<T: Real, F> ControlLaw<T> for F
+where
+    F: Fn(&JointState<T>, &JointReference<T>) -> Vector3<T>,
+{
+    #[inline(always)]
+    fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> Vector3<T> {
+        self(state, reference)
     }
 }
