@@ -9,7 +9,8 @@ use std::hint::black_box;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use leg_dynamics::control::{
-    ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, JointReference, JointState, Pd,
+    PdGains, PdGravity,
 };
 use leg_dynamics::lanes::to_lanes;
 use leg_dynamics::nalgebra::Vector3;
@@ -132,6 +133,7 @@ fn step<T: Real, C: Controller<T>>(
 fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
     let leg = black_box(Leg::<T>::paper_default());
     let gains = black_box(PdGains::<T>::paper_default());
+    let ct_gains = black_box(ComputedTorqueGains::<T>::comparison_default());
     let [q, qd, _, qdd] = sample_state::<T>();
     let state = JointState { q, qd };
     let reference = JointReference {
@@ -161,7 +163,7 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
             s,
             r,
         );
-        let computed = ComputedTorque::new(&leg, model, gains);
+        let computed = ComputedTorque::new(&leg, model, ct_gains);
         step(
             &mut group,
             &format!("computed_torque_{name}"),

@@ -103,11 +103,17 @@ pub enum LegError {
     },
     /// A controller gain is negative or not finite (`kp` must be positive).
     InvalidGain {
-        /// `"kp"` or `"kd"`.
+        /// `"kp"`, `"kd"` or `"damping"` (a guard's fallback damping).
         name: &'static str,
         /// Joint index, 0 to 2.
         joint: usize,
         /// The offending value.
+        value: f64,
+    },
+    /// A bandwidth ω (rad/s) for critically damped gains is not positive and finite, or its
+    /// square `K_p = ω²` is not.
+    InvalidBandwidth {
+        /// The offending ω (rad/s).
         value: f64,
     },
 }
@@ -182,6 +188,10 @@ impl fmt::Display for LegError {
             Self::InvalidGain { name, joint, value } => write!(
                 f,
                 "{name}[{joint}] must be finite and non-negative (kp positive), got {value}"
+            ),
+            Self::InvalidBandwidth { value } => write!(
+                f,
+                "omega must be a positive angular frequency in rad/s whose square is finite and positive, got {value}"
             ),
         }
     }

@@ -3,18 +3,24 @@
 
 mod common;
 
+use core::f64::consts::{FRAC_PI_2, PI};
+
 use approx::assert_relative_eq;
 use common::*;
 use leg_dynamics::control::{
-    ComputedTorque, ControlOutput, Controller, Fault, Feedforward, JointReference, JointState, Pd,
-    PdGains, PdGravity,
+    ComputedTorque, ComputedTorqueGains, ControlLaw, ControlOutput, Controller, Fault, Feedforward,
+    Guarded, JointReference, JointState, Pd, PdGains, PdGravity,
 };
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{Leg, LegParams, Model};
+use leg_dynamics::{Leg, LegError, LegParams, Model};
 use proptest::prelude::*;
 
 fn gains() -> PdGains<f64> {
     PdGains::paper_default()
+}
+
+fn ct_gains() -> ComputedTorqueGains<f64> {
+    ComputedTorqueGains::comparison_default()
 }
 
 fn limited_leg(tau_max: f64) -> Leg<f64> {
@@ -25,24 +31,29 @@ fn limited_leg(tau_max: f64) -> Leg<f64> {
     .unwrap()
 }
 
+/// A controller under test, its name and its guard's fallback damping (N m s/rad).
+type Named = (&'static str, Box<dyn Controller<f64>>, Vector3<f64>);
+
+fn named<L: ControlLaw<f64> + 'static>(name: &'static str, c: Guarded<f64, L>) -> Named {
+    let damping = *c.guard().damping();
+    (name, Box::new(c), damping)
+}
+
 /// Every controller kind, with both internal models, on `leg`.
-fn all_controllers(leg: &Leg<f64>) -> Vec<(&'static str, Box<dyn Controller<f64>>)> {
+fn all_controllers(leg: &Leg<f64>) -> Vec<Named> {
     all_controllers_with(leg, gains())
 }
 
-/// [`all_controllers`] with the given gains.
-fn all_controllers_with(
-    leg: &Leg<f64>,
-    gains: PdGains<f64>,
-) -> Vec<(&'static str, Box<dyn Controller<f64>>)> {
-    let mut all: Vec<(&'static str, Box<dyn Controller<f64>>)> =
-        vec![("pd", Box::new(Pd::new(leg, gains)))];
+/// [`all_controllers`] with the given gains (computed torque reading them in 1/s², 1/s).
+fn all_controllers_with(leg: &Leg<f64>, gains: PdGains<f64>) -> Vec<Named> {
+    let ct = ComputedTorqueGains::new(*gains.kp(), *gains.kd()).unwrap();
+    let mut all = vec![named("pd", Pd::new(leg, gains))];
     for model in [Model::Full, Model::Simplified] {
-        all.push(("pd_gravity", Box::new(PdGravity::new(leg, model, gains))));
-        all.push(("feedforward", Box::new(Feedforward::new(leg, model, gains))));
-        all.push((
+        all.push(named("pd_gravity", PdGravity::new(leg, model, gains)));
+        all.push(named("feedforward", Feedforward::new(leg, model, gains)));
+        all.push(named(
             "computed_torque",
-            Box::new(ComputedTorque::new(leg, model, gains)),
+            ComputedTorque::new(leg, model, ct),
         ));
     }
     all
@@ -100,16 +111,38 @@ proptest! {
         assert_relative_eq!(achieved, qdd, epsilon = 1e-9, max_relative = 1e-9);
     }
 
+    /// With an exact model the tracking error `e = q_d − q` obeys the linear, decoupled
+    /// `ë + K_d ė + K_p e = 0`, whatever the leg, the state and the reference.
     #[test]
     fn computed_torque_with_exact_model_linearises_the_error(
-        leg in leg_with_friction(), q in angles(), qd in velocities(), reference in angles(), qdd_d in accelerations(),
+        leg in leg_with_friction(), q in angles(), qd in velocities(),
+        q_d in angles(), qd_d in velocities(), qdd_d in accelerations(),
+        omega in 1.0f64..60.0,
     ) {
-        let r = JointReference { q: reference, qd: Vector3::zeros(), qdd: qdd_d };
-        let out = ComputedTorque::new(&leg, Model::Full, gains()).torque(&JointState { q, qd }, &r);
+        let gains = ComputedTorqueGains::critically_damped(omega).unwrap();
+        let r = JointReference { q: q_d, qd: qd_d, qdd: qdd_d };
+        let out = ComputedTorque::new(&leg, Model::Full, gains).torque(&JointState { q, qd }, &r);
+        prop_assert_eq!(out.fault, None);
         let achieved = leg.forward_dynamics(&q, &qd, &out.torque, None, Model::Full);
-        // ë + Kd ė + Kp e = 0 with e = q_d − q: q̈ = q̈_d + Kp e + Kd ė.
-        let expected = qdd_d + gains().kp().component_mul(&(reference - q)) - gains().kd().component_mul(&qd);
-        assert_relative_eq!(achieved, expected, epsilon = 1e-9, max_relative = 1e-9);
+        let (e, e_dot, e_ddot) = (q_d - q, qd_d - qd, qdd_d - achieved);
+        // Critically damped at ω: ë + 2ω ė + ω² e = 0.
+        let residual = e_ddot + e_dot * (2.0 * omega) + e * (omega * omega);
+        let scale = 1.0 + achieved.amax() + (e * omega * omega).amax();
+        prop_assert!(residual.amax() < 1e-9 * scale, "residual {}", residual);
+    }
+
+    #[test]
+    fn computed_torque_fallback_never_damps_faster_than_its_gains(
+        leg in leg(), q in angles(), omega in 1.0f64..100.0,
+    ) {
+        let gains = ComputedTorqueGains::critically_damped(omega).unwrap();
+        let b = gains.fallback_damping(&leg);
+        let d = leg.mass_matrix(&q);
+        for i in 0..3 {
+            // The fallback decays joint i's velocity at b_i / D_ii(q), at most K_d,i.
+            let rate = b[i] / d[(i, i)];
+            prop_assert!(rate > 0.0 && rate <= 2.0 * omega * (1.0 + 1e-12), "joint {}: {} 1/s", i, rate);
+        }
     }
 
     #[test]
@@ -117,12 +150,13 @@ proptest! {
         q in prop::array::uniform3(prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1e300), -10.0..10.0f64]),
         qd in prop::array::uniform3(prop_oneof![Just(f64::NAN), Just(f64::NEG_INFINITY), Just(1e300), -100.0..100.0f64]),
         q_d in prop::array::uniform3(prop_oneof![Just(f64::NAN), Just(1e10), -10.0..10.0f64]),
+        qd_d in prop::array::uniform3(prop_oneof![Just(f64::INFINITY), Just(-1e300), -10.0..10.0f64]),
         qdd_d in prop::array::uniform3(prop_oneof![Just(f64::INFINITY), -1e6..1e6f64]),
     ) {
         let leg = limited_leg(2.5);
         let state = JointState { q: q.into(), qd: qd.into() };
-        let reference = JointReference { q: q_d.into(), qd: Vector3::zeros(), qdd: qdd_d.into() };
-        for (name, controller) in all_controllers(&leg) {
+        let reference = JointReference { q: q_d.into(), qd: qd_d.into(), qdd: qdd_d.into() };
+        for (name, controller, _) in all_controllers(&leg) {
             let out = controller.torque(&state, &reference);
             for t in out.torque.iter() {
                 prop_assert!(t.is_finite() && t.abs() <= 2.5, "{}: torque {}", name, t);
@@ -135,14 +169,16 @@ proptest! {
 fn non_finite_state_gives_damping_or_zero_torque() {
     let leg = limited_leg(5.0);
     let reference = JointReference::hold(Vector3::new(0.0, 0.0, 1.0));
-    for (name, controller) in all_controllers(&leg) {
+    let qd = Vector3::new(1.0, -2.0, 0.5);
+    for (name, controller, damping) in all_controllers(&leg) {
         let nan_angle = JointState {
             q: Vector3::new(0.0, f64::NAN, 1.0),
-            qd: Vector3::new(1.0, -2.0, 0.5),
+            qd,
         };
         let out = controller.torque(&nan_angle, &reference);
         assert_eq!(out.fault, Some(Fault::NonFiniteState), "{name}");
-        assert_relative_eq!(out.torque, Vector3::new(-0.7, 1.4, -0.06), epsilon = 1e-12);
+        assert_relative_eq!(out.torque, -damping.component_mul(&qd), epsilon = 1e-12);
+        assert!(damping.iter().all(|b| *b > 0.0), "{name}: {damping}");
         let inf_rate = JointState {
             q: Vector3::zeros(),
             qd: Vector3::new(f64::INFINITY, 0.0, 0.0),
@@ -156,10 +192,56 @@ fn non_finite_state_gives_damping_or_zero_torque() {
     }
 }
 
+#[test]
+fn pd_gain_laws_fall_back_to_their_damping_gains() {
+    let leg = Leg::paper_default();
+    let kd = Vector3::new(0.7, 0.7, 0.12);
+    assert_eq!(Pd::new(&leg, gains()).guard().damping(), &kd);
+    for model in [Model::Full, Model::Simplified] {
+        assert_eq!(PdGravity::new(&leg, model, gains()).guard().damping(), &kd);
+        assert_eq!(
+            Feedforward::new(&leg, model, gains()).guard().damping(),
+            &kd
+        );
+    }
+}
+
+/// The computed-torque fallback damps each joint at its gain `K_d` (1/s) times the smallest
+/// inertia that joint ever sees (kg m²): here with both links along the yaw axis and the knee
+/// folded back, `q = (0, π/2, π)`, where the paper's leg has the least inertia on every axis.
+#[test]
+fn computed_torque_fallback_damping_is_kd_times_the_least_inertia() {
+    let leg = Leg::paper_default();
+    let c = ComputedTorque::new(&leg, Model::Full, ct_gains());
+    let d = leg.mass_matrix(&Vector3::new(0.0, FRAC_PI_2, PI));
+    let least = Vector3::new(d[(0, 0)], d[(1, 1)], d[(2, 2)]);
+    assert_relative_eq!(
+        *c.guard().damping(),
+        least * 60.0,
+        max_relative = 1e-12,
+        epsilon = 1e-15
+    );
+    // And the fallback torque is that damping against the velocity, in N m.
+    let qd = Vector3::new(2.0, -1.0, 3.0);
+    let out = c.torque(
+        &JointState {
+            q: Vector3::new(f64::NAN, 0.0, 0.0),
+            qd,
+        },
+        &JointReference::hold(Vector3::zeros()),
+    );
+    assert_eq!(out.fault, Some(Fault::NonFiniteState));
+    assert_relative_eq!(
+        out.torque,
+        -(least * 60.0).component_mul(&qd),
+        max_relative = 1e-12
+    );
+}
+
 /// Each single NaN or infinity, in each component of each input, is told apart by its
 /// source, for every controller, with damping gains and without (where `K_d q̇` is `0 · ∞`):
-/// the guard's one probe must miss none of them. With finite joint limits an infinite
-/// reference angle clamps to a finite one, so the torque alone would not show it.
+/// the guard's one probe must miss none of them. With finite joint limits an infinite reference angle clamps to a
+/// finite one, so the torque alone would not show it.
 #[test]
 fn every_single_non_finite_input_is_a_fault_of_its_source() {
     let leg = limited_leg(5.0);
@@ -174,7 +256,7 @@ fn every_single_non_finite_input_is_a_fault_of_its_source() {
         qdd: Vector3::new(1.0, -1.0, 2.0),
     };
     for gains in [gains(), no_damping] {
-        for (name, controller) in all_controllers_with(&leg, gains) {
+        for (name, controller, _) in all_controllers_with(&leg, gains) {
             for (input, joint, bad) in (0..5)
                 .flat_map(|input| (0..3).map(move |joint| (input, joint)))
                 .flat_map(|(i, j)| [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].map(|b| (i, j, b)))
@@ -207,7 +289,7 @@ fn non_finite_reference_gives_pure_damping() {
         q: Vector3::new(0.1, 0.2, 1.0),
         qd: Vector3::new(1.0, 0.0, -1.0),
     };
-    for (name, controller) in all_controllers(&leg) {
+    for (name, controller, damping) in all_controllers(&leg) {
         for bad in [
             JointReference {
                 q: Vector3::new(f64::NAN, 0.0, 0.0),
@@ -224,7 +306,11 @@ fn non_finite_reference_gives_pure_damping() {
         ] {
             let out = controller.torque(&state, &bad);
             assert_eq!(out.fault, Some(Fault::NonFiniteReference), "{name}");
-            assert_relative_eq!(out.torque, Vector3::new(-0.7, 0.0, 0.12), epsilon = 1e-12);
+            assert_relative_eq!(
+                out.torque,
+                -damping.component_mul(&state.qd),
+                epsilon = 1e-12
+            );
         }
     }
 }
@@ -237,7 +323,7 @@ fn overflowing_model_gives_non_finite_torque_fault() {
         q: Vector3::new(0.0, 0.3, 1.0),
         qd: Vector3::new(1e160, 1e160, 1e160),
     };
-    let out = ComputedTorque::new(&leg, Model::Full, gains())
+    let out = ComputedTorque::new(&leg, Model::Full, ct_gains())
         .torque(&state, &JointReference::hold(Vector3::zeros()));
     assert_eq!(out.fault, Some(Fault::NonFiniteTorque));
     assert!(out.torque.iter().all(|t| t.is_finite()));
@@ -318,8 +404,7 @@ fn simplified_gravity_compensation_is_plain_pd() {
 #[test]
 fn f32_controllers_are_safe_too() {
     let leg = Leg::<f32>::paper_default();
-    let gains = PdGains::<f32>::paper_default();
-    let c = ComputedTorque::new(&leg, Model::Full, gains);
+    let c = ComputedTorque::new(&leg, Model::Full, ComputedTorqueGains::comparison_default());
     let out = c.torque(
         &JointState {
             q: Vector3::new(f32::NAN, 0.0, 0.0),
@@ -346,5 +431,78 @@ fn damping_fallback_that_overflows_gives_zero_torque() {
     assert_eq!(
         (out.fault, out.torque),
         (Some(Fault::NonFiniteState), Vector3::zeros())
+    );
+}
+
+#[test]
+fn comparison_gains_are_critically_damped_at_30_rad_per_s() {
+    let g = ComputedTorqueGains::<f64>::comparison_default();
+    assert_eq!(ComputedTorqueGains::<f64>::COMPARISON_OMEGA, 30.0);
+    assert_eq!(ComputedTorqueGains::critically_damped(30.0).unwrap(), g);
+    for (kp, kd) in g.kp().iter().zip(g.kd().iter()) {
+        // ë + K_d ė + K_p e = 0: natural frequency √K_p, damping ratio K_d / (2 √K_p).
+        assert_relative_eq!(kp.sqrt(), 30.0, max_relative = 1e-15);
+        assert_relative_eq!(kd / (2.0 * kp.sqrt()), 1.0, max_relative = 1e-15);
+    }
+    let g32 = ComputedTorqueGains::<f32>::comparison_default();
+    assert_eq!((g32.kp().x, g32.kd().z), (900.0, 60.0));
+}
+
+#[test]
+fn bad_computed_torque_gains() {
+    let ok = Vector3::new(900.0, 900.0, 400.0);
+    assert_eq!(
+        ComputedTorqueGains::new(Vector3::new(900.0, 900.0, -1.0), ok).unwrap_err(),
+        LegError::InvalidGain {
+            name: "kp",
+            joint: 2,
+            value: -1.0
+        }
+    );
+    assert_eq!(
+        ComputedTorqueGains::new(Vector3::new(0.0, 900.0, 1.0), ok).unwrap_err(),
+        LegError::InvalidGain {
+            name: "kp",
+            joint: 0,
+            value: 0.0
+        }
+    );
+    assert_eq!(
+        ComputedTorqueGains::new(ok, Vector3::new(60.0, f64::INFINITY, 40.0)).unwrap_err(),
+        LegError::InvalidGain {
+            name: "kd",
+            joint: 1,
+            value: f64::INFINITY
+        }
+    );
+    assert!(matches!(
+        ComputedTorqueGains::new(Vector3::new(f64::NAN, 1.0, 1.0), ok),
+        Err(LegError::InvalidGain {
+            name: "kp",
+            joint: 0,
+            ..
+        })
+    ));
+    assert!(
+        ComputedTorqueGains::new(ok, Vector3::zeros()).is_ok(),
+        "zero damping is allowed"
+    );
+    // ω must be positive and finite, and so must ω² (1e200² overflows, 1e-200² underflows).
+    for omega in [0.0, -30.0, f64::NAN, f64::INFINITY, 1e200, 1e-200] {
+        let err = ComputedTorqueGains::critically_damped(omega).unwrap_err();
+        assert!(
+            matches!(err, LegError::InvalidBandwidth { value } if value.to_bits() == omega.to_bits()),
+            "ω = {omega}: {err:?}"
+        );
+        assert!(format!("{err}").contains("omega"));
+    }
+    assert!(ComputedTorqueGains::<f32>::critically_damped(1e20).is_err());
+    let message = format!(
+        "{}",
+        ComputedTorqueGains::new(ok, Vector3::new(1.0, -2.0, 1.0)).unwrap_err()
+    );
+    assert!(
+        message.contains("kd[1]") && message.contains("-2"),
+        "{message}"
     );
 }

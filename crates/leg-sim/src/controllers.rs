@@ -7,7 +7,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use leg_dynamics::control::{
-    ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, JointReference, JointState, Pd,
+    PdGains, PdGravity,
 };
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{KneeBend, Leg, LegError, Model};
@@ -97,9 +98,8 @@ pub struct TrackingResult {
 
 /// Gains for the computed-torque law, which are accelerations per error: a critically
 /// damped 30 rad/s error response (`Kp = 900 s⁻²`, `Kd = 60 s⁻¹`).
-pub fn computed_torque_gains() -> PdGains<f64> {
-    PdGains::new(Vector3::repeat(900.0), Vector3::repeat(60.0))
-        .unwrap_or_else(|_| PdGains::paper_default())
+pub fn computed_torque_gains() -> ComputedTorqueGains<f64> {
+    ComputedTorqueGains::comparison_default()
 }
 
 /// The seven controllers compared: PD, then PD + gravity, feed-forward and computed torque

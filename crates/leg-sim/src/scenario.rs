@@ -37,7 +37,9 @@
 
 use std::path::{Path, PathBuf};
 
-use leg_dynamics::control::{ComputedTorque, Controller, Feedforward, Pd, PdGains, PdGravity};
+use leg_dynamics::control::{
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, Pd, PdGains, PdGravity,
+};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
 use serde::Deserialize;
@@ -326,6 +328,8 @@ impl Scenario {
                 AnyController::Feedforward(Feedforward::new(&leg, model, gains))
             }
             ControllerKind::ComputedTorque => {
+                let gains = ComputedTorqueGains::new(*gains.kp(), *gains.kd())
+                    .map_err(|e| format!("[controller] {e}"))?;
                 AnyController::ComputedTorque(ComputedTorque::new(&leg, model, gains))
             }
         };

@@ -612,7 +612,7 @@ fn simulate_raw<'py>(
     Bound<'py, PyAny>,
 )> {
     use leg_dynamics::control::{
-        ComputedTorque, Feedforward, JointReference, Pd, PdGains, PdGravity,
+        ComputedTorque, ComputedTorqueGains, Feedforward, JointReference, Pd, PdGains, PdGravity,
     };
     use leg_sim::scenario::AnyController;
 
@@ -667,6 +667,7 @@ fn simulate_raw<'py>(
         "pd_gravity" => AnyController::PdGravity(PdGravity::new(&l, internal, gains)),
         "feedforward" => AnyController::Feedforward(Feedforward::new(&l, internal, gains)),
         "computed_torque" => {
+            let gains = ComputedTorqueGains::new(*gains.kp(), *gains.kd()).map_err(value_error)?;
             AnyController::ComputedTorque(ComputedTorque::new(&l, internal, gains))
         }
         other => {

@@ -13,7 +13,9 @@
 //! | [`ComputedTorque`]  | [`ComputedTorqueLaw`]      | `ID(q, q̇, q̈_d + K_p e + K_d ė)`                     |
 //!
 //! with `e = q_d − q` (rad) and `ė = q̇_d − q̇` (rad/s), all vectors of the three joints in
-//! joint order 1–3, and [`PdGains`] `K_p`, `K_d`.
+//! joint order 1–3. The first three take [`PdGains`] (`K_p` in N m/rad, `K_d` in
+//! N m s/rad); computed torque acts on accelerations and takes [`ComputedTorqueGains`]
+//! (`K_p` in 1/s², `K_d` in 1/s).
 //!
 //! # Ownership
 //!
@@ -27,7 +29,9 @@
 //!
 //! 1. A measured state (`q`, `q̇`) with a NaN or infinite component: fault
 //!    [`Fault::NonFiniteState`]; the output is pure damping `−b ⊙ q̇` (with the guard's
-//!    [`Guard::damping`] `b`, N m s/rad) if `q̇` is finite, else zero torque.
+//!    [`Guard::damping`] `b`, N m s/rad: `K_d` for the PD-gain laws,
+//!    [`ComputedTorqueGains::fallback_damping`] for computed torque) if `q̇` is finite,
+//!    else zero torque.
 //! 2. A reference (`q_d`, `q̇_d`, `q̈_d`) with a NaN or infinite component: fault
 //!    [`Fault::NonFiniteReference`]; the output is pure damping `−b ⊙ q̇`.
 //! 3. A reference angle beyond the joint limits is clamped into them before the law sees it
@@ -81,7 +85,7 @@ mod guard;
 mod pd;
 mod pd_gravity;
 
-pub use computed_torque::{ComputedTorque, ComputedTorqueLaw};
+pub use computed_torque::{ComputedTorque, ComputedTorqueGains, ComputedTorqueLaw};
 pub use feedforward::{Feedforward, FeedforwardLaw};
 pub use guard::{Guard, Guarded};
 pub use pd::{Pd, PdLaw};
