@@ -1,5 +1,6 @@
 //! The controllers: their laws against what they must achieve on the model, and the safe
-//! output for NaN, infinite and out-of-range input.
+//! output for NaN, infinite and out-of-range input, for the crate's laws and for laws of a
+//! user's own.
 
 mod common;
 
@@ -9,7 +10,7 @@ use approx::assert_relative_eq;
 use common::*;
 use leg_dynamics::control::{
     ComputedTorque, ComputedTorqueGains, ControlLaw, ControlOutput, Controller, Fault, Feedforward,
-    Guarded, JointReference, JointState, Pd, PdGains, PdGravity,
+    Guard, Guarded, JointReference, JointState, Limits, Pd, PdGains, PdGravity,
 };
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegError, LegParams, Model};
@@ -68,6 +69,59 @@ fn assert_safe(out: &ControlOutput<f64>, leg: &Leg<f64>) {
     }
 }
 
+// Laws of a user's own, which the guard must protect without knowing their form.
+
+/// Velocity tracking that never reads the angles: `u = k (q̇_d − q̇)`.
+#[derive(Debug, Clone, Copy)]
+struct VelocityOnly {
+    k: f64,
+}
+
+impl ControlLaw<f64> for VelocityOnly {
+    fn torque(&self, state: &JointState<f64>, reference: &JointReference<f64>) -> Vector3<f64> {
+        (reference.qd - state.qd) * self.k
+    }
+}
+
+/// A law that reads nothing: a constant torque.
+#[derive(Debug, Clone, Copy)]
+struct Constant(Vector3<f64>);
+
+impl ControlLaw<f64> for Constant {
+    fn torque(&self, _: &JointState<f64>, _: &JointReference<f64>) -> Vector3<f64> {
+        self.0
+    }
+}
+
+/// A broken law: NaN whatever the input.
+#[derive(Debug, Clone, Copy)]
+struct AlwaysNan;
+
+impl ControlLaw<f64> for AlwaysNan {
+    fn torque(&self, _: &JointState<f64>, _: &JointReference<f64>) -> Vector3<f64> {
+        Vector3::repeat(f64::NAN)
+    }
+}
+
+fn user_controllers(leg: &Leg<f64>, damping: Vector3<f64>) -> Vec<Named> {
+    let guard = Guard::new(Limits::of(leg), damping).unwrap();
+    vec![
+        named(
+            "velocity only",
+            Guarded::from_parts(VelocityOnly { k: 0.5 }, guard),
+        ),
+        named(
+            "constant",
+            Guarded::from_parts(Constant(Vector3::new(0.1, -0.2, 0.3)), guard),
+        ),
+        named("always NaN", Guarded::from_parts(AlwaysNan, guard)),
+        named(
+            "closure ignoring the state",
+            Guarded::from_parts(|_: &JointState<f64>, r: &JointReference<f64>| r.qdd, guard),
+        ),
+    ]
+}
+
 #[test]
 fn pd_is_equation_30() {
     let leg = Leg::paper_default();
@@ -109,6 +163,25 @@ proptest! {
         let out = Feedforward::new(&leg, Model::Full, gains()).torque(&JointState { q, qd }, &JointReference { q, qd, qdd });
         let achieved = leg.forward_dynamics(&q, &qd, &out.torque, None, Model::Full);
         assert_relative_eq!(achieved, qdd, epsilon = 1e-9, max_relative = 1e-9);
+    }
+
+    /// Off the reference, feed-forward is the model's torque along the reference plus the
+    /// PD torque of the error, for either internal model.
+    #[test]
+    fn feedforward_off_the_reference_adds_pd_to_the_inverse_dynamics(
+        leg in leg_with_friction(), q in angles(), qd in velocities(),
+        q_d in angles(), qd_d in velocities(), qdd_d in accelerations(),
+    ) {
+        let state = JointState { q, qd };
+        let r = JointReference { q: q_d, qd: qd_d, qdd: qdd_d };
+        for model in [Model::Full, Model::Simplified] {
+            let out = Feedforward::new(&leg, model, gains()).torque(&state, &r);
+            let model_torque = leg.inverse_dynamics(&q_d, &qd_d, &qdd_d, None, model);
+            // The paper's stiffness times the error plus its damping times the rate error.
+            let pd = Vector3::new(30.0, 30.0, 10.0).component_mul(&(q_d - q))
+                + Vector3::new(0.7, 0.7, 0.12).component_mul(&(qd_d - qd));
+            assert_relative_eq!(out.torque, model_torque + pd, epsilon = 1e-9, max_relative = 1e-9);
+        }
     }
 
     /// With an exact model the tracking error `e = q_d − q` obeys the linear, decoupled
@@ -156,7 +229,8 @@ proptest! {
         let leg = limited_leg(2.5);
         let state = JointState { q: q.into(), qd: qd.into() };
         let reference = JointReference { q: q_d.into(), qd: qd_d.into(), qdd: qdd_d.into() };
-        for (name, controller, _) in all_controllers(&leg) {
+        let controllers = all_controllers(&leg).into_iter().chain(user_controllers(&leg, Vector3::repeat(0.7)));
+        for (name, controller, _) in controllers {
             let out = controller.torque(&state, &reference);
             for t in out.torque.iter() {
                 prop_assert!(t.is_finite() && t.abs() <= 2.5, "{}: torque {}", name, t);
@@ -239,8 +313,9 @@ fn computed_torque_fallback_damping_is_kd_times_the_least_inertia() {
 }
 
 /// Each single NaN or infinity, in each component of each input, is told apart by its
-/// source, for every controller, with damping gains and without (where `K_d q̇` is `0 · ∞`):
-/// the guard's one probe must miss none of them. With finite joint limits an infinite reference angle clamps to a
+/// source, for every controller and for laws of a user's own that ignore some inputs or
+/// return NaN, with damping and without (where `K_d q̇` is `0 · ∞`): the guard's one probe
+/// must miss none of them. With finite joint limits an infinite reference angle clamps to a
 /// finite one, so the torque alone would not show it.
 #[test]
 fn every_single_non_finite_input_is_a_fault_of_its_source() {
@@ -256,7 +331,10 @@ fn every_single_non_finite_input_is_a_fault_of_its_source() {
         qdd: Vector3::new(1.0, -1.0, 2.0),
     };
     for gains in [gains(), no_damping] {
-        for (name, controller, _) in all_controllers_with(&leg, gains) {
+        let controllers = all_controllers_with(&leg, gains)
+            .into_iter()
+            .chain(user_controllers(&leg, *gains.kd()));
+        for (name, controller, _) in controllers {
             for (input, joint, bad) in (0..5)
                 .flat_map(|input| (0..3).map(move |joint| (input, joint)))
                 .flat_map(|(i, j)| [f64::NAN, f64::INFINITY, f64::NEG_INFINITY].map(|b| (i, j, b)))
@@ -277,9 +355,58 @@ fn every_single_non_finite_input_is_a_fault_of_its_source() {
                     gains.kd()
                 );
                 assert_safe(&out, &leg);
+                assert!(!out.saturated && !out.reference_clamped, "{name}");
             }
         }
     }
+}
+
+#[test]
+fn user_laws_on_finite_input() {
+    let leg = limited_leg(0.25);
+    let damping = Vector3::new(0.1, 0.2, 0.3);
+    let guard = Guard::new(Limits::of(&leg), damping).unwrap();
+    let state = JointState {
+        q: Vector3::new(0.1, 0.2, 1.0),
+        qd: Vector3::new(1.0, 0.5, -1.0),
+    };
+    let reference = JointReference::hold(Vector3::zeros());
+    // A law that returns NaN from finite input: its own fault, pure damping.
+    let out = Guarded::from_parts(AlwaysNan, guard).torque(&state, &reference);
+    assert_eq!(out.fault, Some(Fault::NonFiniteTorque));
+    // −b ⊙ q̇ = (−0.1, −0.1, 0.3) N m, within the 0.25 N m limit.
+    assert_relative_eq!(out.torque, Vector3::new(-0.1, -0.1, 0.25), epsilon = 1e-12);
+    // A law that ignores the state: nominal, saturated on joint 3 only.
+    let c = Guarded::from_parts(Constant(Vector3::new(0.1, -0.2, 0.3)), guard);
+    let out = c.torque(&state, &reference);
+    assert_eq!(out.torque, Vector3::new(0.1, -0.2, 0.25));
+    assert!(out.fault.is_none() && out.saturated && !out.reference_clamped);
+    assert_eq!(c.guard().damping(), &damping);
+    assert_eq!(c.law().0, Vector3::new(0.1, -0.2, 0.3));
+}
+
+/// The reference a law receives has its angles clamped into the joint limits.
+#[test]
+fn a_law_sees_the_reference_clamped() {
+    let leg = Leg::new(LegParams {
+        joint_lower: Vector3::new(-1.0, -0.5, 0.0),
+        joint_upper: Vector3::new(1.0, 0.5, 2.5),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    let guard = Guard::new(Limits::of(&leg), Vector3::zeros()).unwrap();
+    // A law that outputs, as N m, the reference angles it was given.
+    let echo = Guarded::from_parts(|_: &JointState<f64>, r: &JointReference<f64>| r.q, guard);
+    let still = JointState {
+        q: Vector3::zeros(),
+        qd: Vector3::zeros(),
+    };
+    let out = echo.torque(
+        &still,
+        &JointReference::hold(Vector3::new(0.3, f64::MAX, -3.0)),
+    );
+    assert_eq!(out.torque, Vector3::new(0.3, 0.5, 0.0));
+    assert!(out.reference_clamped && out.fault.is_none());
 }
 
 #[test]
@@ -341,6 +468,51 @@ fn torque_saturates_at_the_actuator_limit() {
     assert_eq!(out.torque, Vector3::new(2.0, -2.0, 1.0));
     assert!(out.saturated && out.fault.is_none());
     assert_safe(&out, &leg);
+}
+
+/// Saturating one joint alone, or clamping one joint's reference alone, sets its flag, for
+/// each joint and sign; a step within every limit sets neither.
+#[test]
+fn one_joint_alone_sets_the_saturation_and_clamping_flags() {
+    let leg = Leg::new(LegParams {
+        torque_limit: Vector3::repeat(2.0),
+        joint_lower: Vector3::repeat(-1.0),
+        joint_upper: Vector3::repeat(1.0),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    // Unit stiffness, no damping: the torque (N m) is the angle error (rad).
+    let unit = PdGains::new(Vector3::repeat(1.0), Vector3::zeros()).unwrap();
+    let pd = Pd::new(&leg, unit);
+    let nominal_q = Vector3::new(0.5, -0.5, 0.25);
+    let at = |q: Vector3<f64>| JointState {
+        q,
+        qd: Vector3::zeros(),
+    };
+    let hold = JointReference::hold(Vector3::zeros());
+    let out = pd.torque(&at(nominal_q), &hold);
+    assert_eq!(out.torque, -nominal_q);
+    assert!(!out.saturated && !out.reference_clamped && out.fault.is_none());
+    for joint in 0..3 {
+        for sign in [1.0, -1.0] {
+            // 3 rad of error on this joint only: 3 N m, limited to 2 N m.
+            let mut q = nominal_q;
+            q[joint] = -3.0 * sign;
+            let out = pd.torque(&at(q), &hold);
+            let mut expected = -nominal_q;
+            expected[joint] = 2.0 * sign;
+            assert_eq!(out.torque, expected, "joint {joint}, sign {sign}");
+            assert!(out.saturated && !out.reference_clamped && out.fault.is_none());
+            // A reference 1.5 rad on this joint only, beyond the ±1 rad limit.
+            let mut q_d = Vector3::zeros();
+            q_d[joint] = 1.5 * sign;
+            let out = pd.torque(&at(Vector3::zeros()), &JointReference::hold(q_d));
+            let mut expected = Vector3::zeros();
+            expected[joint] = sign;
+            assert_eq!(out.torque, expected, "joint {joint}, sign {sign}");
+            assert!(out.reference_clamped && !out.saturated && out.fault.is_none());
+        }
+    }
 }
 
 #[test]
@@ -435,6 +607,31 @@ fn damping_fallback_that_overflows_gives_zero_torque() {
 }
 
 #[test]
+fn controllers_expose_what_they_were_built_from() {
+    let leg = Leg::paper_default();
+    let pd = Pd::new(&leg, gains());
+    assert_eq!(pd.gains(), &gains());
+    assert_eq!(pd.guard().limits(), &Limits::of(&leg));
+    let ff = Feedforward::new(&leg, Model::Simplified, gains());
+    assert_eq!(
+        (ff.leg(), ff.model(), ff.gains()),
+        (&leg, Model::Simplified, &gains())
+    );
+    let g = PdGravity::new(&leg, Model::Full, gains());
+    assert_eq!(
+        (g.leg(), g.model(), g.gains()),
+        (&leg, Model::Full, &gains())
+    );
+    let ct = ComputedTorque::new(&leg, Model::Full, ct_gains());
+    assert_eq!(
+        (ct.leg(), ct.model(), ct.gains()),
+        (&leg, Model::Full, &ct_gains())
+    );
+    let (law, guard) = ct.into_parts();
+    assert_eq!(Guarded::from_parts(law, guard), ct);
+}
+
+#[test]
 fn comparison_gains_are_critically_damped_at_30_rad_per_s() {
     let g = ComputedTorqueGains::<f64>::comparison_default();
     assert_eq!(ComputedTorqueGains::<f64>::COMPARISON_OMEGA, 30.0);
@@ -505,4 +702,47 @@ fn bad_computed_torque_gains() {
         message.contains("kd[1]") && message.contains("-2"),
         "{message}"
     );
+}
+
+#[test]
+fn bad_guards() {
+    let limits = Limits::of(&Leg::<f64>::paper_default());
+    assert_eq!(
+        Guard::new(limits, Vector3::new(0.7, -0.1, 0.1)).unwrap_err(),
+        LegError::InvalidGain {
+            name: "damping",
+            joint: 1,
+            value: -0.1
+        }
+    );
+    assert!(matches!(
+        Guard::new(limits, Vector3::new(0.7, 0.7, f64::NAN)),
+        Err(LegError::InvalidGain {
+            name: "damping",
+            joint: 2,
+            ..
+        })
+    ));
+    let nan_torque = Limits {
+        torque: Vector3::new(1.0, f64::NAN, 1.0),
+        ..limits
+    };
+    assert!(matches!(
+        Guard::new(nan_torque, Vector3::zeros()),
+        Err(LegError::NonPositiveTorqueLimit { joint: 1, .. })
+    ));
+    let crossed = Limits {
+        lower: Vector3::new(0.0, 0.0, 1.0),
+        upper: Vector3::new(1.0, 1.0, 1.0),
+        ..limits
+    };
+    assert_eq!(
+        Guard::new(crossed, Vector3::zeros()).unwrap_err(),
+        LegError::InvalidJointLimits {
+            joint: 2,
+            lower: 1.0,
+            upper: 1.0
+        }
+    );
+    assert!(Guard::new(limits, Vector3::zeros()).is_ok());
 }
