@@ -37,7 +37,9 @@
 
 use std::path::{Path, PathBuf};
 
-use leg_dynamics::control::{ComputedTorque, Controller, Feedforward, Pd, PdGains, PdGravity};
+use leg_dynamics::control::{
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, Pd, PdGains, PdGravity,
+};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
 use serde::Deserialize;
@@ -320,13 +322,15 @@ impl Scenario {
         let controller = match file.controller.kind {
             ControllerKind::Pd => AnyController::Pd(Pd::new(&leg, gains)),
             ControllerKind::PdGravity => {
-                AnyController::PdGravity(PdGravity::new(leg, model, gains))
+                AnyController::PdGravity(PdGravity::new(&leg, model, gains))
             }
             ControllerKind::Feedforward => {
-                AnyController::Feedforward(Feedforward::new(leg, model, gains))
+                AnyController::Feedforward(Feedforward::new(&leg, model, gains))
             }
             ControllerKind::ComputedTorque => {
-                AnyController::ComputedTorque(ComputedTorque::new(leg, model, gains))
+                let gains = ComputedTorqueGains::new(*gains.kp(), *gains.kd())
+                    .map_err(|e| format!("[controller] {e}"))?;
+                AnyController::ComputedTorque(ComputedTorque::new(&leg, model, gains))
             }
         };
         let rate = positive(file.loop_.rate_hz.unwrap_or(1000.0), "loop.rate_hz")?;

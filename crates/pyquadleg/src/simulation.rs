@@ -37,7 +37,7 @@ pub fn simulate_raw<'py>(
     Bound<'py, PyAny>,
 )> {
     use leg_dynamics::control::{
-        ComputedTorque, Feedforward, JointReference, Pd, PdGains, PdGravity,
+        ComputedTorque, ComputedTorqueGains, Feedforward, JointReference, Pd, PdGains, PdGravity,
     };
     use leg_sim::scenario::AnyController;
 
@@ -88,9 +88,12 @@ pub fn simulate_raw<'py>(
     let l = leg.inner;
     let law = match controller {
         "pd" => AnyController::Pd(Pd::new(&l, gains)),
-        "pd_gravity" => AnyController::PdGravity(PdGravity::new(l, internal, gains)),
-        "feedforward" => AnyController::Feedforward(Feedforward::new(l, internal, gains)),
-        "computed_torque" => AnyController::ComputedTorque(ComputedTorque::new(l, internal, gains)),
+        "pd_gravity" => AnyController::PdGravity(PdGravity::new(&l, internal, gains)),
+        "feedforward" => AnyController::Feedforward(Feedforward::new(&l, internal, gains)),
+        "computed_torque" => {
+            let gains = ComputedTorqueGains::new(*gains.kp(), *gains.kd()).map_err(value_error)?;
+            AnyController::ComputedTorque(ComputedTorque::new(&l, internal, gains))
+        }
         other => {
             return Err(PyValueError::new_err(format!(
                 "controller must be \"pd\", \"pd_gravity\", \"feedforward\" or \"computed_torque\", got {other:?}"
