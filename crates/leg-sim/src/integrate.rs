@@ -1,9 +1,12 @@
 //! Integration of the plant between control ticks, under a torque held constant
 //! (zero-order hold).
 
+use core::fmt::Debug;
+use core::ops::{Add, Mul};
+
 use leg_dynamics::lanes::{from_lanes, to_lanes};
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{Arithmetic, Lanes, Leg, LegLanes, Model};
+use leg_dynamics::{Lanes, Leg, LegLanes, Model};
 
 /// The leg's state `(q, q̇)` (rad, rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -232,32 +235,71 @@ impl Plant<'_> {
     }
 }
 
+/// The arithmetic the RK4 step is written in: `f64` for one plant, [`Lanes`] of `f64` for
+/// `N` plants in lockstep. Only `+`, `×` and constants are needed, so that a lane's step is
+/// the scalar step's operations, in the same order, and so bit for bit its result.
+trait StepArithmetic:
+    Copy + PartialEq + Debug + 'static + Add<Output = Self> + Mul<Output = Self>
+{
+    /// `x` (in every lane).
+    fn splat(x: f64) -> Self;
+}
+
+impl StepArithmetic for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+}
+
+impl<const N: usize> StepArithmetic for Lanes<f64, N> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes::splat(x)
+    }
+}
+
+/// `a + b c`, component by component.
+#[inline(always)]
+fn add_scaled<S: StepArithmetic>(a: &Vector3<S>, b: &Vector3<S>, c: S) -> Vector3<S> {
+    Vector3::new(a.x + b.x * c, a.y + b.y * c, a.z + b.z * c)
+}
+
 /// One classical RK4 step of length `h` of `q̈ = f(q, q̇)` from `(q, q̇)`, in scalars or in
 /// lanes: the same operations either way, so a lane's step is bit for bit the scalar one.
 #[inline(always)]
-fn rk4<S: Arithmetic>(
+fn rk4<S: StepArithmetic>(
     q: &Vector3<S>,
     qd: &Vector3<S>,
     h: f64,
     f: impl Fn(&Vector3<S>, &Vector3<S>) -> Vector3<S>,
 ) -> (Vector3<S>, Vector3<S>) {
     let (half, sixth, two, full) = (
-        S::constant(h / 2.0),
-        S::constant(h / 6.0),
-        S::constant(2.0),
-        S::constant(h),
+        S::splat(h / 2.0),
+        S::splat(h / 6.0),
+        S::splat(2.0),
+        S::splat(h),
     );
     let k1 = (*qd, f(q, qd));
     let stage = |k: &(Vector3<S>, Vector3<S>), c: S| {
-        let (qs, qds) = (q + k.0 * c, qd + k.1 * c);
+        let (qs, qds) = (add_scaled(q, &k.0, c), add_scaled(qd, &k.1, c));
         (qds, f(&qs, &qds))
     };
     let k2 = stage(&k1, half);
     let k3 = stage(&k2, half);
     let k4 = stage(&k3, full);
+    // x + (k1 + (k2 + k3) 2 + k4) h/6, component by component.
+    let combine = |x: &Vector3<S>, k: [&Vector3<S>; 4]| {
+        let sum = |i: usize| k[0][i] + (k[1][i] + k[2][i]) * two + k[3][i];
+        Vector3::new(
+            x.x + sum(0) * sixth,
+            x.y + sum(1) * sixth,
+            x.z + sum(2) * sixth,
+        )
+    };
     (
-        q + (k1.0 + (k2.0 + k3.0) * two + k4.0) * sixth,
-        qd + (k1.1 + (k2.1 + k3.1) * two + k4.1) * sixth,
+        combine(q, [&k1.0, &k2.0, &k3.0, &k4.0]),
+        combine(qd, [&k1.1, &k2.1, &k3.1, &k4.1]),
     )
 }
 
