@@ -9,8 +9,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use indicatif::ProgressBar;
 use leg_dynamics::control::PdGains;
 use leg_dynamics::{Leg, Model};
-use leg_sim::montecarlo::{self, Spread};
-use leg_sim::study::study_steps;
+use leg_sim::study::montecarlo::{self, Spread};
+use leg_sim::study::paper::{measure_forward_dynamics, study_steps};
 use leg_sim::{LoopConfig, Plant, State, paper_study};
 use quadleg_benches::sample_state;
 
@@ -25,8 +25,15 @@ fn sim(c: &mut Criterion) {
     });
     group.sample_size(10);
     let gains = PdGains::paper_default();
+    // The study and, measured apart from it, the cost of forward dynamics: what
+    // `leg-sim reproduce` computes.
     group.bench_function("reproduce_computation", |b| {
-        b.iter(|| paper_study(black_box(&leg), &gains, LoopConfig::default()))
+        b.iter(|| {
+            (
+                paper_study(black_box(&leg), &gains, LoopConfig::default()),
+                measure_forward_dynamics(black_box(&leg)),
+            )
+        })
     });
     group.bench_function("study_steps", |b| {
         b.iter(|| study_steps(black_box(&leg), &gains, LoopConfig::default()))

@@ -3,16 +3,36 @@
 //! Simulation of the quadleg leg under control: a controller ticking at a fixed rate with
 //! zero-order hold, the plant (full or simplified model) integrated between ticks, and the
 //! paper's study (SPEC §5) end to end.
+//!
+//! Layers, each importing only from those above it in this list:
+//!
+//! 1. **Simulation**: [`integrate`] (the plant between ticks), [`simulate`](mod@simulate) (the loop, its
+//!    timing and its run length), [`settle`](mod@settle) (the leg brought to rest), [`reference`](mod@reference) (what
+//!    the joints are asked to follow).
+//! 2. **Control selection**: [`control`] (a law from its kind, internal model and gains).
+//! 3. **Scenarios**: [`scenario`] (TOML files into a checked, runnable [`scenario::Scenario`],
+//!    errors naming their key path).
+//! 4. **Studies**: [`study`] (the paper's, Monte Carlo, the controllers comparison), timed
+//!    with the one timer of [`timing`].
+//! 5. **Output**: [`output`] (CSV, JSON and Markdown files; results and times apart).
+//!
+//! The `leg-sim` binary parses its arguments, calls these and writes their output.
 
-pub mod controllers;
+#![deny(missing_docs)]
+
+pub mod control;
 pub mod integrate;
-pub mod montecarlo;
+pub mod output;
 pub mod reference;
-pub mod report;
 pub mod scenario;
+pub mod settle;
 pub mod simulate;
 pub mod study;
+pub mod timing;
 
+pub use control::{AnyController, ControllerKind};
 pub use integrate::{Integrator, Plant, State};
-pub use simulate::{LoopConfig, MAX_TICKS, Trajectory, simulate};
-pub use study::{PAPER_MANOEUVRES, Study, paper_study, pd_equilibrium};
+pub use reference::Reference;
+pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};
+pub use simulate::{LoopConfig, LoopError, MAX_TICKS, Trajectory, simulate, simulate_lanes};
+pub use study::paper::{PAPER_MANOEUVRES, Study, paper_study};

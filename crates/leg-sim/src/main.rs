@@ -6,10 +6,12 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use leg_dynamics::Leg;
 use leg_dynamics::control::PdGains;
-use leg_sim::controllers::compare_controllers;
-use leg_sim::montecarlo::{self, Spread};
+use leg_sim::output::{self, markdown};
 use leg_sim::scenario::Scenario;
-use leg_sim::{LoopConfig, paper_study, report};
+use leg_sim::study::controllers::compare_controllers;
+use leg_sim::study::montecarlo::{self, Spread};
+use leg_sim::study::paper::measure_forward_dynamics;
+use leg_sim::{LoopConfig, paper_study};
 
 /// Simulate a quadruped robot's 3-joint leg under joint control, and reproduce the study of
 /// Silvino et al. (2007) on its simplified dynamics.
@@ -28,7 +30,8 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Reproduce the paper's study (Sect. 4): three manoeuvres, full against simplified model
-    /// under PD. Writes one CSV per manoeuvre and step, summary.json and summary.md.
+    /// under PD. Writes one CSV per manoeuvre and step, summary.json and summary.md, and the
+    /// measured cost of forward dynamics in timing.json.
     Reproduce {
         /// Folder to write into (created if missing).
         #[arg(long)]
@@ -47,7 +50,8 @@ enum Command {
     /// Compare every controller (PD, PD + gravity, feed-forward, computed torque), each with
     /// the full and the simplified internal model, on the full plant: the paper's steps and a
     /// gait-like foot path (Table 1's 0.10 m lift, 0.08 m stride). Writes controllers.json and
-    /// controllers.md.
+    /// controllers.md, and the measured cost of each controller step in
+    /// controllers_timing.json.
     Controllers {
         /// Folder to write into (created if missing).
         #[arg(long)]
@@ -73,34 +77,33 @@ enum Command {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
+    let config = LoopConfig::default();
+    let gains = PdGains::paper_default();
+    let leg = Leg::paper_default();
     match cli.command {
         Command::Reproduce { out } => {
             eprintln!("running the paper's study: 3 manoeuvres x 2 steps x 2 models ...");
-            let study = paper_study(
-                &Leg::paper_default(),
-                &PdGains::paper_default(),
-                LoopConfig::default(),
-            );
-            report::write_study(&out, &study)?;
-            print!("{}", report::summary_markdown(&study));
+            let study = paper_study(&leg, &gains, config);
+            let timing = measure_forward_dynamics(&leg);
+            output::write_study(&out, &study, Some(&timing)).map_err(|e| e.to_string())?;
+            print!("{}", markdown::summary(&study.summary(), Some(&timing)));
             eprintln!("wrote {}", out.display());
-            Ok(())
         }
         Command::Controllers { out } => {
             eprintln!("comparing 7 controllers on 4 tasks ...");
-            let results = compare_controllers(&Leg::paper_default(), LoopConfig::default())
+            let (comparison, timing) =
+                compare_controllers(&leg, config).map_err(|e| e.to_string())?;
+            output::write_controllers(&out, &comparison, Some(&timing))
                 .map_err(|e| e.to_string())?;
-            report::write_controllers(&out, &results)?;
-            print!("{}", report::controllers_markdown(&results));
+            print!("{}", markdown::controllers(&comparison, Some(&timing)));
             eprintln!("wrote {}", out.display());
-            Ok(())
         }
         Command::Simulate { scenario, out } => {
-            let scenario = Scenario::from_file(&scenario)?;
-            let run = scenario.run();
-            report::write_trajectory_csv(&out, &run)?;
+            let run = Scenario::from_file(&scenario)
+                .map_err(|e| format!("{}: {e}", scenario.display()))?
+                .run();
+            output::write_trajectory_csv(&out, &run).map_err(|e| e.to_string())?;
             eprintln!("wrote {} ({} samples)", out.display(), run.t.len());
-            Ok(())
         }
         Command::Montecarlo {
             samples,
@@ -115,21 +118,15 @@ fn run(cli: Cli) -> Result<(), String> {
             };
             let samples = usize::try_from(samples)
                 .map_err(|_| format!("--samples {samples} is too large"))?;
-            let mc = montecarlo::run(
-                samples,
-                seed,
-                spread,
-                &PdGains::paper_default(),
-                LoopConfig::default(),
-                montecarlo::progress_bar(samples),
-            )
-            .map_err(|(i, e)| format!("sample {i} drew an invalid leg: {e}"))?;
-            report::write_monte_carlo(&out, &mc)?;
-            print!("{}", report::monte_carlo_markdown(&mc));
+            let bar = montecarlo::progress_bar(samples);
+            let mc = montecarlo::run(samples, seed, spread, &gains, config, bar)
+                .map_err(|(i, e)| format!("sample {i} drew an invalid leg: {e}"))?;
+            output::write_monte_carlo(&out, &mc).map_err(|e| e.to_string())?;
+            print!("{}", markdown::monte_carlo(&mc.summary()));
             eprintln!("wrote {}", out.display());
-            Ok(())
         }
     }
+    Ok(())
 }
 
 fn main() -> ExitCode {

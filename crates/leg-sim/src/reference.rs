@@ -1,6 +1,8 @@
-//! Joint references: steps (the paper's), smooth point-to-point moves, and waypoints.
+//! Joint references: steps (the paper's), smooth point-to-point moves, waypoints, and
+//! samples given per control tick; and the one minimum-jerk profile, which the moves, the
+//! waypoints and the gait path of the controllers study share.
 
-use std::path::Path;
+use core::fmt;
 
 use leg_dynamics::control::JointReference;
 use leg_dynamics::nalgebra::Vector3;
@@ -30,14 +32,30 @@ pub enum Reference {
     Waypoints {
         /// Strictly increasing times (s).
         t: Vec<f64>,
-        /// Angles at those times (rad).
+        /// Angles at those times (rad), as many as times.
         q: Vec<Vector3<f64>>,
+    },
+    /// One sample per control tick: sample `k` is the reference at `t = k / rate`, with its
+    /// velocity and acceleration, so that feed-forward and computed torque get all of it.
+    /// At other times the nearest sample; after the last, the last angles held at rest.
+    /// Build it with [`Reference::sampled`], which checks the samples and derives the
+    /// derivatives that are not given.
+    Sampled {
+        /// Samples per second (Hz): the loop's control rate.
+        rate: f64,
+        /// `q_d` per tick (rad), `M ≥ 1` samples.
+        q: Vec<Vector3<f64>>,
+        /// `q̇_d` per tick (rad/s), `M` samples.
+        qd: Vec<Vector3<f64>>,
+        /// `q̈_d` per tick (rad/s²), `M` samples.
+        qdd: Vec<Vector3<f64>>,
     },
 }
 
-/// `(s, ṡ, s̈)` of the minimum-jerk profile `s = 10τ³ − 15τ⁴ + 6τ⁵` at `τ ∈ [0, 1]`, per unit
-/// duration.
-fn minimum_jerk(tau: f64) -> (f64, f64, f64) {
+/// `(s, ṡ, s̈)` of the minimum-jerk profile `s = 10τ³ − 15τ⁴ + 6τ⁵` at `τ`, clamped to
+/// `[0, 1]`: the fraction of a move done, and its first and second derivatives per unit
+/// duration (a move of duration `T` has velocity `ṡ / T` and acceleration `s̈ / T²`).
+pub fn minimum_jerk(tau: f64) -> (f64, f64, f64) {
     let tau = tau.clamp(0.0, 1.0);
     let (t2, t3) = (tau * tau, tau * tau * tau);
     (
@@ -72,7 +90,156 @@ fn move_between(
     }
 }
 
+/// Why samples do not make a [`Reference::Sampled`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampledError {
+    /// The rate (Hz) is not positive and finite.
+    Rate {
+        /// The rate given (Hz).
+        rate: f64,
+    },
+    /// No samples of `q_d`.
+    Empty,
+    /// `qd` or `qdd` has another number of samples than `q`.
+    Length {
+        /// `"qd"` or `"qdd"`.
+        name: &'static str,
+        /// Its number of samples.
+        len: usize,
+        /// The number of samples of `q`.
+        expected: usize,
+    },
+    /// A sample is not finite.
+    NotFinite {
+        /// `"q"`, `"qd"` or `"qdd"`.
+        name: &'static str,
+        /// The sample (tick) index.
+        tick: usize,
+        /// The joint, 0 to 2.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+impl fmt::Display for SampledError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Rate { rate } => write!(
+                f,
+                "the sample rate must be a positive, finite number of Hz, got {rate}"
+            ),
+            Self::Empty => f.write_str("a sampled reference needs at least one sample"),
+            Self::Length {
+                name,
+                len,
+                expected,
+            } => write!(f, "{name} has {len} samples, q_d has {expected}"),
+            Self::NotFinite {
+                name,
+                tick,
+                joint,
+                value,
+            } => write!(f, "{name}[{tick}][{joint}] must be finite, got {value}"),
+        }
+    }
+}
+
+impl std::error::Error for SampledError {}
+
+/// The derivative of `x` sampled every `period` (s): second-order central differences
+/// inside, second-order one-sided differences at the two ends; with two samples the one
+/// difference at both, with one sample zero.
+fn derivative(x: &[Vector3<f64>], period: f64) -> Vec<Vector3<f64>> {
+    let n = x.len();
+    (0..n)
+        .map(|k| match n {
+            0 | 1 => Vector3::zeros(),
+            2 => (x[1] - x[0]) / period,
+            _ if k == 0 => (x[1] * 4.0 - x[0] * 3.0 - x[2]) / (2.0 * period),
+            _ if k == n - 1 => (x[k] * 3.0 - x[k - 1] * 4.0 + x[k - 2]) / (2.0 * period),
+            _ => (x[k + 1] - x[k - 1]) / (2.0 * period),
+        })
+        .collect()
+}
+
+/// The second derivative of `x` sampled every `period` (s): `(x₊ − 2x + x₋) / T²` inside,
+/// the nearest inside value at the two ends; zero with fewer than three samples.
+fn second_derivative(x: &[Vector3<f64>], period: f64) -> Vec<Vector3<f64>> {
+    let n = x.len();
+    (0..n)
+        .map(|k| {
+            if n < 3 {
+                return Vector3::zeros();
+            }
+            let k = k.clamp(1, n - 2);
+            (x[k + 1] - x[k] * 2.0 + x[k - 1]) / (period * period)
+        })
+        .collect()
+}
+
 impl Reference {
+    /// A reference sampled at every control tick of a loop at `rate` (Hz): `q` (rad) per
+    /// tick, and optionally `qd` (rad/s) and `qdd` (rad/s²), as many samples each.
+    ///
+    /// What is not given is derived from the samples by finite differences of step
+    /// `T = 1 / rate`: `q̇_d` from `q_d` by second-order central differences
+    /// `(q_{k+1} − q_{k−1}) / 2T`, second-order one-sided ones at the ends; `q̈_d` from the
+    /// given `q̇_d` by the same rule, or else from `q_d` by `(q_{k+1} − 2q_k + q_{k−1}) / T²`,
+    /// the ends taking their neighbour's value. Both errors are `O(T²)` inside for a smooth
+    /// trajectory (`O(T)` for `q̈_d` at the ends); a step in the samples becomes a spike of
+    /// velocity and acceleration, so give a smooth trajectory, or `qd` and `qdd` as zeros
+    /// for a held one.
+    ///
+    /// # Errors
+    /// [`SampledError`] for a rate that is not positive and finite, no samples, lengths that
+    /// differ, or a value that is not finite.
+    pub fn sampled(
+        rate: f64,
+        q: Vec<Vector3<f64>>,
+        qd: Option<Vec<Vector3<f64>>>,
+        qdd: Option<Vec<Vector3<f64>>>,
+    ) -> Result<Self, SampledError> {
+        if !(rate > 0.0 && rate.is_finite()) {
+            return Err(SampledError::Rate { rate });
+        }
+        if q.is_empty() {
+            return Err(SampledError::Empty);
+        }
+        let period = 1.0 / rate;
+        let check = |name: &'static str, x: &[Vector3<f64>]| {
+            if x.len() != q.len() {
+                return Err(SampledError::Length {
+                    name,
+                    len: x.len(),
+                    expected: q.len(),
+                });
+            }
+            for (tick, v) in x.iter().enumerate() {
+                if let Some(joint) = v.iter().position(|x| !x.is_finite()) {
+                    let value = v[joint];
+                    return Err(SampledError::NotFinite {
+                        name,
+                        tick,
+                        joint,
+                        value,
+                    });
+                }
+            }
+            Ok(())
+        };
+        check("q", &q)?;
+        let qdd = match (qdd, &qd) {
+            (Some(qdd), _) => qdd,
+            (None, Some(qd)) => derivative(qd, period),
+            (None, None) => second_derivative(&q, period),
+        };
+        let qd = qd.unwrap_or_else(|| derivative(&q, period));
+        check("qd", &qd)?;
+        check("qdd", &qdd)?;
+        Ok(Self::Sampled { rate, q, qd, qdd })
+    }
+
     /// The reference at time `t` (s).
     pub fn at(&self, t: f64) -> JointReference<f64> {
         match self {
@@ -93,59 +260,14 @@ impl Reference {
                     (None, _, Some(last)) => JointReference::hold(*last),
                 }
             }
-        }
-    }
-
-    /// Waypoints from a CSV file with the header `t_s,q1_deg,q2_deg,q3_deg` (degrees, as the
-    /// paper states angles), times strictly increasing.
-    ///
-    /// # Errors
-    /// A message naming the file, the line and what is wrong with it.
-    pub fn waypoints_from_csv(path: &Path) -> Result<Self, String> {
-        let name = path.display();
-        let mut reader = csv::Reader::from_path(path)
-            .map_err(|e| format!("cannot read waypoints {name}: {e}"))?;
-        let header = reader
-            .headers()
-            .map_err(|e| format!("{name}: {e}"))?
-            .clone();
-        let expected = ["t_s", "q1_deg", "q2_deg", "q3_deg"];
-        if header.iter().map(str::trim).ne(expected) {
-            return Err(format!(
-                "{name}: header must be {}, got {}",
-                expected.join(","),
-                header.iter().collect::<Vec<_>>().join(",")
-            ));
-        }
-        let (mut t, mut q) = (Vec::new(), Vec::new());
-        for (row, record) in reader.records().enumerate() {
-            let line = row + 2;
-            let record = record.map_err(|e| format!("{name}: line {line}: {e}"))?;
-            let values: Vec<f64> = record
-                .iter()
-                .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
-                .collect::<Option<_>>()
-                .ok_or_else(|| {
-                    format!("{name}: line {line}: every value must be a finite number")
-                })?;
-            if let Some(&previous) = t.last() {
-                if !(values[0] > previous) {
-                    return Err(format!(
-                        "{name}: line {line}: time {} does not increase",
-                        values[0]
-                    ));
+            Self::Sampled { rate, q, qd, qdd } => {
+                // A float-to-integer cast saturates: NaN and negative times give sample 0.
+                let k = (t * rate).round() as usize;
+                match (q.get(k), qd.get(k), qdd.get(k)) {
+                    (Some(&q), Some(&qd), Some(&qdd)) => JointReference { q, qd, qdd },
+                    _ => JointReference::hold(q.last().copied().unwrap_or_else(Vector3::zeros)),
                 }
             }
-            t.push(values[0]);
-            q.push(Vector3::new(
-                values[1].to_radians(),
-                values[2].to_radians(),
-                values[3].to_radians(),
-            ));
         }
-        if t.is_empty() {
-            return Err(format!("{name}: no waypoints"));
-        }
-        Ok(Self::Waypoints { t, q })
     }
 }

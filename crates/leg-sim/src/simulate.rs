@@ -10,10 +10,11 @@ use crate::integrate::{Integrator, Plant, PlantLanes, State};
 /// duration is an error rather than an allocation the machine cannot make.
 pub const MAX_TICKS: usize = 100_000_000;
 
-/// Timing of the loop.
+/// Timing of the loop. Build it with [`LoopConfig::new`], which checks it; a run's length
+/// from its duration with [`LoopConfig::ticks`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopConfig {
-    /// Control rate (Hz).
+    /// Control rate (Hz), positive and finite.
     pub rate: f64,
     /// How the plant is integrated over each control period.
     pub integrator: Integrator,
@@ -26,6 +27,112 @@ impl Default for LoopConfig {
             rate: 1000.0,
             integrator: Integrator::default(),
         }
+    }
+}
+
+/// Why a loop's timing or a run's length is rejected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LoopError {
+    /// The control rate (Hz) is not positive and finite.
+    Rate {
+        /// The rate given (Hz).
+        rate: f64,
+    },
+    /// A fixed-step integrator with no substeps.
+    Substeps,
+    /// A Dormand–Prince tolerance that is not positive and finite.
+    Tolerance {
+        /// `"rtol"` or `"atol"`.
+        name: &'static str,
+        /// The tolerance given.
+        value: f64,
+    },
+    /// A run's duration (s) that is negative or not finite.
+    Duration {
+        /// The duration given (s).
+        duration: f64,
+    },
+    /// A run of more than [`MAX_TICKS`] ticks.
+    TooLong {
+        /// `duration × rate`.
+        ticks: f64,
+    },
+}
+
+impl core::fmt::Display for LoopError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            Self::Rate { rate } => write!(
+                f,
+                "the rate must be a positive, finite number of Hz, got {rate}"
+            ),
+            Self::Substeps => f.write_str("substeps must be at least 1"),
+            Self::Tolerance { name, value } => {
+                write!(f, "{name} must be a positive, finite number, got {value}")
+            }
+            Self::Duration { duration } => write!(
+                f,
+                "the duration must be a non-negative, finite number of s, got {duration}"
+            ),
+            Self::TooLong { ticks } => write!(
+                f,
+                "duration × rate = {ticks} ticks is more than the {MAX_TICKS} a run may have"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LoopError {}
+
+impl LoopConfig {
+    /// A loop at `rate` (Hz) integrating with `integrator`.
+    ///
+    /// # Errors
+    /// [`LoopError::Rate`] for a rate that is not positive and finite,
+    /// [`LoopError::Substeps`] for a fixed-step integrator with no substeps,
+    /// [`LoopError::Tolerance`] for a Dormand–Prince tolerance that is not positive and
+    /// finite.
+    pub fn new(rate: f64, integrator: Integrator) -> Result<Self, LoopError> {
+        if !(rate > 0.0 && rate.is_finite()) {
+            return Err(LoopError::Rate { rate });
+        }
+        match integrator {
+            Integrator::Rk4 { substeps } | Integrator::SemiImplicitEuler { substeps } => {
+                if substeps == 0 {
+                    return Err(LoopError::Substeps);
+                }
+            }
+            Integrator::DormandPrince { rtol, atol } => {
+                for (name, value) in [("rtol", rtol), ("atol", atol)] {
+                    if !(value > 0.0 && value.is_finite()) {
+                        return Err(LoopError::Tolerance { name, value });
+                    }
+                }
+            }
+        }
+        Ok(Self { rate, integrator })
+    }
+
+    /// The control period `1 / rate` (s).
+    pub fn period(&self) -> f64 {
+        1.0 / self.rate
+    }
+
+    /// The control ticks of a run of `duration` (s): `round(duration × rate)`, the run then
+    /// having `ticks + 1` samples.
+    ///
+    /// # Errors
+    /// [`LoopError::Duration`] for a duration that is negative or not finite,
+    /// [`LoopError::TooLong`] for more than [`MAX_TICKS`] ticks.
+    pub fn ticks(&self, duration: f64) -> Result<usize, LoopError> {
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(LoopError::Duration { duration });
+        }
+        let ticks = duration * self.rate;
+        if ticks > MAX_TICKS as f64 {
+            return Err(LoopError::TooLong { ticks });
+        }
+        Ok(ticks.round() as usize)
     }
 }
 
@@ -86,7 +193,7 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
     ticks: usize,
     config: LoopConfig,
 ) -> [Trajectory; N] {
-    let period = 1.0 / config.rate;
+    let period = config.period();
     let lanes = PlantLanes::new(plants);
     let mut out = [(); N].map(|()| Trajectory {
         t: Vec::with_capacity(ticks + 1),

@@ -35,6 +35,24 @@ fn reproduce_writes_csvs_and_summaries() {
             .unwrap()
             .contains("| 3 | 2 |")
     );
+    assert!(summary.get("timing").is_none(), "times are not results");
+    let timing: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("timing.json")).unwrap()).unwrap();
+    assert!(timing["full_ns"].as_f64().unwrap() > 0.0);
+    // A second run writes the same summary, byte for byte.
+    let again = dir.join("again");
+    let out = leg_sim()
+        .args(["reproduce", "--out"])
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let bytes = |d: &std::path::Path, name: &str| std::fs::read(d.join(name)).unwrap();
+    assert_eq!(bytes(&dir, "summary.json"), bytes(&again, "summary.json"));
+    assert_eq!(
+        bytes(&dir, "manoeuvre3_step2.csv"),
+        bytes(&again, "manoeuvre3_step2.csv")
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

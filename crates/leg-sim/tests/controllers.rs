@@ -1,8 +1,48 @@
 //! The controllers comparison: the gait path, and what the internal model buys.
 
 use leg_dynamics::{Leg, Model};
-use leg_sim::LoopConfig;
-use leg_sim::controllers::{GaitPath, LIFT, STRIDE, compare_controllers};
+use leg_sim::study::controllers::{GaitPath, LIFT, STRIDE, compare_controllers};
+use leg_sim::{ControllerKind, LoopConfig};
+
+#[test]
+fn controller_kinds_read_and_write_their_names() {
+    for (name, kind) in [
+        ("pd", ControllerKind::Pd),
+        ("pd_gravity", ControllerKind::PdGravity),
+        ("feedforward", ControllerKind::Feedforward),
+        ("computed_torque", ControllerKind::ComputedTorque),
+    ] {
+        assert_eq!(name.parse::<ControllerKind>(), Ok(kind));
+        assert_eq!(kind.to_string(), name);
+        assert_eq!(serde_json::to_string(&kind).unwrap(), format!("\"{name}\""));
+        assert_eq!(
+            serde_json::from_str::<ControllerKind>(&format!("\"{name}\"")).unwrap(),
+            kind
+        );
+    }
+    let err = "pid".parse::<ControllerKind>().unwrap_err().to_string();
+    for expected in [
+        "\"pid\"",
+        "\"pd\"",
+        "\"pd_gravity\"",
+        "\"feedforward\"",
+        "\"computed_torque\"",
+    ] {
+        assert!(err.contains(expected), "{err}");
+    }
+    assert!(
+        "PD".parse::<ControllerKind>().is_err(),
+        "names are case-sensitive"
+    );
+    let law = ControllerKind::ComputedTorque.build(
+        &Leg::paper_default(),
+        Model::Simplified,
+        ControllerKind::ComputedTorque.default_gains(),
+    );
+    assert_eq!(law.kind(), ControllerKind::ComputedTorque);
+    assert_eq!(ControllerKind::ComputedTorque.default_gains().kp().x, 900.0);
+    assert_eq!(ControllerKind::ComputedTorque.default_gains().kd().x, 60.0);
+}
 
 #[test]
 fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
@@ -46,9 +86,13 @@ fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
 
 #[test]
 fn the_full_internal_model_tracks_better() {
-    let results = compare_controllers(&Leg::paper_default(), LoopConfig::default()).unwrap();
+    let (comparison, timing) =
+        compare_controllers(&Leg::paper_default(), LoopConfig::default()).unwrap();
+    let results = &comparison.results;
     assert_eq!(results.len(), 4 * 7);
+    assert_eq!(timing.results.len(), results.len());
     let find = |task: &str, controller: &str, model: Option<Model>| {
+        let controller: ControllerKind = controller.parse().unwrap();
         results
             .iter()
             .find(|r| r.task == task && r.controller == controller && r.internal_model == model)
@@ -75,7 +119,8 @@ fn the_full_internal_model_tracks_better() {
             (pd.rms_error_deg, pd.peak_error_deg)
         );
         assert!(
-            results
+            timing
+                .results
                 .iter()
                 .all(|r| r.cost_ns > 0.0 && r.cost_ns.is_finite())
         );

@@ -4,7 +4,7 @@ use indicatif::ProgressBar;
 use leg_dynamics::LegParams;
 use leg_dynamics::control::PdGains;
 use leg_sim::LoopConfig;
-use leg_sim::montecarlo::{self, Spread, TABLE1_TOLERANCE, distribution, sample_params};
+use leg_sim::study::montecarlo::{self, Spread, TABLE1_TOLERANCE, distribution, sample_params};
 
 fn run_on_threads(threads: usize, seed: u64) -> montecarlo::MonteCarlo {
     let pool = rayon::ThreadPoolBuilder::new()

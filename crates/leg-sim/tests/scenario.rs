@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use leg_sim::scenario::Scenario;
+use leg_sim::scenario::{Scenario, ScenarioError};
 
 const MINIMAL: &str = r#"
 duration = 0.05
@@ -16,7 +16,16 @@ q_deg = [10.0, 0.0, 90.0]
 "#;
 
 fn parse(text: &str) -> Result<Scenario, String> {
-    Scenario::from_toml(text, Path::new("."))
+    Scenario::from_toml(text, Path::new(".")).map_err(|e| e.to_string())
+}
+
+/// The key path of the error `text` gives.
+fn error_key(text: &str) -> (String, ScenarioError) {
+    let err = Scenario::from_toml(text, Path::new(".")).unwrap_err();
+    let line = err.to_string();
+    assert_eq!(line.lines().count(), 1, "one line: {line}");
+    assert!(line.starts_with(err.key()), "{line}");
+    (err.key().to_string(), err)
 }
 
 fn examples() -> Vec<PathBuf> {
@@ -161,9 +170,117 @@ fn waypoints_from_csv_and_their_errors() {
     )
     .unwrap();
     let err = Scenario::from_toml(text, &dir).unwrap_err();
+    assert_eq!(err.key(), "reference.file");
+    let err = err.to_string();
     assert!(
         err.contains("line 3") && err.contains("does not increase"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn every_invalid_value_names_its_key_path() {
+    let with = |section: &str| format!("{MINIMAL}\n{section}\n");
+    let cases = [
+        (with("[loop]\nrate_hz = 0.0"), "loop.rate_hz"),
+        (with("[loop]\nrate_hz = inf"), "loop.rate_hz"),
+        (with("[loop]\nsubsteps = 0"), "loop.substeps"),
+        (
+            with("[loop]\nintegrator = \"dormand_prince\"\nrtol = -1.0"),
+            "loop.rtol",
+        ),
+        (
+            with("[loop]\nintegrator = \"dormand_prince\"\natol = nan"),
+            "loop.atol",
+        ),
+        (MINIMAL.replace("duration = 0.05", "duration = -1.0"), "duration"),
+        (MINIMAL.replace("duration = 0.05", "duration = 1e12"), "duration"),
+        (
+            MINIMAL.replace("q_deg = [10.0, 0.0, 90.0]", "q_deg = [10.0, 0.0, nan]"),
+            "reference.q_deg[2]",
+        ),
+        (
+            MINIMAL.replace("kind = \"step\"\nq_deg = [10.0, 0.0, 90.0]", "kind = \"step\""),
+            "reference.q_deg",
+        ),
+        (
+            MINIMAL.replace(
+                "kind = \"step\"\nq_deg = [10.0, 0.0, 90.0]",
+                "kind = \"minimum_jerk\"\nfrom_deg = [0.0, 0.0, 90.0]\nto_deg = [1.0, 0.0, 90.0]\nduration = 0.0",
+            ),
+            "reference.duration",
+        ),
+        (
+            MINIMAL.replace("q_deg = [0.0, 0.0, 90.0]", "q_deg = [0.0, inf, 90.0]"),
+            "initial.q_deg[1]",
+        ),
+        (
+            MINIMAL.replace("[initial]\n", "[initial]\nsettled = true\n"),
+            "initial.q_deg",
+        ),
+        (
+            with("[[foot_force]]\nt = 0.1\nforce = [0.0, 0.0, 1.0]\n[[foot_force]]\nt = 0.1\nforce = [0.0, 0.0, 2.0]"),
+            "foot_force[1].t",
+        ),
+        (
+            with("[[foot_force]]\nt = 0.1\nforce = [0.0, nan, 1.0]"),
+            "foot_force[0].force[1]",
+        ),
+        (with("[leg]\na2 = 0.0"), "leg.a2"),
+        (with("[leg]\ninertia3 = [1.0, 0.1, 0.1]"), "leg.inertia3[0]"),
+        (with("[leg]\nviscous = [0.0, -1.0, 0.0]"), "leg.viscous[1]"),
+        (with("[leg]\npreset = \"dog\""), "leg.preset"),
+        (with("[leg]\nm4 = 1.0"), "leg.m4"),
+        (with("[leg]\nm2 = \"heavy\""), "leg.m2"),
+        (with("[controller]\nkd = [0.7, -0.7, 0.1]"), "controller.kd[1]"),
+        (with("[controller]\nkind = \"pid\""), "controller.kind"),
+        (with("[controller]\nmodel = \"approx\""), "controller.model"),
+        (MINIMAL.replace("duration = 0.05", "duration = \"long\""), "duration"),
+    ];
+    for (text, key) in cases {
+        let (found, err) = error_key(&text);
+        assert!(found == key, "expected {key}, got {found}: {err}");
+    }
+}
+
+#[test]
+fn leg_section_is_leg_params_with_an_optional_preset() {
+    let s = parse(&format!(
+        "{MINIMAL}\n[leg]\npreset = \"paper\"\nm2 = 0.95\n"
+    ))
+    .unwrap();
+    assert_eq!(s.leg.params().m2, 0.95);
+    assert_eq!(
+        s.leg.params().a2,
+        leg_dynamics::LegParams::<f64>::paper_default().a2
+    );
+    let s = parse(&format!(
+        "{MINIMAL}\n[leg]\ntorque_limit = [5.0, 5.0, 3.0]\n"
+    ))
+    .unwrap();
+    assert_eq!(s.leg.params().torque_limit.z, 3.0);
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let err = Scenario::from_toml(
+        &MINIMAL.replace("duration = 0.05", "duration = 0.05\nduraton = 1.0"),
+        Path::new("."),
+    )
+    .unwrap_err();
+    match &err {
+        ScenarioError::Syntax { position, .. } => assert_eq!(position.map(|p| p.0), Some(3)),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn computed_torque_defaults_to_its_own_gains() {
+    let s = parse(&format!(
+        "{MINIMAL}\n[controller]\nkind = \"computed_torque\"\n"
+    ))
+    .unwrap();
+    assert_eq!(s.controller.kind(), leg_sim::ControllerKind::ComputedTorque);
+    assert_eq!(s.run().t.len(), 51);
 }

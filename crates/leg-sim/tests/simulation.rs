@@ -4,6 +4,7 @@ use leg_dynamics::control::{ControlOutput, Controller, JointReference, JointStat
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
 use leg_sim::simulate::simulate_lanes;
+use leg_sim::study::paper::measure_forward_dynamics;
 use leg_sim::{Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, paper_study, simulate};
 
 /// A leg with viscous friction on the yaw joint only.
@@ -146,7 +147,7 @@ fn paper_study_steady_state_matches_the_analytic_prediction() {
         LoopConfig::default(),
     );
     assert_eq!(study.steps.len(), 2 * PAPER_MANOEUVRES.len());
-    for s in &study.steps {
+    for s in study.steps.iter().map(|s| &s.metrics) {
         for j in 0..3 {
             let (sim, predicted) = (
                 s.steady_state_diff_deg[j],
@@ -175,7 +176,8 @@ fn paper_study_steady_state_matches_the_analytic_prediction() {
             );
         }
     }
-    assert!(study.timing.full_ns > study.timing.simplified_ns);
+    let timing = measure_forward_dynamics(&Leg::paper_default());
+    assert!(timing.full_ns > timing.simplified_ns);
 }
 
 /// Zero torque: the leg left to itself.

@@ -166,29 +166,29 @@ impl LegParams {
         joint_lower: Option<[f64; 3]>,
         joint_upper: Option<[f64; 3]>,
     ) -> PyResult<Self> {
-        let overrides = leg_sim::scenario::LegOverrides {
-            preset: None,
-            d1,
-            a2,
-            a3,
-            r2,
-            r3,
-            m1,
-            m2,
-            m3,
-            inertia1,
-            inertia2,
-            inertia3,
-            gravity,
-            armature,
-            viscous,
-            coulomb,
-            friction_smoothing,
-            torque_limit,
-            joint_lower,
-            joint_upper,
+        let base = leg_dynamics::LegParams::paper_default();
+        let v = |x: Option<[f64; 3]>, default: Vector3<f64>| x.map_or(default, Vector3::from);
+        let inner = leg_dynamics::LegParams {
+            d1: d1.unwrap_or(base.d1),
+            a2: a2.unwrap_or(base.a2),
+            a3: a3.unwrap_or(base.a3),
+            r2: r2.unwrap_or(base.r2),
+            r3: r3.unwrap_or(base.r3),
+            m1: m1.unwrap_or(base.m1),
+            m2: m2.unwrap_or(base.m2),
+            m3: m3.unwrap_or(base.m3),
+            inertia1: v(inertia1, base.inertia1),
+            inertia2: v(inertia2, base.inertia2),
+            inertia3: v(inertia3, base.inertia3),
+            gravity: v(gravity, base.gravity),
+            armature: v(armature, base.armature),
+            viscous: v(viscous, base.viscous),
+            coulomb: v(coulomb, base.coulomb),
+            friction_smoothing: friction_smoothing.unwrap_or(base.friction_smoothing),
+            torque_limit: v(torque_limit, base.torque_limit),
+            joint_lower: v(joint_lower, base.joint_lower),
+            joint_upper: v(joint_upper, base.joint_upper),
         };
-        let inner = overrides.apply(&leg_dynamics::LegParams::paper_default());
         inner.validate().map_err(value_error)?;
         Ok(Self { inner })
     }
@@ -538,9 +538,18 @@ fn paper_study_raw<'py>(
             leg_sim::LoopConfig::default(),
         )
     });
-    let json = serde_json::to_string(&leg_sim::report::summary_json(&study))
+    let timing = py.detach(|| {
+        leg_sim::study::paper::measure_forward_dynamics(&leg_dynamics::Leg::paper_default())
+    });
+    let summary = study.summary();
+    // The Python API keeps the measured times inside the summary dict, under "timing".
+    let json = serde_json::to_value(&summary)
+        .and_then(|mut v| {
+            v["timing"] = serde_json::to_value(timing)?;
+            serde_json::to_string(&v)
+        })
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let markdown = leg_sim::report::summary_markdown(&study);
+    let markdown = leg_sim::output::markdown::summary(&summary, Some(&timing));
     let mut runs = Vec::new();
     for s in &study.steps {
         let t = PyArray1::from_vec(py, s.full.t.clone()).into_any();
@@ -561,7 +570,7 @@ fn paper_study_raw<'py>(
             )
         })
         .collect::<PyResult<Vec<_>>>()?;
-        runs.push((s.manoeuvre, s.step, t, arrays));
+        runs.push((s.metrics.manoeuvre, s.metrics.step, t, arrays));
     }
     Ok((json, markdown, runs))
 }
@@ -611,23 +620,13 @@ fn simulate_raw<'py>(
     Bound<'py, PyAny>,
     Bound<'py, PyAny>,
 )> {
-    use leg_dynamics::control::{
-        ComputedTorque, Feedforward, JointReference, Pd, PdGains, PdGravity,
-    };
-    use leg_sim::scenario::AnyController;
+    use leg_dynamics::control::{JointReference, PdGains};
 
     let plant_model = parse_model("model", model)?;
     let internal = parse_model("internal_model", internal_model)?;
-    if !(rate > 0.0 && rate.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "rate must be a positive, finite number of Hz, got {rate}"
-        )));
-    }
-    if !(duration >= 0.0 && duration.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "duration must be a non-negative, finite number of s, got {duration}"
-        )));
-    }
+    let kind: leg_sim::ControllerKind = controller
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("controller: {e}")))?;
     let substeps = u32::try_from(substeps)
         .ok()
         .filter(|n| *n >= 1)
@@ -636,13 +635,10 @@ fn simulate_raw<'py>(
                 "substeps must be an integer from 1 to 2^32 - 1, got {substeps}"
             ))
         })?;
-    if duration * rate > leg_sim::MAX_TICKS as f64 {
-        return Err(PyValueError::new_err(format!(
-            "duration * rate = {} ticks is more than the {} a run may have",
-            duration * rate,
-            leg_sim::MAX_TICKS
-        )));
-    }
+    let loop_error = |e: leg_sim::LoopError| PyValueError::new_err(e.to_string());
+    let config = leg_sim::LoopConfig::new(rate, leg_sim::Integrator::Rk4 { substeps })
+        .map_err(loop_error)?;
+    let ticks = config.ticks(duration).map_err(loop_error)?;
     let gains =
         PdGains::new(finite_vector("kp", &kp)?, finite_vector("kd", &kd)?).map_err(value_error)?;
     let start = leg_sim::State {
@@ -652,7 +648,6 @@ fn simulate_raw<'py>(
             None => Vector3::zeros(),
         },
     };
-    let ticks = (duration * rate).round() as usize;
     let reference = Rows::from_array("q_des", &q_des)?;
     if reference.batch && reference.len() != ticks + 1 {
         return Err(PyValueError::new_err(format!(
@@ -662,21 +657,7 @@ fn simulate_raw<'py>(
         )));
     }
     let l = leg.inner;
-    let law = match controller {
-        "pd" => AnyController::Pd(Pd::new(&l, gains)),
-        "pd_gravity" => AnyController::PdGravity(PdGravity::new(l, internal, gains)),
-        "feedforward" => AnyController::Feedforward(Feedforward::new(l, internal, gains)),
-        "computed_torque" => AnyController::ComputedTorque(ComputedTorque::new(l, internal, gains)),
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "controller must be \"pd\", \"pd_gravity\", \"feedforward\" or \"computed_torque\", got {other:?}"
-            )));
-        }
-    };
-    let config = leg_sim::LoopConfig {
-        rate,
-        integrator: leg_sim::Integrator::Rk4 { substeps },
-    };
+    let law = kind.build(&l, internal, gains);
     let run = py.detach(|| {
         let plant = leg_sim::Plant::unloaded(&l, plant_model);
         leg_sim::simulate(
@@ -715,40 +696,46 @@ fn monte_carlo_raw(py: Python<'_>, samples: i64, seed: i64, normal: bool) -> PyR
         PyValueError::new_err(format!("seed must be a non-negative integer, got {seed}"))
     })?;
     let spread = if normal {
-        leg_sim::montecarlo::Spread::Normal
+        leg_sim::study::montecarlo::Spread::Normal
     } else {
-        leg_sim::montecarlo::Spread::Uniform
+        leg_sim::study::montecarlo::Spread::Uniform
     };
     let mc = py
         .detach(|| {
-            leg_sim::montecarlo::run(
+            leg_sim::study::montecarlo::run(
                 samples,
                 seed,
                 spread,
                 &leg_dynamics::control::PdGains::paper_default(),
                 leg_sim::LoopConfig::default(),
-                leg_sim::montecarlo::progress_bar(samples),
+                leg_sim::study::montecarlo::progress_bar(samples),
             )
         })
         .map_err(|(i, e)| PyValueError::new_err(format!("sample {i} drew an invalid leg: {e}")))?;
-    serde_json::to_string(&leg_sim::report::monte_carlo_json(&mc))
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    serde_json::to_string(&mc.summary()).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// leg-sim's `controllers` comparison on the paper's leg: the JSON text of
 /// `controllers.json`.
 #[pyfunction]
 fn controllers_raw(py: Python<'_>) -> PyResult<String> {
-    let results = py
+    let (comparison, timing) = py
         .detach(|| {
-            leg_sim::controllers::compare_controllers(
+            leg_sim::study::controllers::compare_controllers(
                 &leg_dynamics::Leg::paper_default(),
                 leg_sim::LoopConfig::default(),
             )
         })
         .map_err(value_error)?;
-    serde_json::to_string(&leg_sim::report::controllers_json(&results))
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    // The Python API keeps each result's measured cost beside it, as `cost_ns`.
+    let mut json =
+        serde_json::to_value(&comparison).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    if let Some(results) = json["results"].as_array_mut() {
+        for (result, cost) in results.iter_mut().zip(&timing.results) {
+            result["cost_ns"] = cost.cost_ns.into();
+        }
+    }
+    Ok(json.to_string())
 }
 
 /// The native module; import `pyquadleg` instead.

@@ -4,19 +4,19 @@
 //! on the full plant.
 
 use std::hint::black_box;
-use std::time::Instant;
 
-use leg_dynamics::control::{
-    ComputedTorque, Controller, Feedforward, JointReference, JointState, Pd, PdGains, PdGravity,
-};
+use leg_dynamics::control::{Controller, JointReference, JointState};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{KneeBend, Leg, LegError, Model};
+use serde::{Serialize, Serializer};
 
+use crate::control::{AnyController, ControllerKind, Gains, computed_torque_gains};
 use crate::integrate::Plant;
-use crate::reference::Reference;
-use crate::scenario::AnyController;
+use crate::reference::{Reference, minimum_jerk};
+use crate::settle::settle;
 use crate::simulate::{LoopConfig, Trajectory, simulate};
-use crate::study::{PAPER_MANOEUVRES, settle};
+use crate::study::paper::PAPER_MANOEUVRES;
+use crate::timing::median_ns_per_call;
 
 /// Table 1's swing: the foot lifts and lands over 0.10 m and strides 0.08 m.
 pub const LIFT: f64 = 0.10;
@@ -47,7 +47,7 @@ impl GaitPath {
     /// Foot position (m, in H) at time `t` (s).
     pub fn foot(&self, t: f64) -> Vector3<f64> {
         let phase = (t / self.period).rem_euclid(1.0);
-        let mj = |s: f64| s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+        let mj = |s: f64| minimum_jerk(s).0;
         let stance = 0.6;
         let (dx, dz) = if phase < stance {
             (STRIDE / 2.0 - STRIDE * mj(phase / stance), 0.0)
@@ -78,55 +78,77 @@ impl GaitPath {
     }
 }
 
-/// One controller on one task.
-#[derive(Debug, Clone, PartialEq)]
+/// `"none"` for no internal model, else the model's name.
+fn model_or_none<S: Serializer>(model: &Option<Model>, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(model.map_or("none", Model::name))
+}
+
+/// One controller on one task: how well it tracked. Deterministic (no times).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrackingResult {
     /// The task: `"manoeuvre 1"`… or `"gait"`.
     pub task: String,
-    /// Controller kind: `pd`, `pd_gravity`, `feedforward`, `computed_torque`.
-    pub controller: &'static str,
-    /// Its internal model (`None` for PD, which has none).
+    /// The controller.
+    pub controller: ControllerKind,
+    /// Its internal model (`None`, written `"none"`, for PD, which has none).
+    #[serde(serialize_with = "model_or_none")]
     pub internal_model: Option<Model>,
     /// RMS over the run of `‖q − q_d‖` (deg).
     pub rms_error_deg: f64,
     /// Largest `|qᵢ − q_d,i|` over the run and the joints (deg).
     pub peak_error_deg: f64,
-    /// The controller's cost per tick, measured on the run's states (ns).
+}
+
+/// One controller's cost per tick on one task, measured on the run's states: a time, so
+/// reported apart from the results (`controllers_timing.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControllerCost {
+    /// The task, as in [`TrackingResult::task`].
+    pub task: String,
+    /// The controller.
+    pub controller: ControllerKind,
+    /// Its internal model (`"none"` for PD).
+    #[serde(serialize_with = "model_or_none")]
+    pub internal_model: Option<Model>,
+    /// Median cost of one controller step (ns).
     pub cost_ns: f64,
 }
 
-/// Gains for the computed-torque law, which are accelerations per error: a critically
-/// damped 30 rad/s error response (`Kp = 900 s⁻²`, `Kd = 60 s⁻¹`).
-pub fn computed_torque_gains() -> PdGains<f64> {
-    PdGains::new(Vector3::repeat(900.0), Vector3::repeat(60.0))
-        .unwrap_or_else(|_| PdGains::paper_default())
+/// The comparison's results: the `controllers.json` document. Deterministic: two runs give
+/// the same results, bit for bit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// The plant every controller drives.
+    pub plant: Model,
+    /// The computed-torque gains ([`computed_torque_gains`]); the other laws use the
+    /// paper's PD gains.
+    pub computed_torque_gains: Gains,
+    /// How each controller tracked each task.
+    pub results: Vec<TrackingResult>,
 }
 
-/// The seven controllers compared: PD, then PD + gravity, feed-forward and computed torque
-/// each with the full and the simplified internal model.
-pub fn all_controllers(leg: &Leg<f64>) -> Vec<(&'static str, Option<Model>, AnyController)> {
-    let gains = PdGains::paper_default();
-    let mut all = vec![("pd", None, AnyController::Pd(Pd::new(leg, gains)))];
-    for model in [Model::Full, Model::Simplified] {
-        all.push((
-            "pd_gravity",
-            Some(model),
-            AnyController::PdGravity(PdGravity::new(*leg, model, gains)),
-        ));
-        all.push((
-            "feedforward",
-            Some(model),
-            AnyController::Feedforward(Feedforward::new(*leg, model, gains)),
-        ));
-        all.push((
-            "computed_torque",
-            Some(model),
-            AnyController::ComputedTorque(ComputedTorque::new(
-                *leg,
-                model,
-                computed_torque_gains(),
-            )),
-        ));
+/// What each controller step cost, one entry per result of [`Comparison::results`], in
+/// its order: the `controllers_timing.json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonTiming {
+    /// Per controller and task.
+    pub results: Vec<ControllerCost>,
+}
+
+/// The seven controllers compared, each with the default gains of its kind: PD, then PD +
+/// gravity, feed-forward and computed torque each with the full and the simplified
+/// internal model.
+pub fn all_controllers(leg: &Leg<f64>) -> Vec<(ControllerKind, Option<Model>, AnyController)> {
+    let law = |kind: ControllerKind, model| kind.build(leg, model, kind.default_gains());
+    let pd = ControllerKind::Pd;
+    let mut all = vec![(pd, None, law(pd, Model::Full))];
+    for model in Model::ALL {
+        for kind in ControllerKind::ALL
+            .into_iter()
+            .filter(|k| k.has_internal_model())
+        {
+            all.push((kind, Some(model), law(kind, model)));
+        }
     }
     all
 }
@@ -152,27 +174,22 @@ fn cost_per_tick<C: Controller<f64>>(
         .zip(&run.qd)
         .map(|(q, qd)| JointState { q: *q, qd: *qd })
         .collect();
-    let mut batches: Vec<f64> = (0..9)
-        .map(|_| {
-            let begin = Instant::now();
-            for (s, r) in states.iter().zip(reference) {
-                black_box(controller.torque(black_box(s), black_box(r)));
-            }
-            begin.elapsed().as_secs_f64() * 1e9 / states.len().max(1) as f64
-        })
-        .collect();
-    batches.sort_by(f64::total_cmp);
-    batches[batches.len() / 2]
+    median_ns_per_call(9, states.len(), || {
+        for (s, r) in states.iter().zip(reference) {
+            black_box(controller.torque(black_box(s), black_box(r)));
+        }
+    })
 }
 
-/// Runs every controller on every task against the full plant of `leg`.
+/// Runs every controller on every task against the full plant of `leg`: how each tracked,
+/// and apart from it what each step cost.
 ///
 /// # Errors
 /// [`LegError::Unreachable`] if the gait path leaves this leg's reach.
 pub fn compare_controllers(
     leg: &Leg<f64>,
     config: LoopConfig,
-) -> Result<Vec<TrackingResult>, LegError> {
+) -> Result<(Comparison, ComparisonTiming), LegError> {
     let plant = Plant::unloaded(leg, Model::Full);
     let ticks = config.rate.round() as usize;
     let times: Vec<f64> = (0..=2 * ticks).map(|k| k as f64 / config.rate).collect();
@@ -199,9 +216,9 @@ pub fn compare_controllers(
         })
         .collect();
     tasks.push(("gait".to_string(), gait_reference));
-    let mut results = Vec::new();
+    let (mut results, mut costs) = (Vec::new(), Vec::new());
     for (task, reference) in &tasks {
-        for (name, internal_model, controller) in all_controllers(leg) {
+        for (kind, internal_model, controller) in all_controllers(leg) {
             let start_q = reference.first().map_or(Vector3::zeros(), |r| r.q);
             let start = settle(&plant, &controller, &start_q, &start_q, config);
             let run = simulate(
@@ -220,13 +237,23 @@ pub fn compare_controllers(
             let (rms, peak) = errors(&run, reference);
             results.push(TrackingResult {
                 task: task.clone(),
-                controller: name,
+                controller: kind,
                 internal_model,
                 rms_error_deg: rms,
                 peak_error_deg: peak,
+            });
+            costs.push(ControllerCost {
+                task: task.clone(),
+                controller: kind,
+                internal_model,
                 cost_ns: cost_per_tick(&controller, &run, reference),
             });
         }
     }
-    Ok(results)
+    let comparison = Comparison {
+        plant: plant.model,
+        computed_torque_gains: Gains::from(&computed_torque_gains()),
+        results,
+    };
+    Ok((comparison, ComparisonTiming { results: costs }))
 }

@@ -9,11 +9,14 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use rayon::prelude::*;
 
+use serde::Serialize;
+
 use crate::simulate::LoopConfig;
-use crate::study::study_steps;
+use crate::study::paper::{PAPER_MANOEUVRES, StepMetrics, study_steps};
 
 /// How a toleranced parameter is drawn around its nominal value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Spread {
     /// Uniform over `nominal · (1 ± tolerance)`.
     #[default]
@@ -26,19 +29,8 @@ pub enum Spread {
 /// Table 1's relative tolerance on every dimension, mass and load.
 pub const TABLE1_TOLERANCE: f64 = 0.10;
 
-/// The study's metrics of one sample, in the order of the study's six steps.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SampleMetrics {
-    /// Per step: steady-state difference per joint (deg).
-    pub steady_state_diff_deg: Vec<[f64; 3]>,
-    /// Per step: largest difference per joint (deg).
-    pub max_abs_diff_deg: Vec<[f64; 3]>,
-    /// Per step: 90 % lag per joint (ms), `None` where the joint does not move.
-    pub lag_ms: Vec<[Option<f64>; 3]>,
-}
-
 /// Mean and the 5th and 95th percentiles of one metric over the samples.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Distribution3 {
     /// Mean.
     pub mean: f64,
@@ -56,8 +48,8 @@ pub struct MonteCarlo {
     pub seed: u64,
     /// How parameters were drawn.
     pub spread: Spread,
-    /// One entry per sample, in sample order.
-    pub samples: Vec<SampleMetrics>,
+    /// Per sample, in sample order, the metrics of the study's six steps.
+    pub samples: Vec<Vec<StepMetrics>>,
 }
 
 /// The leg of sample `index` of the run with `seed`: lengths (`d1`, `a2`, `a3`, centres of
@@ -115,18 +107,14 @@ pub fn run(
     config: LoopConfig,
     progress: ProgressBar,
 ) -> Result<MonteCarlo, (usize, LegError)> {
-    let results: Vec<Result<SampleMetrics, (usize, LegError)>> = (0..samples)
+    let results: Vec<Result<Vec<StepMetrics>, (usize, LegError)>> = (0..samples)
         .into_par_iter()
         .progress_with(progress)
         .map(|i| {
             let params = sample_params(seed, i as u64, spread).map_err(|e| (i, e))?;
             let leg = Leg::new(params).map_err(|e| (i, e))?;
             let steps = study_steps(&leg, gains, config);
-            Ok(SampleMetrics {
-                steady_state_diff_deg: steps.iter().map(|s| s.steady_state_diff_deg).collect(),
-                max_abs_diff_deg: steps.iter().map(|s| s.max_abs_diff_deg).collect(),
-                lag_ms: steps.iter().map(|s| s.lag_ms).collect(),
-            })
+            Ok(steps.iter().map(|s| s.metrics).collect())
         })
         .collect();
     Ok(MonteCarlo {
@@ -167,19 +155,70 @@ pub fn distribution(values: &mut [f64]) -> Option<Distribution3> {
     })
 }
 
+/// The distribution over the samples of each metric of one step, per joint (`None`, `null`,
+/// where no sample has the metric: the lag of a joint the step does not move).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepDistributions {
+    /// Manoeuvre number.
+    pub manoeuvre: u32,
+    /// 1 or 2.
+    pub step: u32,
+    /// Steady-state difference (deg).
+    pub steady_state_diff_deg: [Option<Distribution3>; 3],
+    /// Largest difference (deg).
+    pub max_abs_diff_deg: [Option<Distribution3>; 3],
+    /// 90 % lag (ms).
+    pub lag_ms: [Option<Distribution3>; 3],
+}
+
+/// A Monte Carlo run summarised: the `montecarlo.json` document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarloSummary {
+    /// Number of samples.
+    pub samples: usize,
+    /// The seed.
+    pub seed: u64,
+    /// How parameters were drawn.
+    pub spread: Spread,
+    /// The relative tolerance drawn within ([`TABLE1_TOLERANCE`]).
+    pub tolerance: f64,
+    /// Per step of the study, in its order.
+    pub steps: Vec<StepDistributions>,
+}
+
 impl MonteCarlo {
-    /// The distribution of one metric at `step` (0–5) and `joint` (0–2), chosen by `metric`.
-    pub fn distribution_of(
-        &self,
-        step: usize,
-        joint: usize,
-        metric: impl Fn(&SampleMetrics, usize, usize) -> Option<f64>,
-    ) -> Option<Distribution3> {
-        let mut values: Vec<f64> = self
-            .samples
+    /// The distributions of every metric per step and joint.
+    pub fn summary(&self) -> MonteCarloSummary {
+        let steps = PAPER_MANOEUVRES
             .iter()
-            .filter_map(|s| metric(s, step, joint))
+            .flat_map(|m| [(m.number, 1), (m.number, 2)])
+            .enumerate()
+            .map(|(i, (manoeuvre, step))| {
+                let of = |metric: fn(&StepMetrics, usize) -> Option<f64>| {
+                    [0, 1, 2].map(|j| {
+                        let mut values: Vec<f64> = self
+                            .samples
+                            .iter()
+                            .filter_map(|s| metric(s.get(i)?, j))
+                            .collect();
+                        distribution(&mut values)
+                    })
+                };
+                StepDistributions {
+                    manoeuvre,
+                    step,
+                    steady_state_diff_deg: of(|m, j| Some(m.steady_state_diff_deg[j])),
+                    max_abs_diff_deg: of(|m, j| Some(m.max_abs_diff_deg[j])),
+                    lag_ms: of(|m, j| m.lag_ms[j]),
+                }
+            })
             .collect();
-        distribution(&mut values)
+        MonteCarloSummary {
+            samples: self.samples.len(),
+            seed: self.seed,
+            spread: self.spread,
+            tolerance: TABLE1_TOLERANCE,
+            steps,
+        }
     }
 }

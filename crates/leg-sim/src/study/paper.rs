@@ -2,14 +2,17 @@
 //! 1 s and back for 1 s, under PD, with the full and the simplified plant.
 
 use std::hint::black_box;
-use std::time::Instant;
 
-use leg_dynamics::control::{Controller, JointReference, Pd, PdGains};
-use leg_dynamics::nalgebra::{Matrix3, Vector3};
-use leg_dynamics::{Leg, Model};
+use leg_dynamics::control::{JointReference, Pd, PdGains};
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, LegParams, Model};
+use serde::Serialize;
 
+use crate::control::Gains;
 use crate::integrate::{Plant, State};
+use crate::settle::{pd_equilibrium, rest_point, settle_lanes};
 use crate::simulate::{LoopConfig, Trajectory, simulate_lanes};
+use crate::timing::median_ns_per_call;
 
 /// One of the paper's manoeuvres, in degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,9 +47,9 @@ pub const PAPER_MANOEUVRES: [Manoeuvre; 3] = [
 /// Duration of each step (s).
 pub const STEP_DURATION: f64 = 1.0;
 
-/// One step of one manoeuvre, both plants, and its metrics per joint.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepResult {
+/// The metrics of one step of one manoeuvre, per joint: what `summary.json` lists.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepMetrics {
     /// Manoeuvre number.
     pub manoeuvre: u32,
     /// 1 (to `to`) or 2 (back to `from`).
@@ -62,17 +65,25 @@ pub struct StepResult {
     pub predicted_steady_state_diff_deg: [f64; 3],
     /// Largest `|q_full − q_simplified|` during the step (deg).
     pub max_abs_diff_deg: [f64; 3],
-    /// Time to 90 % of the step, full minus simplified (ms); `None` for a joint the step
-    /// does not move.
+    /// Time to 90 % of the step, full minus simplified (ms); `None` (`null`) for a joint
+    /// the step does not move.
     pub lag_ms: [Option<f64>; 3],
+}
+
+/// One step of one manoeuvre: both plants' runs and their metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepResult {
+    /// The metrics.
+    pub metrics: StepMetrics,
     /// The full plant's run.
     pub full: Trajectory,
     /// The simplified plant's run.
     pub simplified: Trajectory,
 }
 
-/// Cost of one forward-dynamics evaluation of each model, measured in this run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Cost of one forward-dynamics evaluation of each model, measured on this machine: a time,
+/// so reported apart from the study's results (`timing.json`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Timing {
     /// Full model (ns).
     pub full_ns: f64,
@@ -82,7 +93,7 @@ pub struct Timing {
     pub saving_percent: f64,
 }
 
-/// The whole study.
+/// The whole study: its setting and the six steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
     /// The leg.
@@ -93,8 +104,33 @@ pub struct Study {
     pub config: LoopConfig,
     /// Six entries: three manoeuvres, two steps each.
     pub steps: Vec<StepResult>,
-    /// Measured cost of forward dynamics.
-    pub timing: Timing,
+}
+
+/// The study's results without the runs: the `summary.json` document. Deterministic: two
+/// runs of the study give the same summary, bit for bit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudySummary {
+    /// The leg's parameters.
+    pub params: LegParams<f64>,
+    /// The PD gains, written as `kp` and `kd` beside `params`.
+    #[serde(flatten)]
+    pub gains: Gains,
+    /// Control rate (Hz).
+    pub control_rate_hz: f64,
+    /// The six steps' metrics.
+    pub steps: Vec<StepMetrics>,
+}
+
+impl Study {
+    /// The summary of the results.
+    pub fn summary(&self) -> StudySummary {
+        StudySummary {
+            params: *self.leg.params(),
+            gains: Gains::from(&self.gains),
+            control_rate_hz: self.config.rate,
+            steps: self.steps.iter().map(|s| s.metrics).collect(),
+        }
+    }
 }
 
 fn radians(deg: &[f64; 3]) -> Vector3<f64> {
@@ -103,94 +139,6 @@ fn radians(deg: &[f64; 3]) -> Vector3<f64> {
 
 fn degrees(v: &Vector3<f64>) -> [f64; 3] {
     [v.x.to_degrees(), v.y.to_degrees(), v.z.to_degrees()]
-}
-
-/// The full model's rest point under PD toward `q_d`: the root of
-/// `K_p (q_d − q) − G(q) = 0`, by Newton's method with a central-difference Jacobian of G.
-/// Returns `None` if it does not converge to 1e-13 rad in 50 iterations.
-pub fn pd_equilibrium(
-    leg: &Leg<f64>,
-    gains: &PdGains<f64>,
-    q_d: &Vector3<f64>,
-) -> Option<Vector3<f64>> {
-    let kp = Matrix3::from_diagonal(gains.kp());
-    let residual = |q: &Vector3<f64>| kp * (q_d - q) - leg.gravity_torque(q);
-    let mut q = *q_d;
-    for _ in 0..50 {
-        let h = 1e-7;
-        let mut jacobian = Matrix3::zeros();
-        for i in 0..3 {
-            let dq = Vector3::ith(i, h);
-            jacobian.set_column(
-                i,
-                &((residual(&(q + dq)) - residual(&(q - dq))) / (2.0 * h)),
-            );
-        }
-        let step = jacobian.lu().solve(&residual(&q))?;
-        q -= step;
-        if step.amax() < 1e-13 {
-            return Some(q);
-        }
-    }
-    None
-}
-
-/// The leg at rest under `controller` holding `q_d`: started at rest at `start` and run in
-/// 0.1 s chunks until still (‖q̇‖∞ < 1e-10 rad/s, no angle moving by 1e-12 rad over a chunk),
-/// at most 30 s. A start at the analytic rest point (see [`rest_point`]) only shortens the
-/// run.
-pub fn settle<C: Controller<f64>>(
-    plant: &Plant<'_>,
-    controller: &C,
-    q_d: &Vector3<f64>,
-    start: &Vector3<f64>,
-    config: LoopConfig,
-) -> State {
-    let [state] = settle_lanes([*plant], controller, [*q_d], [*start], config);
-    state
-}
-
-/// [`settle`] for `N` plants in lockstep, plant `i` holding `q_d[i]` from `start[i]`: each
-/// result is the one [`settle`] gives alone (a plant that is still stops changing while the
-/// others run on).
-pub fn settle_lanes<C: Controller<f64>, const N: usize>(
-    plants: [Plant<'_>; N],
-    controller: &C,
-    q_d: [Vector3<f64>; N],
-    start: [Vector3<f64>; N],
-    config: LoopConfig,
-) -> [State; N] {
-    let mut states = start.map(State::at_rest);
-    let mut still = [false; N];
-    let references = q_d.map(JointReference::hold);
-    let ticks = (0.1 * config.rate).round().max(1.0) as usize;
-    for _ in 0..300 {
-        let runs = simulate_lanes(plants, controller, |_, _| references, states, ticks, config);
-        for ((state, still), run) in states.iter_mut().zip(&mut still).zip(&runs) {
-            if *still {
-                continue;
-            }
-            let Some(end) = run.final_state() else {
-                *still = true;
-                continue;
-            };
-            *still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
-            *state = end;
-        }
-        if still.iter().all(|s| *s) {
-            break;
-        }
-    }
-    states
-}
-
-/// Where PD toward `q_d` holds the plant still: `q_d` for the simplified model,
-/// [`pd_equilibrium`] for the full one (or `q_d` if Newton fails).
-pub fn rest_point(plant: &Plant<'_>, gains: &PdGains<f64>, q_d: &Vector3<f64>) -> Vector3<f64> {
-    match plant.model {
-        Model::Full => pd_equilibrium(plant.leg, gains, q_d).unwrap_or(*q_d),
-        Model::Simplified => *q_d,
-    }
 }
 
 /// First time (s) at which `q` has gone `fraction` of the way from `start` to `target`,
@@ -211,19 +159,19 @@ fn time_to_fraction(t: &[f64], q: &[f64], start: f64, target: f64, fraction: f64
     None
 }
 
-/// Runs the paper's study on `leg` with PD `gains` at `config`, and measures the cost of
-/// each model's forward dynamics.
+/// Runs the paper's study on `leg` with PD `gains` at `config`. The cost of each model's
+/// forward dynamics, which the paper also asks, is measured apart:
+/// [`measure_forward_dynamics`].
 pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Study {
     Study {
         leg: *leg,
         gains: *gains,
         config,
         steps: study_steps(leg, gains, config),
-        timing: measure_forward_dynamics(leg),
     }
 }
 
-/// The six steps of the paper's study, without the timing.
+/// The six steps of the paper's study.
 ///
 /// The three manoeuvres on the two plants are six independent runs, advanced in lockstep
 /// ([`simulate_lanes`]) in two groups: manoeuvres 1 and 2 (four lanes, one AVX register of
@@ -328,14 +276,16 @@ fn step_result(
         Some((t90(&full, starts[0])? - t90(&simplified, starts[1])?) * 1e3)
     });
     StepResult {
-        manoeuvre: m.number,
-        step,
-        from_deg: start_cmd,
-        to_deg: target_deg,
-        steady_state_diff_deg: end_diff,
-        predicted_steady_state_diff_deg: predicted,
-        max_abs_diff_deg: max_abs,
-        lag_ms,
+        metrics: StepMetrics {
+            manoeuvre: m.number,
+            step,
+            from_deg: start_cmd,
+            to_deg: target_deg,
+            steady_state_diff_deg: end_diff,
+            predicted_steady_state_diff_deg: predicted,
+            max_abs_diff_deg: max_abs,
+            lag_ms,
+        },
         full,
         simplified,
     }
@@ -354,27 +304,21 @@ pub fn measure_forward_dynamics(leg: &Leg<f64>) -> Timing {
             ]
         })
         .collect();
+    let rounds = 2000;
     let measure = |model: Model| {
-        let mut batches: Vec<f64> = (0..15)
-            .map(|_| {
-                let begin = Instant::now();
-                let rounds = 2000;
-                for _ in 0..rounds {
-                    for [q, qd, tau] in &states {
-                        black_box(leg.forward_dynamics(
-                            black_box(q),
-                            black_box(qd),
-                            black_box(tau),
-                            None,
-                            model,
-                        ));
-                    }
+        median_ns_per_call(15, rounds * states.len(), || {
+            for _ in 0..rounds {
+                for [q, qd, tau] in &states {
+                    black_box(leg.forward_dynamics(
+                        black_box(q),
+                        black_box(qd),
+                        black_box(tau),
+                        None,
+                        model,
+                    ));
                 }
-                begin.elapsed().as_secs_f64() * 1e9 / (rounds * states.len()) as f64
-            })
-            .collect();
-        batches.sort_by(f64::total_cmp);
-        batches[batches.len() / 2]
+            }
+        })
     };
     let full_ns = measure(Model::Full);
     let simplified_ns = measure(Model::Simplified);

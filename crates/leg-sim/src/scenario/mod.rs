@@ -1,0 +1,323 @@
+//! Scenarios: a leg, a controller, a loop, a reference and an initial state, read from TOML
+//! into a checked, runnable [`Scenario`].
+//!
+//! ```toml
+//! duration = 2.0                 # s
+//! plant = "full"                 # full | simplified
+//!
+//! [leg]                          # LegParams' own schema: a missing key is the paper's leg
+//! preset = "paper"               # optional; the one preset
+//! m2 = 0.95
+//! torque_limit = [5.0, 5.0, 3.0]
+//!
+//! [controller]
+//! kind = "pd"                    # pd | pd_gravity | feedforward | computed_torque
+//!                                # kp, kd default to ControllerKind::default_gains
+//! model = "full"                 # the controller's internal model: full | simplified
+//! kp = [30.0, 30.0, 10.0]
+//! kd = [0.7, 0.7, 0.12]
+//!
+//! [loop]
+//! rate_hz = 1000.0
+//! integrator = "rk4"             # rk4 | semi_implicit_euler | dormand_prince
+//! substeps = 10                  # rk4 and semi_implicit_euler
+//!
+//! [initial]
+//! settled = true                 # at rest where the controller holds the first reference
+//! # q_deg = [0.0, 0.0, 90.0]     # or explicitly, with qd (rad/s)
+//!
+//! [reference]
+//! kind = "step"                  # step | minimum_jerk | waypoints
+//! q_deg = [45.0, 0.0, 90.0]
+//!
+//! [[foot_force]]                 # piecewise constant, N in H
+//! t = 0.5
+//! force = [0.0, 0.0, -20.0]
+//! ```
+//!
+//! An unknown key, a wrong type or an invalid value is a [`ScenarioError`] that names its key
+//! path (`loop.rate_hz`, `reference.q_deg[2]`, `foot_force[1].t`, `leg.a2`); the schema's
+//! errors come with their line and column.
+
+mod error;
+mod schema;
+mod waypoints;
+
+use std::path::{Path, PathBuf};
+
+use leg_dynamics::control::PdGains;
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Leg, Model};
+use toml::de::{DeTable, DeValue};
+
+pub use self::error::ScenarioError;
+use self::schema::{
+    ForceSection, InitialSection, IntegratorName, LoopSection, ReferenceKind, ReferenceSection,
+    ScenarioFile,
+};
+pub use self::waypoints::{WAYPOINT_HEADER, WaypointsError, waypoints_from_csv};
+use crate::control::AnyController;
+use crate::integrate::{Integrator, Plant, State};
+use crate::reference::Reference;
+use crate::settle::settle;
+use crate::simulate::{LoopConfig, Trajectory, simulate};
+
+/// A validated scenario, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The plant's leg (also the controllers' internal model).
+    pub leg: Leg<f64>,
+    /// The plant's model.
+    pub plant_model: Model,
+    /// The controller.
+    pub controller: AnyController,
+    /// Rate and integrator.
+    pub config: LoopConfig,
+    /// The reference.
+    pub reference: Reference,
+    /// Initial state, or `None` for settled on the reference at t = 0.
+    pub initial: Option<State>,
+    /// Duration (s).
+    pub duration: f64,
+    /// Control ticks of the run, `round(duration · rate)`.
+    pub ticks: usize,
+    /// Piecewise-constant foot force: `(t, F)` pairs (s, N in H), times increasing.
+    pub foot_force: Vec<(f64, Vector3<f64>)>,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file; relative waypoint files are found beside it.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Read`] if the file cannot be read, else as [`Scenario::from_toml`].
+    /// The errors do not repeat the file's name.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            reason: e.to_string(),
+        })?;
+        Self::from_toml(&text, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parses and validates scenario text; `base` is the folder relative paths start from.
+    ///
+    /// # Errors
+    /// A [`ScenarioError`] naming the key path of what is wrong (and for a syntax error its
+    /// line and column).
+    pub fn from_toml(text: &str, base: &Path) -> Result<Self, ScenarioError> {
+        let syntax = |key: String, e: &toml::de::Error| ScenarioError::Syntax {
+            key,
+            reason: e.message().to_string(),
+            position: e.span().map(|span| position(text, span.start)),
+        };
+        let mut root = DeTable::parse(text).map_err(|e| syntax(String::new(), &e))?;
+        take_preset(root.get_mut())?;
+        let file: ScenarioFile =
+            serde_path_to_error::deserialize(toml::de::Deserializer::from(root)).map_err(|e| {
+                let key = e.path().to_string();
+                syntax(if key == "." { String::new() } else { key }, e.inner())
+            })?;
+        build(file, base)
+    }
+
+    /// Runs the scenario: [`Scenario::ticks`] ticks, sampled at every tick including 0.
+    pub fn run(&self) -> Trajectory {
+        let plant = Plant {
+            leg: &self.leg,
+            model: self.plant_model,
+            foot_force: &self.foot_force,
+        };
+        let initial = self.initial.unwrap_or_else(|| {
+            let q0 = self.reference.at(0.0).q;
+            let unloaded = Plant::unloaded(&self.leg, self.plant_model);
+            settle(&unloaded, &self.controller, &q0, &q0, self.config)
+        });
+        simulate(
+            &plant,
+            &self.controller,
+            |_, t| self.reference.at(t),
+            initial,
+            self.ticks,
+            self.config,
+        )
+    }
+}
+
+/// `(line, column)`, both from 1, of byte `offset` in `text`.
+fn position(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    (line, column)
+}
+
+/// Removes `leg.preset` so that `[leg]` is `LegParams`' own schema; `"paper"`, the only
+/// preset, is the schema's default anyway.
+fn take_preset(root: &mut DeTable<'_>) -> Result<(), ScenarioError> {
+    let Some(leg) = root.get_mut("leg") else {
+        return Ok(());
+    };
+    let DeValue::Table(leg) = leg.get_mut() else {
+        return Ok(());
+    };
+    match leg.remove("preset").map(|v| v.into_inner()) {
+        None => Ok(()),
+        Some(DeValue::String(name)) if name == "paper" => Ok(()),
+        Some(DeValue::String(name)) => Err(ScenarioError::UnknownPreset {
+            value: format!("{name:?}"),
+        }),
+        Some(other) => Err(ScenarioError::UnknownPreset {
+            value: format!("of type {}", other.type_str()),
+        }),
+    }
+}
+
+/// `v` as a vector, every component finite, else the error at `key[j]`.
+fn finite(key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(j) => Err(ScenarioError::NotFinite {
+            key: format!("{key}[{j}]"),
+            value: v[j],
+        }),
+        None => Ok(Vector3::from(v)),
+    }
+}
+
+/// Angles in degrees at `key`, finite, in radians.
+fn angles(key: &str, deg: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    Ok(finite(key, deg)?.map(f64::to_radians))
+}
+
+/// `value`, or [`ScenarioError::Missing`] at `key`.
+fn require<T>(value: Option<T>, key: &str, needed_by: &'static str) -> Result<T, ScenarioError> {
+    value.ok_or_else(|| ScenarioError::Missing {
+        key: key.to_string(),
+        needed_by,
+    })
+}
+
+/// The scenario the file describes, every value checked.
+fn build(file: ScenarioFile, base: &Path) -> Result<Scenario, ScenarioError> {
+    let leg = Leg::new(file.leg).map_err(ScenarioError::leg)?;
+    let c = &file.controller;
+    let defaults = c.kind.default_gains();
+    let gains = PdGains::new(
+        c.kp.map_or(*defaults.kp(), Vector3::from),
+        c.kd.map_or(*defaults.kd(), Vector3::from),
+    )
+    .map_err(ScenarioError::gains)?;
+    let config = loop_config(&file.loop_)?;
+    let ticks = config
+        .ticks(file.duration)
+        .map_err(ScenarioError::in_loop)?;
+    Ok(Scenario {
+        leg,
+        plant_model: file.plant,
+        controller: c.kind.build(&leg, c.model, gains),
+        config,
+        reference: reference(&file.reference, base)?,
+        initial: initial_state(&file.initial)?,
+        duration: file.duration,
+        ticks,
+        foot_force: foot_force(&file.foot_force)?,
+    })
+}
+
+fn loop_config(l: &LoopSection) -> Result<LoopConfig, ScenarioError> {
+    let substeps = l.substeps.unwrap_or(10);
+    let integrator = match l.integrator {
+        IntegratorName::Rk4 => Integrator::Rk4 { substeps },
+        IntegratorName::SemiImplicitEuler => Integrator::SemiImplicitEuler { substeps },
+        IntegratorName::DormandPrince => Integrator::DormandPrince {
+            rtol: l.rtol.unwrap_or(1e-10),
+            atol: l.atol.unwrap_or(1e-12),
+        },
+    };
+    LoopConfig::new(l.rate_hz.unwrap_or(1000.0), integrator).map_err(ScenarioError::in_loop)
+}
+
+fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioError> {
+    Ok(match r.kind {
+        ReferenceKind::Step => Reference::Step {
+            q: angles(
+                "reference.q_deg",
+                require(r.q_deg, "reference.q_deg", "kind = \"step\"")?,
+            )?,
+        },
+        ReferenceKind::MinimumJerk => {
+            let needed_by = "kind = \"minimum_jerk\"";
+            let start = r.start.unwrap_or(0.0);
+            if !start.is_finite() {
+                return Err(ScenarioError::NotFinite {
+                    key: "reference.start".into(),
+                    value: start,
+                });
+            }
+            let duration = require(r.duration, "reference.duration", needed_by)?;
+            if !(duration > 0.0 && duration.is_finite()) {
+                return Err(ScenarioError::NotPositive {
+                    key: "reference.duration".into(),
+                    value: duration,
+                });
+            }
+            Reference::MinimumJerk {
+                from: angles(
+                    "reference.from_deg",
+                    require(r.from_deg, "reference.from_deg", needed_by)?,
+                )?,
+                to: angles(
+                    "reference.to_deg",
+                    require(r.to_deg, "reference.to_deg", needed_by)?,
+                )?,
+                start,
+                duration,
+            }
+        }
+        ReferenceKind::Waypoints => {
+            let file: PathBuf = base.join(require(
+                r.file.as_ref(),
+                "reference.file",
+                "kind = \"waypoints\"",
+            )?);
+            waypoints_from_csv(&file).map_err(|error| ScenarioError::Waypoints { file, error })?
+        }
+    })
+}
+
+fn initial_state(i: &InitialSection) -> Result<Option<State>, ScenarioError> {
+    match (i.settled, i.q_deg) {
+        (true, None) => Ok(None),
+        (true, Some(_)) => Err(ScenarioError::Conflict {
+            key: "initial.q_deg".into(),
+            other: "initial.settled = true",
+        }),
+        (false, Some(q)) => Ok(Some(State {
+            q: angles("initial.q_deg", q)?,
+            qd: finite("initial.qd", i.qd.unwrap_or_default())?,
+        })),
+        (false, None) => Err(ScenarioError::Missing {
+            key: "initial.q_deg".into(),
+            needed_by: "an initial state that is not settled",
+        }),
+    }
+}
+
+fn foot_force(forces: &[ForceSection]) -> Result<Vec<(f64, Vector3<f64>)>, ScenarioError> {
+    let mut out: Vec<(f64, Vector3<f64>)> = Vec::new();
+    for (i, f) in forces.iter().enumerate() {
+        let key = format!("foot_force[{i}].t");
+        if !f.t.is_finite() {
+            return Err(ScenarioError::NotFinite { key, value: f.t });
+        }
+        if let Some(&(previous, _)) = out.last() {
+            if f.t <= previous {
+                return Err(ScenarioError::NotIncreasing {
+                    key,
+                    value: f.t,
+                    previous,
+                });
+            }
+        }
+        out.push((f.t, finite(&format!("foot_force[{i}].force"), f.force)?));
+    }
+    Ok(out)
+}

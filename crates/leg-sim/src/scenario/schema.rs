@@ -1,0 +1,97 @@
+//! The scenario file as written: serde structs, unknown keys rejected, missing ones
+//! defaulted where a default makes sense. [`super::Scenario::from_toml`] checks the values.
+
+use std::path::PathBuf;
+
+use leg_dynamics::{LegParams, Model};
+use serde::Deserialize;
+
+use crate::control::ControllerKind;
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ScenarioFile {
+    pub duration: f64,
+    #[serde(default)]
+    pub plant: Model,
+    /// The paper's leg where a key is missing (`LegParams`' own serde schema).
+    #[serde(default)]
+    pub leg: LegParams<f64>,
+    #[serde(default)]
+    pub controller: ControllerSection,
+    #[serde(default, rename = "loop")]
+    pub loop_: LoopSection,
+    #[serde(default)]
+    pub initial: InitialSection,
+    pub reference: ReferenceSection,
+    #[serde(default)]
+    pub foot_force: Vec<ForceSection>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ControllerSection {
+    #[serde(default)]
+    pub kind: ControllerKind,
+    #[serde(default)]
+    pub model: Model,
+    pub kp: Option<[f64; 3]>,
+    pub kd: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub(super) enum IntegratorName {
+    #[default]
+    Rk4,
+    SemiImplicitEuler,
+    DormandPrince,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LoopSection {
+    pub rate_hz: Option<f64>,
+    #[serde(default)]
+    pub integrator: IntegratorName,
+    pub substeps: Option<u32>,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct InitialSection {
+    #[serde(default)]
+    pub settled: bool,
+    pub q_deg: Option<[f64; 3]>,
+    pub qd: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub(super) enum ReferenceKind {
+    Step,
+    MinimumJerk,
+    Waypoints,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ReferenceSection {
+    pub kind: ReferenceKind,
+    pub q_deg: Option<[f64; 3]>,
+    pub from_deg: Option<[f64; 3]>,
+    pub to_deg: Option<[f64; 3]>,
+    pub start: Option<f64>,
+    pub duration: Option<f64>,
+    pub file: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ForceSection {
+    pub t: f64,
+    pub force: [f64; 3],
+}
