@@ -1,0 +1,135 @@
+//! References: the sampled kind's derivatives against an analytic trajectory, and the one
+//! minimum-jerk profile.
+
+use leg_dynamics::nalgebra::Vector3;
+use leg_sim::reference::{Reference, SampledError, minimum_jerk};
+
+/// `q(t) = (sin ωt, cos 2ωt, t²)` and its derivatives.
+fn analytic(t: f64) -> [Vector3<f64>; 3] {
+    let w = 3.0;
+    [
+        Vector3::new((w * t).sin(), (2.0 * w * t).cos(), t * t),
+        Vector3::new(w * (w * t).cos(), -2.0 * w * (2.0 * w * t).sin(), 2.0 * t),
+        Vector3::new(
+            -w * w * (w * t).sin(),
+            -4.0 * w * w * (2.0 * w * t).cos(),
+            2.0,
+        ),
+    ]
+}
+
+fn worst(reference: &Reference, rate: f64, ticks: usize, inside: bool) -> (f64, f64, f64) {
+    let (mut q, mut qd, mut qdd) = (0.0f64, 0.0f64, 0.0f64);
+    let range = if inside { 1..ticks } else { 0..ticks + 1 };
+    for k in range {
+        let t = k as f64 / rate;
+        let r = reference.at(t);
+        let [a, ad, add] = analytic(t);
+        q = q.max((r.q - a).amax());
+        qd = qd.max((r.qd - ad).amax());
+        qdd = qdd.max((r.qdd - add).amax());
+    }
+    (q, qd, qdd)
+}
+
+#[test]
+fn sampled_derivatives_converge_at_second_order() {
+    let errors: Vec<(f64, f64, f64)> = [500.0, 1000.0]
+        .iter()
+        .map(|&rate| {
+            let ticks = rate as usize;
+            let q = (0..=ticks).map(|k| analytic(k as f64 / rate)[0]).collect();
+            let r = Reference::sampled(rate, q, None, None).unwrap();
+            let inside = worst(&r, rate, ticks, true);
+            let all = worst(&r, rate, ticks, false);
+            assert_eq!(inside.0, 0.0, "the samples themselves at the ticks");
+            // Second order everywhere for q̇, inside for q̈ (first order at the two ends).
+            assert!(
+                all.1 < 500.0 / (rate * rate),
+                "q̇ error {} at {rate} Hz",
+                all.1
+            );
+            assert!(
+                inside.2 < 500.0 / (rate * rate),
+                "q̈ error {} at {rate} Hz",
+                inside.2
+            );
+            assert!(all.2 < 200.0 / rate, "q̈ end error {} at {rate} Hz", all.2);
+            (inside.0, all.1, inside.2)
+        })
+        .collect();
+    // Halving the step divides the errors by about four.
+    for (coarse, fine) in [(errors[0].1, errors[1].1), (errors[0].2, errors[1].2)] {
+        let ratio = coarse / fine;
+        assert!((3.5..4.5).contains(&ratio), "ratio {ratio}");
+    }
+}
+
+#[test]
+fn given_derivatives_are_used_and_q_dd_follows_a_given_q_d() {
+    let rate = 1000.0;
+    let ticks = 1000;
+    let samples: Vec<[Vector3<f64>; 3]> = (0..=ticks).map(|k| analytic(k as f64 / rate)).collect();
+    let q: Vec<_> = samples.iter().map(|s| s[0]).collect();
+    let qd: Vec<_> = samples.iter().map(|s| s[1]).collect();
+    let qdd: Vec<_> = samples.iter().map(|s| s[2]).collect();
+    let exact = Reference::sampled(rate, q.clone(), Some(qd.clone()), Some(qdd)).unwrap();
+    let e = worst(&exact, rate, ticks, false);
+    assert_eq!((e.0, e.1, e.2), (0.0, 0.0, 0.0));
+    let from_qd = Reference::sampled(rate, q, Some(qd), None).unwrap();
+    let e = worst(&from_qd, rate, ticks, false);
+    assert_eq!(e.1, 0.0);
+    assert!(e.2 < 500.0 / (rate * rate), "q̈ from q̇: {}", e.2);
+}
+
+#[test]
+fn sampled_reference_holds_its_last_sample_and_rejects_bad_samples() {
+    let q = vec![Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.1, 0.0, 1.0)];
+    let r = Reference::sampled(100.0, q.clone(), None, None).unwrap();
+    let after = r.at(1.0);
+    assert_eq!(after.q, q[1]);
+    assert_eq!((after.qd, after.qdd), (Vector3::zeros(), Vector3::zeros()));
+    assert!(
+        (r.at(0.0).qd.x - 10.0).abs() < 1e-12,
+        "one difference at both ends"
+    );
+    assert_eq!(
+        Reference::sampled(0.0, q.clone(), None, None),
+        Err(SampledError::Rate { rate: 0.0 })
+    );
+    assert_eq!(
+        Reference::sampled(100.0, vec![], None, None),
+        Err(SampledError::Empty)
+    );
+    assert!(matches!(
+        Reference::sampled(100.0, q.clone(), Some(vec![Vector3::zeros()]), None),
+        Err(SampledError::Length { name: "qd", .. })
+    ));
+    let mut bad = q;
+    bad[1].y = f64::NAN;
+    let err = Reference::sampled(100.0, bad, None, None).unwrap_err();
+    assert!(matches!(
+        err,
+        SampledError::NotFinite {
+            name: "q",
+            tick: 1,
+            joint: 1,
+            ..
+        }
+    ));
+    assert!(err.to_string().contains("q[1][1]"), "{err}");
+}
+
+#[test]
+fn minimum_jerk_profile_is_at_rest_at_both_ends() {
+    assert_eq!(minimum_jerk(0.0), (0.0, 0.0, 0.0));
+    assert_eq!(minimum_jerk(1.0), (1.0, 0.0, 0.0));
+    assert_eq!(minimum_jerk(0.5).0, 0.5);
+    assert_eq!(minimum_jerk(-1.0), minimum_jerk(0.0));
+    // ṡ by central differences.
+    let h = 1e-6;
+    for tau in [0.2, 0.4, 0.7] {
+        let numeric = (minimum_jerk(tau + h).0 - minimum_jerk(tau - h).0) / (2.0 * h);
+        assert!((numeric - minimum_jerk(tau).1).abs() < 1e-8);
+    }
+}
