@@ -87,13 +87,7 @@ fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
 }
 
 fn model_from(name: &str) -> PyResult<Model> {
-    match name {
-        "full" => Ok(Model::Full),
-        "simplified" => Ok(Model::Simplified),
-        other => Err(PyValueError::new_err(format!(
-            "model must be \"full\" or \"simplified\", got {other:?}"
-        ))),
-    }
+    parse_model("model", name)
 }
 
 /// `values` (`W` per row) as an array of shape `(3,)`/`(3, 3)` for one state or
@@ -576,11 +570,8 @@ fn paper_study_raw<'py>(
 }
 
 fn parse_model(argument: &str, name: &str) -> PyResult<Model> {
-    model_from(name).map_err(|_| {
-        PyValueError::new_err(format!(
-            "{argument} must be \"full\" or \"simplified\", got {name:?}"
-        ))
-    })
+    name.parse()
+        .map_err(|e| PyValueError::new_err(format!("{argument}: {e}, got {name:?}")))
 }
 
 fn finite_vector(name: &str, array: &ArrayArg<'_>) -> PyResult<Vector3<f64>> {
