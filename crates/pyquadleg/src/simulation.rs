@@ -1,20 +1,78 @@
-//! The closed loop of leg-sim from Python.
+//! The closed loop of leg-sim from Python: the same constructors a scenario file goes
+//! through (loop timing, controller, reference), on numpy arrays.
 
+use leg_dynamics::Model;
 use leg_dynamics::nalgebra::Vector3;
+use leg_sim::{ControllerKind, Integrator, LoopConfig, LoopError, Plant, Reference, State};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-use crate::arrays::{ArrayArg, Rows, rows_out, vector};
-use crate::errors::{parse, value_error};
+use crate::arrays::{ArrayArg, Rows, row_count, rows_out, vector};
+use crate::errors::{argument_error, parse, value_error};
 use crate::leg::Leg;
 
-/// The closed loop of leg-sim from Python: returns `(t, q, qd, tau, q_des)`, sampled at every
-/// control tick including t = 0 (M = round(duration · rate) + 1 rows).
+/// The Python argument a loop error is about.
+fn loop_error(e: LoopError) -> PyErr {
+    let argument = match e {
+        LoopError::Rate { .. } => "rate",
+        LoopError::Substeps => "substeps",
+        LoopError::Tolerance { name, .. } => name,
+        LoopError::Duration { .. } | LoopError::TooLong { .. } => "duration",
+    };
+    argument_error(argument, format!("is not valid: {e}"))
+}
+
+/// The reference: held `q_des` (3,), or per-tick samples of `q_des`, `qd_des`, `qdd_des`
+/// ((3,) or (M, 3) each, M = ticks + 1), with what is not given derived by leg-sim.
+fn reference(
+    q_des: &ArrayArg<'_>,
+    qd_des: Option<&ArrayArg<'_>>,
+    qdd_des: Option<&ArrayArg<'_>>,
+    ticks: usize,
+    rate: f64,
+) -> PyResult<Reference> {
+    let q = Rows::from_array("q_des", q_des)?;
+    let qd = qd_des.map(|a| Rows::from_array("qd_des", a)).transpose()?;
+    let qdd = qdd_des
+        .map(|a| Rows::from_array("qdd_des", a))
+        .transpose()?;
+    if !q.batch && qd.is_none() && qdd.is_none() {
+        return Ok(Reference::Step { q: q.get(0) });
+    }
+    let mut args = vec![("q_des", &q)];
+    args.extend(qd.as_ref().map(|r| ("qd_des", r)));
+    args.extend(qdd.as_ref().map(|r| ("qdd_des", r)));
+    let (rows, batch) = row_count(&args)?;
+    if batch && rows != ticks + 1 {
+        let name = args
+            .iter()
+            .find(|(_, r)| r.batch)
+            .map_or("q_des", |(n, _)| n);
+        return Err(argument_error(
+            name,
+            format!(
+                "has {rows} rows but the run has {} ticks (round(duration * rate) + 1)",
+                ticks + 1
+            ),
+        ));
+    }
+    let samples = |r: &Rows<'_>| (0..=ticks).map(|k| r.get(k)).collect::<Vec<_>>();
+    Reference::sampled(
+        rate,
+        samples(&q),
+        qd.as_ref().map(samples),
+        qdd.as_ref().map(samples),
+    )
+    .map_err(|e| argument_error("q_des", format!("is not a valid reference: {e}")))
+}
+
+/// The closed loop of leg-sim: returns a dict of `t` (M,) and `q`, `qd`, `tau`, `q_des`
+/// (M, 3), sampled at every control tick including t = 0 (M = round(duration · rate) + 1).
 #[pyfunction]
-#[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd0=None, model="full", controller="pd",
-    internal_model="full", rate=1000.0, substeps=10))]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd_des=None, qdd_des=None, qd0=None,
+    model="full", controller="pd", internal_model="full", rate=1000.0, substeps=10))]
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
     py: Python<'py>,
     leg: &Leg,
@@ -23,103 +81,49 @@ pub fn simulate_raw<'py>(
     duration: f64,
     kp: ArrayArg<'py>,
     kd: ArrayArg<'py>,
+    qd_des: Option<ArrayArg<'py>>,
+    qdd_des: Option<ArrayArg<'py>>,
     qd0: Option<ArrayArg<'py>>,
     model: &str,
     controller: &str,
     internal_model: &str,
     rate: f64,
     substeps: i64,
-) -> PyResult<(
-    Bound<'py, PyAny>,
-    Bound<'py, PyAny>,
-    Bound<'py, PyAny>,
-    Bound<'py, PyAny>,
-    Bound<'py, PyAny>,
-)> {
-    use leg_dynamics::control::{
-        ComputedTorque, ComputedTorqueGains, Feedforward, JointReference, Pd, PdGains, PdGravity,
-    };
-    use leg_sim::scenario::AnyController;
-
-    let plant_model: leg_dynamics::Model = parse("model", model)?;
-    let internal: leg_dynamics::Model = parse("internal_model", internal_model)?;
-    if !(rate > 0.0 && rate.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "rate must be a positive, finite number of Hz, got {rate}"
-        )));
-    }
-    if !(duration >= 0.0 && duration.is_finite()) {
-        return Err(PyValueError::new_err(format!(
-            "duration must be a non-negative, finite number of s, got {duration}"
-        )));
-    }
-    let substeps = u32::try_from(substeps)
-        .ok()
-        .filter(|n| *n >= 1)
-        .ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "substeps must be an integer from 1 to 2^32 - 1, got {substeps}"
-            ))
-        })?;
-    if duration * rate > leg_sim::MAX_TICKS as f64 {
-        return Err(PyValueError::new_err(format!(
-            "duration * rate = {} ticks is more than the {} a run may have",
-            duration * rate,
-            leg_sim::MAX_TICKS
-        )));
-    }
-    let gains = PdGains::new(vector("kp", &kp)?, vector("kd", &kd)?).map_err(value_error)?;
-    let start = leg_sim::State {
-        q: vector("q0", &q0)?,
-        qd: match &qd0 {
-            Some(v) => vector("qd0", v)?,
-            None => Vector3::zeros(),
-        },
-    };
-    let ticks = (duration * rate).round() as usize;
-    let reference = Rows::from_array("q_des", &q_des)?;
-    if reference.batch && reference.len() != ticks + 1 {
-        return Err(PyValueError::new_err(format!(
-            "q_des has {} rows but the run has {} ticks (round(duration * rate) + 1)",
-            reference.len(),
-            ticks + 1
-        )));
-    }
-    let l = leg.inner;
-    let law = match controller {
-        "pd" => AnyController::Pd(Pd::new(&l, gains)),
-        "pd_gravity" => AnyController::PdGravity(PdGravity::new(&l, internal, gains)),
-        "feedforward" => AnyController::Feedforward(Feedforward::new(&l, internal, gains)),
-        "computed_torque" => {
-            let gains = ComputedTorqueGains::new(*gains.kp(), *gains.kd()).map_err(value_error)?;
-            AnyController::ComputedTorque(ComputedTorque::new(&l, internal, gains))
-        }
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "controller must be \"pd\", \"pd_gravity\", \"feedforward\" or \"computed_torque\", got {other:?}"
-            )));
-        }
-    };
-    let config = leg_sim::LoopConfig {
-        rate,
-        integrator: leg_sim::Integrator::Rk4 { substeps },
-    };
-    let run = py.detach(|| {
-        let plant = leg_sim::Plant::unloaded(&l, plant_model);
-        leg_sim::simulate(
-            &plant,
-            &law,
-            |k, _| JointReference::hold(reference.get(k)),
-            start,
-            ticks,
-            config,
+) -> PyResult<Bound<'py, PyDict>> {
+    let plant_model: Model = parse("model", model)?;
+    let kind: ControllerKind = parse("controller", controller)?;
+    let internal: Model = parse("internal_model", internal_model)?;
+    let substeps = u32::try_from(substeps).map_err(|_| {
+        argument_error(
+            "substeps",
+            format!("must be from 1 to 2^32 - 1, got {substeps}"),
         )
+    })?;
+    let config = LoopConfig::new(rate, Integrator::Rk4 { substeps }).map_err(loop_error)?;
+    let ticks = config.ticks(duration).map_err(loop_error)?;
+    let gains = leg_sim::control::Gains {
+        kp: vector("kp", &kp)?.into(),
+        kd: vector("kd", &kd)?.into(),
+    };
+    let law = kind
+        .build(&leg.inner, internal, &gains)
+        .map_err(value_error)?; // names kp[j] or kd[j]
+    let start = State {
+        q: vector("q0", &q0)?,
+        qd: qd0
+            .as_ref()
+            .map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
+    };
+    let reference = reference(&q_des, qd_des.as_ref(), qdd_des.as_ref(), ticks, rate)?;
+    let run = py.detach(|| {
+        let plant = Plant::unloaded(&leg.inner, plant_model);
+        leg_sim::simulate(&plant, &law, |_, t| reference.at(t), start, ticks, config)
     });
-    Ok((
-        PyArray1::from_vec(py, run.t.clone()).into_any(),
-        rows_out(py, &run.q)?,
-        rows_out(py, &run.qd)?,
-        rows_out(py, &run.tau)?,
-        rows_out(py, &run.q_des)?,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("t", PyArray1::from_vec(py, run.t))?;
+    out.set_item("q", rows_out(py, &run.q)?)?;
+    out.set_item("qd", rows_out(py, &run.qd)?)?;
+    out.set_item("tau", rows_out(py, &run.tau)?)?;
+    out.set_item("q_des", rows_out(py, &run.q_des)?)?;
+    Ok(out)
 }

@@ -1,100 +1,133 @@
-//! The studies of leg-sim from Python: the paper's, Monte Carlo, the controllers comparison.
+//! The studies of leg-sim from Python: their results as Python objects (through the core's
+//! serde types), runs as numpy arrays, measured times apart from results.
 
+use leg_sim::study::{controllers, montecarlo, paper};
+use leg_sim::{LoopConfig, output};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use pythonize::pythonize;
 
 use crate::arrays::rows_out;
-use crate::errors::value_error;
+use crate::errors::{argument_error, value_error};
 
-/// The paper's study (leg-sim's `reproduce`) as `(summary_json, summary_markdown, runs)`:
-/// the JSON text of `summary.json`, the table of `summary.md`, and per step
-/// `(manoeuvre, step, t, q_full, q_simplified, q_des, tau_full, tau_simplified)` with
-/// (M,) and (M, 3) arrays in seconds, radians and N m.
+/// The paper's study (leg-sim's `reproduce`): a dict with `summary` (the `summary.json`
+/// document), `runs` (per step a dict of `manoeuvre`, `step`, `t` (M,) in s and `q_full`,
+/// `q_simplified`, `q_des` (M, 3) in rad, `tau_full`, `tau_simplified` (M, 3) in N m),
+/// `markdown` (the `summary.md` table) and, if `measure`, `timing` (the measured cost of
+/// forward dynamics, `timing.json`; else None).
 #[pyfunction]
-#[allow(clippy::type_complexity)]
-pub fn paper_study_raw<'py>(
-    py: Python<'py>,
-) -> PyResult<(
-    String,
-    String,
-    Vec<(u32, u32, Bound<'py, PyAny>, Vec<Bound<'py, PyAny>>)>,
-)> {
-    let study = py.detach(|| {
-        leg_sim::paper_study(
-            &leg_dynamics::Leg::paper_default(),
+#[pyo3(signature = (*, measure=false))]
+pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDict>> {
+    let leg = leg_dynamics::Leg::paper_default();
+    let (study, timing) = py.detach(|| {
+        let study = paper::paper_study(
+            &leg,
             &leg_dynamics::control::PdGains::paper_default(),
-            leg_sim::LoopConfig::default(),
+            LoopConfig::default(),
+        );
+        (
+            study,
+            measure.then(|| paper::measure_forward_dynamics(&leg)),
         )
     });
-    let json = serde_json::to_string(&leg_sim::report::summary_json(&study))
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let markdown = leg_sim::report::summary_markdown(&study);
-    let mut runs = Vec::new();
-    for s in &study.steps {
-        let t = PyArray1::from_vec(py, s.full.t.clone()).into_any();
-        let arrays = [
-            &s.full.q,
-            &s.simplified.q,
-            &s.full.q_des,
-            &s.full.tau,
-            &s.simplified.tau,
-        ]
+    let summary = study.summary();
+    let out = PyDict::new(py);
+    out.set_item("summary", pythonize(py, &summary).map_err(value_error)?)?;
+    out.set_item(
+        "markdown",
+        output::markdown::summary(&summary, timing.as_ref()),
+    )?;
+    out.set_item("timing", pythonize(py, &timing).map_err(value_error)?)?;
+    let runs = study
+        .steps
         .iter()
-        .map(|rows| rows_out(py, rows))
+        .map(|s| {
+            let run = PyDict::new(py);
+            run.set_item("manoeuvre", s.metrics.manoeuvre)?;
+            run.set_item("step", s.metrics.step)?;
+            run.set_item("t", PyArray1::from_slice(py, &s.full.t))?;
+            run.set_item("q_full", rows_out(py, &s.full.q)?)?;
+            run.set_item("q_simplified", rows_out(py, &s.simplified.q)?)?;
+            run.set_item("q_des", rows_out(py, &s.full.q_des)?)?;
+            run.set_item("tau_full", rows_out(py, &s.full.tau)?)?;
+            run.set_item("tau_simplified", rows_out(py, &s.simplified.tau)?)?;
+            Ok(run)
+        })
         .collect::<PyResult<Vec<_>>>()?;
-        runs.push((s.manoeuvre, s.step, t, arrays));
-    }
-    Ok((json, markdown, runs))
+    out.set_item("runs", runs)?;
+    Ok(out)
 }
 
-/// Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the JSON text of
-/// `montecarlo.json`.
+/// Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the `montecarlo.json`
+/// document as a dict.
 #[pyfunction]
 #[pyo3(signature = (samples, seed, *, normal=false))]
-pub fn monte_carlo_raw(py: Python<'_>, samples: i64, seed: i64, normal: bool) -> PyResult<String> {
+pub fn monte_carlo_raw(
+    py: Python<'_>,
+    samples: i64,
+    seed: i64,
+    normal: bool,
+) -> PyResult<Bound<'_, PyAny>> {
     let samples = usize::try_from(samples)
         .ok()
         .filter(|n| *n >= 1)
         .ok_or_else(|| {
-            PyValueError::new_err(format!("samples must be a positive integer, got {samples}"))
+            argument_error(
+                "samples",
+                format!("must be a positive integer, got {samples}"),
+            )
         })?;
     let seed = u64::try_from(seed).map_err(|_| {
-        PyValueError::new_err(format!("seed must be a non-negative integer, got {seed}"))
+        argument_error(
+            "seed",
+            format!("must be a non-negative integer, got {seed}"),
+        )
     })?;
     let spread = if normal {
-        leg_sim::montecarlo::Spread::Normal
+        montecarlo::Spread::Normal
     } else {
-        leg_sim::montecarlo::Spread::Uniform
+        montecarlo::Spread::Uniform
     };
     let mc = py
         .detach(|| {
-            leg_sim::montecarlo::run(
+            montecarlo::run(
                 samples,
                 seed,
                 spread,
                 &leg_dynamics::control::PdGains::paper_default(),
-                leg_sim::LoopConfig::default(),
-                leg_sim::montecarlo::progress_bar(samples),
+                LoopConfig::default(),
+                montecarlo::progress_bar(samples),
             )
         })
-        .map_err(|(i, e)| PyValueError::new_err(format!("sample {i} drew an invalid leg: {e}")))?;
-    serde_json::to_string(&leg_sim::report::monte_carlo_json(&mc))
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+        .map_err(|(i, e)| {
+            argument_error("seed", format!("drew an invalid leg at sample {i}: {e}"))
+        })?;
+    pythonize(py, &mc.summary()).map_err(value_error)
 }
 
-/// leg-sim's `controllers` comparison on the paper's leg: the JSON text of
-/// `controllers.json`.
+/// leg-sim's `controllers` comparison on the paper's leg: a dict with `comparison` (the
+/// `controllers.json` document), `timing` (each controller's measured cost per tick,
+/// `controllers_timing.json`) and `markdown` (`controllers.md`).
 #[pyfunction]
-pub fn controllers_raw(py: Python<'_>) -> PyResult<String> {
-    let results = py
+pub fn controllers_raw(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let (comparison, timing) = py
         .detach(|| {
-            leg_sim::controllers::compare_controllers(
+            controllers::compare_controllers(
                 &leg_dynamics::Leg::paper_default(),
-                leg_sim::LoopConfig::default(),
+                LoopConfig::default(),
             )
         })
         .map_err(value_error)?;
-    serde_json::to_string(&leg_sim::report::controllers_json(&results))
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    let out = PyDict::new(py);
+    out.set_item(
+        "comparison",
+        pythonize(py, &comparison).map_err(value_error)?,
+    )?;
+    out.set_item("timing", pythonize(py, &timing).map_err(value_error)?)?;
+    out.set_item(
+        "markdown",
+        output::markdown::controllers(&comparison, Some(&timing)),
+    )?;
+    Ok(out)
 }

@@ -18,12 +18,12 @@ def test_paper_study_matches_the_cli(tmp_path):
                    cwd=ROOT, check=True, capture_output=True)
     cli = json.loads((tmp_path / "summary.json").read_text())
     ours = ql.paper_study()
-    for key in ("params", "kp", "kd", "control_rate_hz"):
-        assert ours[key] == cli[key], key
-    assert len(ours["steps"]) == 6
-    for a, b in zip(ours["steps"], cli["steps"]):
-        assert a == b, (a["manoeuvre"], a["step"])
-    assert set(ours["timing"]) == {"full_ns", "simplified_ns", "saving_percent"}
+    # The same document, value for value (JSON's null for an unlimited torque is inf here).
+    cli["params"]["torque_limit"] = [float("inf") if t is None else t for t in cli["params"]["torque_limit"]]
+    ours["params"] = {k: list(v) if isinstance(v, tuple) else v for k, v in ours["params"].items()}
+    assert ours == cli
+    assert len(ours["steps"]) == 6 and "timing" not in ours
+    assert set(json.loads((tmp_path / "timing.json").read_text())) == {"full_ns", "simplified_ns", "saving_percent"}
     # simulate() from Python against the CLI's CSV of manoeuvre 2, step 1 (degrees, 10 digits).
     csv = np.loadtxt(tmp_path / "manoeuvre2_step1.csv", delimiter=",", skiprows=1)
     leg = ql.Leg(ql.LegParams.paper_default())
@@ -120,6 +120,29 @@ def test_monte_carlo_is_reproducible_and_spreads():
             ql.monte_carlo(samples, seed=1)
     with pytest.raises(ValueError, match="seed"):
         ql.monte_carlo(2, seed=-1)
+
+
+def test_feedforward_gets_the_whole_sampled_reference():
+    # A smooth move sampled per tick: without q̇_d and q̈_d the model terms of feed-forward
+    # and computed torque would vanish and they would track no better than PD + gravity.
+    leg = ql.Leg(ql.LegParams.paper_default())
+    t = np.linspace(0.0, 1.0, 1001)
+    s = np.clip(t / 0.5, 0.0, 1.0)
+    profile = s**3 * (10 - 15 * s + 6 * s**2)
+    start, end = np.array([0.0, 0.0, 1.5]), np.array([0.6, 0.5, 1.0])
+    q_des = start + np.outer(profile, end - start)
+    def error(controller, kp=(30, 30, 10), kd=(0.7, 0.7, 0.12), **kw):
+        run = ql.simulate(leg, start, q_des, 1.0, kp, kd, controller=controller, **kw)
+        return np.sqrt(np.mean(np.sum((run.q - q_des) ** 2, axis=1)))
+    gravity = error("pd_gravity")
+    feedforward = error("feedforward")
+    assert feedforward < 0.1 * gravity, (feedforward, gravity)
+    # Derivatives given explicitly (exact ones of the profile) agree with the derived ones.
+    ds = np.where(t < 0.5, 30 * s**2 * (1 - s) ** 2 / 0.5, 0.0)
+    dds = np.where(t < 0.5, 60 * s * (1 - s) * (1 - 2 * s) / 0.25, 0.0)
+    exact = error("feedforward", qd_des=np.outer(ds, end - start), qdd_des=np.outer(dds, end - start))
+    assert abs(exact - feedforward) < 0.05 * feedforward
+    assert error("computed_torque", kp=[900] * 3, kd=[60] * 3) < 0.1 * gravity
 
 
 def test_controllers_comparison_from_python():

@@ -14,9 +14,11 @@ import operator
 
 from ._pyquadleg import Leg, LegParams
 from .simulation import SimulationResult, simulate
-from .study import compare_controllers, monte_carlo, paper_study, paper_study_runs
+from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
+                    paper_study, paper_study_runs)
 
-__all__ = ["Leg", "LegParams", "SimulationResult", "compare_controllers", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
+__all__ = ["Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
+           "forward_dynamics_timing", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
 
 
 def _expose_fields() -> None:

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .study import compare_controllers, paper_study_runs
+from .study import controller_costs, forward_dynamics_timing, paper_study_runs
 
 
 def main(argv: "list[str] | None" = None) -> int:
@@ -23,14 +23,16 @@ def main(argv: "list[str] | None" = None) -> int:
         print(f"pyquadleg: plotting needs matplotlib (pip install 'pyquadleg[plot]'): {e}", file=sys.stderr)
         return 2
     print("running the paper's study: 3 manoeuvres x 2 steps x 2 models ...", file=sys.stderr)
-    summary, markdown, runs = paper_study_runs()
+    summary, markdown, runs = paper_study_runs(measure=True)
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        (args.out / "timing.json").write_text(json.dumps(forward_dynamics_timing(), indent=2) + "\n")
         (args.out / "summary.md").write_text(markdown)
         paths = plotting.write_figures(runs, args.out)
-        comparison = compare_controllers()
+        comparison, costs, _ = controller_costs()
         (args.out / "controllers.json").write_text(json.dumps(comparison, indent=2) + "\n")
+        (args.out / "controllers_timing.json").write_text(json.dumps(costs, indent=2) + "\n")
         plotting.plot_controllers(comparison, args.out / "controllers.png")
         paths.append(args.out / "controllers.png")
     except OSError as e:

@@ -34,6 +34,8 @@ def simulate(
     kp: npt.ArrayLike,
     kd: npt.ArrayLike,
     *,
+    qd_des: Optional[npt.ArrayLike] = None,
+    qdd_des: Optional[npt.ArrayLike] = None,
     qd0: Optional[npt.ArrayLike] = None,
     model: str = "full",
     controller: str = "pd",
@@ -43,10 +45,15 @@ def simulate(
 ) -> SimulationResult:
     """Simulates ``leg`` from ``(q0, qd0)`` for ``duration`` s under ``controller``
     ("pd" | "pd_gravity" | "feedforward" | "computed_torque") with gains ``kp``, ``kd`` and
-    the ``internal_model`` ("full" | "simplified"); the plant is ``model``. ``q_des`` is a
-    (3,) constant or an (M, 3) array with one row per tick, M = round(duration · rate) + 1.
-    Bad input raises ValueError naming the argument."""
-    t, q, qd, tau, q_ref = simulate_raw(
-        leg, q0, q_des, duration, kp, kd, qd0=qd0, model=model, controller=controller,
-        internal_model=internal_model, rate=rate, substeps=substeps)
-    return SimulationResult(t, q, qd, tau, q_ref)
+    the ``internal_model`` ("full" | "simplified"); the plant is ``model``.
+
+    The reference is ``q_des`` held (a (3,) array, as the paper's steps), or a trajectory
+    sampled at every tick: ``q_des`` and optionally ``qd_des``, ``qdd_des``, each (3,) or
+    (M, 3) with M = round(duration · rate) + 1. What is not given is derived from the samples
+    by finite differences, so feed-forward and computed torque get the reference's velocity
+    and acceleration. Gains are N m/rad and N m s/rad, but for "computed_torque" they act on
+    accelerations: 1/s² and 1/s. Bad input raises ValueError naming the argument."""
+    run = simulate_raw(
+        leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
+        controller=controller, internal_model=internal_model, rate=rate, substeps=substeps)
+    return SimulationResult(**run)

@@ -1,8 +1,8 @@
-"""The paper's study (SPEC §5) from Python: leg-sim's ``reproduce``, computed natively."""
+"""The paper's study from Python: leg-sim's ``reproduce``, ``montecarlo`` and
+``controllers``, computed natively; results as dicts equal to the CLI's JSON documents."""
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from typing import Any, Dict, List, Tuple
 
@@ -29,15 +29,23 @@ class StepRun:
 
 
 def paper_study() -> Dict[str, Any]:
-    """The ``summary.json`` content of ``leg-sim reproduce``, as a dict."""
-    return json.loads(paper_study_raw()[0])
+    """The ``summary.json`` document of ``leg-sim reproduce``, as a dict (no measured times:
+    the same numbers on every run)."""
+    return paper_study_raw()["summary"]
 
 
-def paper_study_runs() -> Tuple[Dict[str, Any], str, List[StepRun]]:
-    """The summary dict, the ``summary.md`` table and the six steps' trajectories."""
-    summary, markdown, raw = paper_study_raw()
-    runs = [StepRun(m, s, t, *arrays) for m, s, t, arrays in raw]
-    return json.loads(summary), markdown, runs
+def paper_study_runs(*, measure: bool = False) -> Tuple[Dict[str, Any], str, List[StepRun]]:
+    """The summary dict, the ``summary.md`` table and the six steps' trajectories. With
+    ``measure``, the table also gives the forward dynamics' measured cost."""
+    study = paper_study_raw(measure=measure)
+    return study["summary"], study["markdown"], [StepRun(**run) for run in study["runs"]]
+
+
+def forward_dynamics_timing() -> Dict[str, float]:
+    """The measured cost of one forward-dynamics evaluation of each model on this machine
+    (``timing.json``: ``full_ns``, ``simplified_ns``, ``saving_percent``)."""
+    timing: Dict[str, float] = paper_study_raw(measure=True)["timing"]
+    return timing
 
 
 def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, Any]:
@@ -45,11 +53,21 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, A
     ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as the ``montecarlo.json``
     dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
     gives the same numbers, bit for bit."""
-    return json.loads(monte_carlo_raw(samples, seed, normal=normal))
+    result: Dict[str, Any] = monte_carlo_raw(samples, seed, normal=normal)
+    return result
 
 
 def compare_controllers() -> Dict[str, Any]:
     """leg-sim's ``controllers``: every controller with each internal model on the full plant
     of the paper's leg, on the manoeuvres and a gait path, as the ``controllers.json`` dict
-    (RMS and peak tracking error in degrees, cost per tick in ns)."""
-    return json.loads(controllers_raw())
+    (RMS and peak tracking error in degrees). The measured cost per tick is apart, in
+    :func:`controller_costs`."""
+    comparison: Dict[str, Any] = controllers_raw()["comparison"]
+    return comparison
+
+
+def controller_costs() -> Tuple[Dict[str, Any], Dict[str, Any], str]:
+    """The comparison, each controller's measured cost per tick on this machine
+    (``controllers_timing.json``) and the ``controllers.md`` table with both."""
+    run = controllers_raw()
+    return run["comparison"], run["timing"], run["markdown"]
