@@ -19,9 +19,10 @@
 //!
 //! # Ownership
 //!
-//! Every constructor takes the leg as `&Leg<T>` and copies what it needs ([`crate::Leg`] is
-//! `Copy`): the limits it enforces and, for the model-based laws, the whole leg as the
-//! internal model. A controller borrows nothing, so it is `Copy` and may outlive the leg.
+//! Every controller and law constructor takes the leg as `&Leg<T>` and copies what it needs
+//! ([`crate::Leg`] is `Copy`): the limits it enforces and, for the model-based laws, the
+//! whole leg as the internal model. The crate's controllers borrow nothing, so they are
+//! `Copy` and may outlive the leg.
 //!
 //! # The guard
 //!
