@@ -18,10 +18,10 @@ def test_paper_study_matches_the_cli(tmp_path):
                    cwd=ROOT, check=True, capture_output=True)
     cli = json.loads((tmp_path / "summary.json").read_text())
     ours = ql.paper_study()
-    # The same document, value for value (JSON's null for an unlimited torque is inf here).
+    # The same document, value for value (tuples here are JSON's arrays, and JSON's null
+    # for an unlimited torque is inf here).
     cli["params"]["torque_limit"] = [float("inf") if t is None else t for t in cli["params"]["torque_limit"]]
-    ours["params"] = {k: list(v) if isinstance(v, tuple) else v for k, v in ours["params"].items()}
-    assert ours == cli
+    assert json.loads(json.dumps(ours)) == cli
     assert len(ours["steps"]) == 6 and "timing" not in ours
     assert set(json.loads((tmp_path / "timing.json").read_text())) == {"full_ns", "simplified_ns", "saving_percent"}
     # simulate() from Python against the CLI's CSV of manoeuvre 2, step 1 (degrees, 10 digits).
