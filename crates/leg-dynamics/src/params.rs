@@ -171,25 +171,7 @@ impl<T: Real> LegParams<T> {
         if !(ws > 0.0 && ws.is_finite()) {
             return Err(LegError::NonPositiveSmoothing { value: ws });
         }
-        let limits = widen(&self.joint_lower)
-            .into_iter()
-            .zip(widen(&self.joint_upper));
-        for (joint, (value, (lower, upper))) in widen(&self.torque_limit)
-            .into_iter()
-            .zip(limits)
-            .enumerate()
-        {
-            if !(value > 0.0) {
-                return Err(LegError::NonPositiveTorqueLimit { joint, value });
-            }
-            if !(lower < upper) {
-                return Err(LegError::InvalidJointLimits {
-                    joint,
-                    lower,
-                    upper,
-                });
-            }
-        }
+        check_limits(&self.torque_limit, &self.joint_lower, &self.joint_upper)?;
         Ok(())
     }
 }
@@ -212,6 +194,31 @@ mod unlimited_as_null {
             limits.map(|x| x.unwrap_or_else(|| lit(f64::INFINITY))),
         ))
     }
+}
+
+/// Checks actuator and joint limits: each torque limit positive (`+inf` allowed, NaN not),
+/// each joint's limits ordered `lower < upper`.
+pub(crate) fn check_limits<T: Real>(
+    torque: &Vector3<T>,
+    lower: &Vector3<T>,
+    upper: &Vector3<T>,
+) -> Result<(), LegError> {
+    let joints = widen(torque)
+        .into_iter()
+        .zip(widen(lower).into_iter().zip(widen(upper)));
+    for (joint, (value, (lower, upper))) in joints.enumerate() {
+        if !(value > 0.0) {
+            return Err(LegError::NonPositiveTorqueLimit { joint, value });
+        }
+        if !(lower < upper) {
+            return Err(LegError::InvalidJointLimits {
+                joint,
+                lower,
+                upper,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The components of `v` as `f64`, for validation and error messages.

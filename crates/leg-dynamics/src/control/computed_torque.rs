@@ -2,11 +2,10 @@
 
 use nalgebra::Vector3;
 
-use crate::control::{
-    ControlLaw, Guard, Guarded, JointReference, JointState, Limits, validate_gains,
-};
+use crate::control::model_based::{ModelBasedEquation, ModelBasedLaw};
+use crate::control::{Guarded, JointReference, JointState, validate_gains};
 use crate::error::LegError;
-use crate::leg::{Leg, Model};
+use crate::leg::Leg;
 use crate::scalar::{Real, lit};
 
 /// Diagonal gains of [`ComputedTorque`], which act on accelerations: `K_p` (1/s², positive)
@@ -119,75 +118,32 @@ impl<T: Real> ComputedTorqueGains<T> {
 /// `u = D(q) v + C(q, q̇) q̇ + G(q) − τ_f(q̇)` (N m, 3) from the internal model (full, or
 /// simplified without `C q̇ + G`). With an exact full model the error obeys
 /// `ë + K_d ė + K_p e = 0`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ComputedTorqueLaw<T> {
-    leg: Leg<T>,
-    model: Model,
-    gains: ComputedTorqueGains<T>,
-}
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ComputedTorqueEquation;
 
-impl<T: Real> ComputedTorqueLaw<T> {
-    /// The law with internal model `leg` (copied) and `model`, and `gains`.
-    pub fn new(leg: &Leg<T>, model: Model, gains: ComputedTorqueGains<T>) -> Self {
-        Self {
-            leg: *leg,
-            model,
-            gains,
-        }
-    }
+impl<T: Real> ModelBasedEquation<T> for ComputedTorqueEquation {
+    type Gains = ComputedTorqueGains<T>;
 
-    /// The internal model of the leg (it may differ from the plant).
-    pub fn leg(&self) -> &Leg<T> {
-        &self.leg
-    }
-
-    /// Which of the internal leg's models the law uses.
-    pub fn model(&self) -> Model {
-        self.model
-    }
-
-    /// The gains (1/s², 1/s).
-    pub fn gains(&self) -> &ComputedTorqueGains<T> {
-        &self.gains
-    }
-}
-
-impl<T: Real> ControlLaw<T> for ComputedTorqueLaw<T> {
     #[inline(always)]
-    fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> Vector3<T> {
-        let v = reference.qdd + self.gains.feedback_acceleration(state, reference);
-        self.leg
-            .inverse_dynamics(&state.q, &state.qd, &v, None, self.model)
+    fn torque(
+        law: &ModelBasedLaw<T, Self>,
+        state: &JointState<T>,
+        reference: &JointReference<T>,
+    ) -> Vector3<T> {
+        let v = reference.qdd + law.gains().feedback_acceleration(state, reference);
+        law.leg()
+            .inverse_dynamics(&state.q, &state.qd, &v, None, law.model())
+    }
+
+    /// [`ComputedTorqueGains::fallback_damping`] (N m s/rad).
+    fn fallback_damping(gains: &ComputedTorqueGains<T>, leg: &Leg<T>) -> Vector3<T> {
+        gains.fallback_damping(leg)
     }
 }
 
-/// Computed-torque control ([`ComputedTorqueLaw`], N m) in a [`Guard`] whose fallback
+/// The law of [`ComputedTorque`].
+pub type ComputedTorqueLaw<T> = ModelBasedLaw<T, ComputedTorqueEquation>;
+
+/// Computed-torque control ([`ComputedTorqueEquation`], N m) in a [`Guard`](super::Guard) whose fallback
 /// damping is [`ComputedTorqueGains::fallback_damping`] (N m s/rad).
 pub type ComputedTorque<T> = Guarded<T, ComputedTorqueLaw<T>>;
-
-impl<T: Real> ComputedTorque<T> {
-    /// The law with internal model `leg` (copied; its torque and joint limits are enforced)
-    /// and `model`, and `gains`; the guard falls back to the damping
-    /// [`ComputedTorqueGains::fallback_damping`] of `leg`.
-    pub fn new(leg: &Leg<T>, model: Model, gains: ComputedTorqueGains<T>) -> Self {
-        Self::from_parts(
-            ComputedTorqueLaw::new(leg, model, gains),
-            Guard::from_validated(Limits::of(leg), gains.fallback_damping(leg)),
-        )
-    }
-
-    /// The internal model of the leg.
-    pub fn leg(&self) -> &Leg<T> {
-        self.law().leg()
-    }
-
-    /// Which of the internal leg's models the law uses.
-    pub fn model(&self) -> Model {
-        self.law().model()
-    }
-
-    /// The gains (1/s², 1/s).
-    pub fn gains(&self) -> &ComputedTorqueGains<T> {
-        self.law().gains()
-    }
-}

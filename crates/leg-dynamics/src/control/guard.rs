@@ -8,6 +8,7 @@ use crate::control::{
     validate_gains,
 };
 use crate::error::LegError;
+use crate::params::check_limits;
 use crate::scalar::Real;
 
 /// What the guard of the module documentation enforces and falls back to: the [`Limits`]
@@ -28,23 +29,7 @@ impl<T: Real> Guard<T> {
     /// [`LegError::InvalidGain`] naming `"damping"` for a damping that is negative or not
     /// finite.
     pub fn new(limits: Limits<T>, damping: Vector3<T>) -> Result<Self, LegError> {
-        let joints = limits
-            .torque
-            .iter()
-            .zip(limits.lower.iter().zip(limits.upper.iter()));
-        for (joint, (tau, (lower, upper))) in joints.enumerate() {
-            let (value, lower, upper) = (tau.as_f64(), lower.as_f64(), upper.as_f64());
-            if !(value > 0.0) {
-                return Err(LegError::NonPositiveTorqueLimit { joint, value });
-            }
-            if !(lower < upper) {
-                return Err(LegError::InvalidJointLimits {
-                    joint,
-                    lower,
-                    upper,
-                });
-            }
-        }
+        check_limits(&limits.torque, &limits.lower, &limits.upper)?;
         validate_gains(&[("damping", &damping, false)])?;
         Ok(Self::from_validated(limits, damping))
     }

@@ -83,14 +83,18 @@
 mod computed_torque;
 mod feedforward;
 mod guard;
+mod model_based;
 mod pd;
 mod pd_gravity;
 
-pub use computed_torque::{ComputedTorque, ComputedTorqueGains, ComputedTorqueLaw};
-pub use feedforward::{Feedforward, FeedforwardLaw};
+pub use computed_torque::{
+    ComputedTorque, ComputedTorqueEquation, ComputedTorqueGains, ComputedTorqueLaw,
+};
+pub use feedforward::{Feedforward, FeedforwardLaw, InverseDynamicsFeedforward};
 pub use guard::{Guard, Guarded};
+pub use model_based::{ModelBasedEquation, ModelBasedLaw};
 pub use pd::{Pd, PdLaw};
-pub use pd_gravity::{GravityCompensationLaw, PdGravity};
+pub use pd_gravity::{GravityCompensation, GravityCompensationLaw, PdGravity};
 
 use nalgebra::Vector3;
 
