@@ -2,7 +2,7 @@
 //!
 //! Simulation of the quadleg leg under control: a controller ticking at a fixed rate with
 //! zero-order hold, the plant (full or simplified model) integrated between ticks, and the
-//! paper's study (SPEC §5) end to end.
+//! paper's study (docs/model.md §13) end to end.
 //!
 //! Layers, each importing only from those above it in this list:
 //!

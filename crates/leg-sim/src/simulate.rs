@@ -21,7 +21,7 @@ pub struct LoopConfig {
 }
 
 impl Default for LoopConfig {
-    /// 1 kHz, RK4 with 10 substeps (SPEC §4).
+    /// 1 kHz, RK4 with 10 substeps (docs/model.md §12).
     fn default() -> Self {
         Self {
             rate: 1000.0,

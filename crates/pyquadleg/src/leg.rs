@@ -10,7 +10,7 @@ use crate::arrays::{ArrayArg, Rows, array_out, matrix_row, row_count, vector_row
 use crate::errors::{parse, value_error};
 use crate::params::LegParams;
 
-/// A leg: the closed-form model of `LegParams` (SPEC §3, §7).
+/// A leg: the closed-form model of `LegParams` (docs/model.md §5–§11).
 #[pyclass(module = "pyquadleg._pyquadleg", frozen, eq)]
 #[derive(Debug, PartialEq)]
 pub struct Leg {

@@ -9,7 +9,7 @@ import pytest
 
 import pyquadleg as ql
 
-# One Pinocchio model of the SPEC geometry for the whole project: the reference generator's.
+# One Pinocchio model of the leg (docs/model.md §3) for the whole project: the reference generator's.
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
 import generate_reference as pinref  # noqa: E402
 
@@ -66,7 +66,7 @@ def test_every_function_agrees_with_pinocchio(index):
 
 
 def mjcf(p):
-    """The SPEC leg in MuJoCo: hinge z at the origin, two hinges about −y of their parent frames."""
+    """The leg of docs/model.md §3 in MuJoCo: hinge z at the origin, two hinges about −y of their parent frames."""
     v = lambda x: " ".join(repr(float(c)) for c in x)
     return f"""
 <mujoco>

@@ -1,4 +1,4 @@
-//! The paper's study (SPEC §5): three manoeuvres, each settled on `from`, stepped to `to` for
+//! The paper's study (docs/model.md §13): three manoeuvres, each settled on `from`, stepped to `to` for
 //! 1 s and back for 1 s, under PD, with the full and the simplified plant.
 
 use std::hint::black_box;
