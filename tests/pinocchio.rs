@@ -7,7 +7,7 @@ use leg_dynamics::{Leg, Model, Real};
 use quadleg_tests::{ReferenceState, load, matrix, relative_error, vector};
 
 /// Largest relative error over every state of every quantity, per quantity name.
-fn worst_errors<T: Real>() -> Vec<(&'static str, f64)> {
+fn worst_errors<T: Real + serde::de::DeserializeOwned>() -> Vec<(&'static str, f64)> {
     let reference = load();
     assert!(reference.sets.len() >= 30, "too few parameter sets");
     let states: usize = reference.sets.iter().map(|s| s.states.len()).sum();
@@ -19,7 +19,7 @@ fn worst_errors<T: Real>() -> Vec<(&'static str, f64)> {
         None => worst.push((name, err)),
     };
     for set in &reference.sets {
-        let leg = Leg::<T>::new(set.params.to_params()).expect("reference parameters are valid");
+        let leg = Leg::<T>::new(set.params::<T>()).expect("reference parameters are valid");
         for s in &set.states {
             compare(&leg, s, &mut record);
         }

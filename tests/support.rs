@@ -16,33 +16,12 @@ pub struct Reference {
     pub sets: Vec<ReferenceSet>,
 }
 
-/// Parameters as the generator wrote them (the `LegParams` fields, in SI).
-#[derive(Debug, Deserialize)]
-#[allow(missing_docs)]
-pub struct ReferenceParams {
-    pub d1: f64,
-    pub a2: f64,
-    pub a3: f64,
-    pub r2: f64,
-    pub r3: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub m3: f64,
-    pub inertia1: [f64; 3],
-    pub inertia2: [f64; 3],
-    pub inertia3: [f64; 3],
-    pub gravity: [f64; 3],
-    pub armature: [f64; 3],
-    pub viscous: [f64; 3],
-    pub coulomb: [f64; 3],
-    pub friction_smoothing: f64,
-}
-
 /// One parameter set and the states evaluated with it.
 #[derive(Debug, Deserialize)]
 pub struct ReferenceSet {
-    /// The parameters.
-    pub params: ReferenceParams,
+    /// The parameters as the generator wrote them: `LegParams`' own schema, in SI (the
+    /// fields it leaves out, the limits, are the paper's).
+    pub params: serde_json::Value,
     /// The states.
     pub states: Vec<ReferenceState>,
 }
@@ -90,29 +69,13 @@ pub fn matrix(m: &[f64; 9]) -> Matrix3<f64> {
     Matrix3::from_row_slice(m)
 }
 
-impl ReferenceParams {
-    /// As `LegParams` in the scalar `T`, with the defaults' torque and joint limits.
-    pub fn to_params<T: Real>(&self) -> LegParams<T> {
-        let f = T::cast_f64;
-        LegParams {
-            d1: f(self.d1),
-            a2: f(self.a2),
-            a3: f(self.a3),
-            r2: f(self.r2),
-            r3: f(self.r3),
-            m1: f(self.m1),
-            m2: f(self.m2),
-            m3: f(self.m3),
-            inertia1: vector(&self.inertia1),
-            inertia2: vector(&self.inertia2),
-            inertia3: vector(&self.inertia3),
-            gravity: vector(&self.gravity),
-            armature: vector(&self.armature),
-            viscous: vector(&self.viscous),
-            coulomb: vector(&self.coulomb),
-            friction_smoothing: f(self.friction_smoothing),
-            ..LegParams::paper_default()
-        }
+impl ReferenceSet {
+    /// The parameters in the scalar `T` (each number rounded once, as `Real::cast_f64`).
+    ///
+    /// # Panics
+    /// If they do not follow `LegParams`' schema (a test failure, with the reason).
+    pub fn params<T: Real + serde::de::DeserializeOwned>(&self) -> LegParams<T> {
+        LegParams::deserialize(&self.params).unwrap_or_else(|e| panic!("reference parameters: {e}"))
     }
 }
 
