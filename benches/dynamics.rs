@@ -22,15 +22,6 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
     let leg = black_box(Leg::<T>::paper_default());
     let [q, qd, tau, qdd] = sample_state::<T>();
     let mut group = c.benchmark_group(format!("{scalar}/algorithms"));
-    group.bench_function("trig_fast_sin_cos3", |b| {
-        b.iter(|| T::sin_cos3(black_box([q.x, q.y, q.z])))
-    });
-    group.bench_function("trig_platform_sin_cos3", |b| {
-        b.iter(|| {
-            let x = black_box([q.x, q.y, q.z]);
-            x.map(|v| (v.sin(), v.cos()))
-        })
-    });
     group.bench_function("forward_kinematics", |b| {
         b.iter(|| leg.forward_kinematics(black_box(&q)))
     });

@@ -9,7 +9,7 @@ use crate::scalar::{Arithmetic, Real};
 /// `s23 = sin(q2 + q3)`, `c23 = cos(q2 + q3)` (the last two by the angle-sum identities,
 /// without further trigonometric calls).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointTrig<T> {
+pub(crate) struct JointTrig<T> {
     /// `sin q1`.
     pub s1: T,
     /// `cos q1`.
@@ -30,9 +30,10 @@ pub struct JointTrig<T> {
 
 impl<T: Real> JointTrig<T> {
     /// Evaluates the sines and cosines of `q` (rad): the pitch joints' in one two-lane
-    /// [`Real::sin_cos2`], the yaw joint's by [`Real::sin_cos_fast`].
+    /// [`crate::trig::FastTrig::sin_cos2`], the yaw joint's by
+    /// [`crate::trig::FastTrig::sin_cos_fast`].
     #[inline]
-    pub fn new(q: &Vector3<T>) -> Self {
+    pub(crate) fn new(q: &Vector3<T>) -> Self {
         Self::with_yaw(q, true)
     }
 }
@@ -76,7 +77,7 @@ pub struct Configuration<'a, T> {
 impl<'a, T: Real> Configuration<'a, T> {
     /// The leg at `q` (rad).
     #[inline]
-    pub fn new(leg: &'a Leg<T>, q: &Vector3<T>) -> Self {
+    pub(crate) fn new(leg: &'a Leg<T>, q: &Vector3<T>) -> Self {
         Self {
             leg,
             q: *q,
@@ -96,11 +97,6 @@ impl<'a, T: Real> Configuration<'a, T> {
     /// The joint angles `q` (rad).
     pub fn q(&self) -> &Vector3<T> {
         &self.q
-    }
-
-    /// The sines and cosines of `q`.
-    pub fn trig(&self) -> &JointTrig<T> {
-        &self.trig
     }
 
     /// The leg.

@@ -4,8 +4,9 @@
 //! waits for the last. Evaluating `N` independent states together (the full and the
 //! simplified plant of a study, or several manoeuvres) turns `N` dependent chains into one
 //! chain of `N`-wide operations, which the compiler maps onto SIMD registers. The formulas
-//! are the crate's own, written once over [`Arithmetic`]; a lane's result is bit for bit what
-//! the scalar call gives (Rust never fuses a multiply and an add behind the code's back).
+//! are the crate's own, written once for scalars and lanes alike; a lane's result is bit for
+//! bit what the scalar call gives (Rust never fuses a multiply and an add behind the code's
+//! back, and each angle's sine and cosine depend on that angle alone).
 
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -13,7 +14,7 @@ use nalgebra::Vector3;
 
 use crate::configuration::{JointTrig, Kernel};
 use crate::leg::{Coefficients, Leg, Model};
-use crate::scalar::{Arithmetic, Real, sealed};
+use crate::scalar::{Arithmetic, Real};
 
 /// `N` scalars operated on together, lane by lane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,9 +101,9 @@ impl<T: Real, const N: usize> Neg for Lanes<T, N> {
     }
 }
 
-impl<T: Real, const N: usize> sealed::Sealed for Lanes<T, N> {}
-
 impl<T: Real, const N: usize> Arithmetic for Lanes<T, N> {
+    type Mask = [bool; N];
+
     #[inline(always)]
     fn constant(x: f64) -> Self {
         Self::splat(T::cast_f64(x))
@@ -132,6 +133,21 @@ impl<T: Real, const N: usize> Arithmetic for Lanes<T, N> {
     #[inline(always)]
     fn tanh_of(self) -> Self {
         self.map(|x| x.tanh())
+    }
+
+    #[inline(always)]
+    fn choose(mask: [bool; N], a: Self, b: Self) -> Self {
+        Self::select(&mask, a, b)
+    }
+
+    #[inline(always)]
+    fn all_set(mask: [bool; N]) -> bool {
+        mask.iter().fold(true, |all, m| all & m)
+    }
+
+    #[inline(always)]
+    fn any_set(mask: [bool; N]) -> bool {
+        mask.iter().fold(false, |any, m| any | m)
     }
 }
 
@@ -218,6 +234,6 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
         } else {
             friction
         };
-        kernel.mass_matrix().solve(&(tau + passive))
+        kernel.mass_matrix().solved(&(tau + passive))
     }
 }

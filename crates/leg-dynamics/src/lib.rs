@@ -63,14 +63,15 @@ mod leg;
 mod mass_matrix;
 mod params;
 mod scalar;
+mod trig;
 
-pub use configuration::{Configuration, JointTrig};
+pub use configuration::Configuration;
 pub use error::LegError;
 pub use kinematics::KneeBend;
 pub use lanes::{Lanes, LegLanes};
 pub use leg::{Leg, Model, UnknownModel};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
-pub use scalar::{Arithmetic, Real};
+pub use scalar::Real;
 
 pub use nalgebra;

@@ -39,12 +39,28 @@ impl<T: Real> MassMatrix<T> {
         );
         d
     }
+
+    /// `D v`: for joint accelerations `v` (rad/s², 3) the inertial torques (N m, 3).
+    #[inline]
+    pub fn mul(&self, v: &Vector3<T>) -> Vector3<T> {
+        self.times(v)
+    }
+
+    /// The solution `x` of `D x = b` (for torques `b` in N m, accelerations `x` in rad/s²),
+    /// by D's structure, without forming any inverse: the yaw row is decoupled,
+    /// `x1 = b1 / d11`, and the pitch block's solution is `x2 = (d33 b2 − d23 b3)/Δ`,
+    /// `x3 = (d22 b3 − d23 b2)/Δ` with `Δ = d22 d33 − d23²`. A D that is not positive
+    /// definite gives non-finite components.
+    #[inline]
+    pub fn solve(&self, b: &Vector3<T>) -> Vector3<T> {
+        self.solved(b)
+    }
 }
 
 impl<S: Arithmetic> MassMatrix<S> {
-    /// `D v`.
-    #[inline]
-    pub fn mul(&self, v: &Vector3<S>) -> Vector3<S> {
+    /// [`MassMatrix::mul`], in scalars or lanes.
+    #[inline(always)]
+    pub(crate) fn times(&self, v: &Vector3<S>) -> Vector3<S> {
         Vector3::new(
             self.d11 * v.x,
             self.d22 * v.y + self.d23 * v.z,
@@ -52,15 +68,12 @@ impl<S: Arithmetic> MassMatrix<S> {
         )
     }
 
-    /// Solves `D x = b` by D's structure, without forming any inverse: the yaw row is
-    /// decoupled, `x1 = b1 / d11`, and the pitch block's solution is
-    /// `x2 = (d33 b2 − d23 b3)/Δ`, `x3 = (d22 b3 − d23 b2)/Δ` with `Δ = d22 d33 − d23²`, the
-    /// product of the block's LDLᵀ pivots `d22` and `d33 − d23²/d22`. The two divisions are
-    /// independent (Δ depends on q3 alone, so its division overlaps the computation of d11),
-    /// where a textbook LDLᵀ chains two dependent divisions.
-    /// A D that is not positive definite gives non-finite components.
-    #[inline]
-    pub fn solve(&self, b: &Vector3<S>) -> Vector3<S> {
+    /// [`MassMatrix::solve`], in scalars or lanes. `Δ` is the product of the pitch block's
+    /// LDLᵀ pivots `d22` and `d33 − d23²/d22`; the two divisions are independent (Δ depends
+    /// on q3 alone, so its division overlaps the computation of d11), where a textbook
+    /// LDLᵀ chains two dependent divisions.
+    #[inline(always)]
+    pub(crate) fn solved(&self, b: &Vector3<S>) -> Vector3<S> {
         let inv_det = S::constant(1.0) / (self.d22 * self.d33 - self.d23 * self.d23);
         Vector3::new(
             b.x / self.d11,

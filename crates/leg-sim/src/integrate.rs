@@ -3,7 +3,7 @@
 
 use leg_dynamics::lanes::{from_lanes, to_lanes};
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{Arithmetic, Lanes, Leg, LegLanes, Model};
+use leg_dynamics::{Lanes, Leg, LegLanes, Model};
 
 /// The leg's state `(q, q̇)` (rad, rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -232,10 +232,37 @@ impl Plant<'_> {
     }
 }
 
+/// What RK4 computes in: `f64`, or lanes of it, with their IEEE operations.
+trait Stepped:
+    Copy
+    + PartialEq
+    + core::fmt::Debug
+    + 'static
+    + core::ops::Add<Output = Self>
+    + core::ops::Mul<Output = Self>
+    + core::ops::AddAssign
+    + core::ops::MulAssign
+{
+    /// `x` (in every lane).
+    fn constant(x: f64) -> Self;
+}
+
+impl Stepped for f64 {
+    fn constant(x: f64) -> Self {
+        x
+    }
+}
+
+impl<const N: usize> Stepped for Lanes<f64, N> {
+    fn constant(x: f64) -> Self {
+        Lanes::splat(x)
+    }
+}
+
 /// One classical RK4 step of length `h` of `q̈ = f(q, q̇)` from `(q, q̇)`, in scalars or in
 /// lanes: the same operations either way, so a lane's step is bit for bit the scalar one.
 #[inline(always)]
-fn rk4<S: Arithmetic>(
+fn rk4<S: Stepped>(
     q: &Vector3<S>,
     qd: &Vector3<S>,
     h: f64,

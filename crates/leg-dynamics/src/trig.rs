@@ -1,0 +1,237 @@
+//! The sines and cosines of the joint angles: the crate's own `sin_cos`, private to it.
+//!
+//! Every configuration needs the sines and cosines of its joint angles, and in a closed-form
+//! leg model they are most of the cost: two calls of the platform's `sin_cos` take longer
+//! than the whole mass matrix, Coriolis vector and solve together. The kernels here reduce
+//! an angle by π/2 (Cody–Waite: two parts of π/2 for `f64`, three for `f32`) and evaluate
+//! minimax polynomials on [−π/4, π/4] (the fdlibm kernels for `f64` by Estrin's scheme, the
+//! Cephes kernels for `f32`), branch-free, so that the compiler vectorises them across the
+//! angles of one call.
+//!
+//! # Contract
+//!
+//! For every float `x` with `|x| ≤ LIMIT` (1e5 rad for `f64`, 8192 rad for `f32`), with `ε`
+//! the type's machine epsilon (2⁻⁵² for `f64`, 2⁻²³ for `f32`) and `sin x`, `cos x` the
+//! exact values of the real functions at `x`:
+//!
+//! ```text
+//! |sin_fast(x) − sin x| ≤ ε   and   |cos_fast(x) − cos x| ≤ ε      (absolute error)
+//! ```
+//!
+//! The bound is absolute, not relative: next to a zero of sin or cos (x near a multiple of
+//! π/2) the result is tiny and off by many of its own ulps, while its absolute error is far
+//! below ε. Why it holds:
+//!
+//! - `f64`: `k·PIO2_HI` and `x − k·PIO2_HI` are exact for |k| < 2²⁰, so the reduced angle
+//!   `r` carries only the rounding of its last step, at most `ulp(r)/2 ≤ 2⁻⁵⁴` (ε/4) for
+//!   `|r| ≤ π/4`, and the truncated tail of π/2, `|k|·2⁻⁸⁷ < 2⁻⁷⁰`. The fdlibm polynomials
+//!   approximate sin and cos on [−π/4, π/4] to 2⁻⁵⁸, and their evaluation rounds to within
+//!   an ulp of the result, ε/2 below 1. In all, at most about 0.75 ε. Measured against a
+//!   double-double reference (the unit tests of this module): 0.56 ε at worst over 8·10⁷
+//!   angles spread over the range and next to (±64 floats) every multiple of π/2 up to
+//!   the limit; at and next to the multiples, 0.23 ε.
+//! - `f32`: checked exhaustively, every float in [−8192, 8192] against the platform's
+//!   `f64` functions: 0.79 ε at worst (sin at 2100.9021, cos at 3.9085).
+//!
+//! The unit tests assert `≤ ε` on dense grids and at and next to the multiples of π/2 in
+//! every run; the exhaustive and the denser sweeps are `#[ignore]`d tests for a release
+//! build.
+//!
+//! Beyond the limit, and for NaN and ±∞, the platform's `sin` and `cos` are used (NaN for a
+//! non-finite angle). The decision is made per angle: each angle's result is a function of
+//! that angle alone, whichever other angles share its call, so a lane of
+//! [`crate::LegLanes`] computes exactly the bits of the scalar call.
+
+// The kernels' coefficients are quoted as their sources print them.
+#![allow(clippy::excessive_precision)]
+
+use nalgebra::RealField;
+
+/// The `sin_cos` of one float type. A `pub` trait in a private module: outside code can
+/// neither name nor implement it.
+pub trait FastTrig: RealField + Copy {
+    /// Largest |x| (rad) the kernel is used for.
+    const LIMIT: Self;
+
+    /// The reduced kernel alone: meaningful for |x| ≤ [`FastTrig::LIMIT`] only, but
+    /// harmless (no trap, no panic) for any `x`.
+    fn sin_cos_kernel(x: Self) -> (Self, Self);
+
+    /// `(sin x, cos x)` of each of `N` angles (rad): the kernel for |x| ≤ the limit, the
+    /// platform's functions otherwise, decided per angle.
+    ///
+    /// The common path, every angle in range, is the kernel alone, which the compiler
+    /// evaluates for all the angles together in SIMD lanes. Otherwise each angle goes
+    /// through [`sin_cos_on_its_own`], out of line.
+    #[inline(always)]
+    fn sin_cos_n<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let limit = Self::LIMIT;
+        let mut s = x;
+        let mut c = x;
+        if x.iter().all(|v| v.abs() <= limit) {
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                (*s, *c) = Self::sin_cos_kernel(v);
+            }
+        } else {
+            for ((s, c), v) in s.iter_mut().zip(&mut c).zip(x) {
+                // Through locals: pointers into the arrays would keep them in memory on
+                // the common path too.
+                let (mut sv, mut cv) = (v, v);
+                sin_cos_on_its_own(v, &mut sv, &mut cv);
+                (*s, *c) = (sv, cv);
+            }
+        }
+        (s, c)
+    }
+
+    /// `(sin x, cos x)` of two angles (rad) at once: one pass over two SIMD lanes.
+    #[inline(always)]
+    fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+        Self::sin_cos_n(x)
+    }
+
+    /// `(sin x, cos x)` of one angle (rad), in the two-lane form of [`FastTrig::sin_cos2`].
+    #[inline(always)]
+    fn sin_cos_fast(self) -> (Self, Self) {
+        let (s, c) = Self::sin_cos2([self, self]);
+        (s[0], c[0])
+    }
+}
+
+/// `(*s, *c) = (sin x, cos x)`: the kernel's if |x| ≤ the limit, the platform's otherwise
+/// (and for NaN). The same kernel as inline, so the same bits.
+///
+/// Cold and out of line, and shaped like the platform's `sincos` (results through
+/// pointers): the common path of [`FastTrig::sin_cos_n`] then compiles as it does with
+/// the platform's functions in this branch. A call that returned the arrays instead made
+/// the compiler split the kernel's SIMD lanes in some callers (forward dynamics 3–4 ns
+/// slower in f64), and so did the per-angle choice inline.
+#[cold]
+#[inline(never)]
+fn sin_cos_on_its_own<F: FastTrig>(x: F, s: &mut F, c: &mut F) {
+    (*s, *c) = if x.abs() <= F::LIMIT {
+        F::sin_cos_kernel(x)
+    } else {
+        (x.sin(), x.cos())
+    };
+}
+
+/// Applies the quadrant `n mod 4` to `(sin r, cos r)`.
+macro_rules! quadrant {
+    ($n:expr, $sr:expr, $cr:expr, $float:ty, $bits:ty, $sign:expr) => {{
+        let n = $n;
+        let odd = n & 1 != 0;
+        let (a, b) = if odd { ($cr, $sr) } else { ($sr, $cr) };
+        // sin flips sign in quadrants 2 and 3, cos in quadrants 1 and 2.
+        let sin_flip: $bits = ((n >> 1) & 1) as $bits * $sign;
+        let cos_flip: $bits = ((n.wrapping_add(1) >> 1) & 1) as $bits * $sign;
+        (
+            <$float>::from_bits(a.to_bits() ^ sin_flip),
+            <$float>::from_bits(b.to_bits() ^ cos_flip),
+        )
+    }};
+}
+
+impl FastTrig for f64 {
+    // Cody–Waite with a 33-bit leading part keeps k·PIO2_HI exact for |k| < 2^20.
+    const LIMIT: f64 = 1.0e5;
+
+    #[inline(always)]
+    fn sin_cos_kernel(x: f64) -> (f64, f64) {
+        sin_cos_f64_reduced(x)
+    }
+}
+
+impl FastTrig for f32 {
+    // The three-part reduction of Cephes `sinf` is exact below 8192.
+    const LIMIT: f32 = 8192.0;
+
+    #[inline(always)]
+    fn sin_cos_kernel(x: f32) -> (f32, f32) {
+        sin_cos_f32_reduced(x)
+    }
+}
+
+/// `a b + c`: fused (one rounding) where the target has FMA instructions, else a multiply
+/// and an add. Fusing shortens the kernels' dependency chains; results then differ from a
+/// build without FMA in the last bit.
+#[inline(always)]
+fn fma(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(feature = "std", target_feature = "fma"))]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(all(feature = "std", target_feature = "fma")))]
+    {
+        a * b + c
+    }
+}
+
+#[inline(always)]
+fn sin_cos_f64_reduced(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
+    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // first 33 bits of π/2
+    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // π/2 − PIO2_HI
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52: adding it rounds to an integer
+    // fdlibm __kernel_sin and __kernel_cos coefficients, |r| ≤ π/4.
+    const S1: f64 = -1.666_666_666_666_663_2e-1;
+    const S2: f64 = 8.333_333_333_322_49e-3;
+    const S3: f64 = -1.984_126_982_985_795e-4;
+    const S4: f64 = 2.755_731_370_707_006_8e-6;
+    const S5: f64 = -2.505_076_025_340_686_3e-8;
+    const S6: f64 = 1.589_690_995_211_55e-10;
+    const C1: f64 = 4.166_666_666_666_660_2e-2;
+    const C2: f64 = -1.388_888_888_887_411e-3;
+    const C3: f64 = 2.480_158_728_947_673e-5;
+    const C4: f64 = -2.755_731_435_139_066_3e-7;
+    const C5: f64 = 2.087_572_321_298_175e-9;
+    const C6: f64 = -1.135_964_755_778_819_5e-11;
+
+    let shifted = fma(x, FRAC_2_PI, ROUND);
+    let k = shifted - ROUND;
+    // The low mantissa bits of `shifted` hold k mod 2^51 in two's complement.
+    let n = shifted.to_bits() as u32;
+    let r = fma(-k, PIO2_LO, fma(-k, PIO2_HI, x));
+    let z = r * r;
+    // Estrin's scheme: the polynomials in z = r² evaluated as a tree, not Horner's chain,
+    // which halves the latency of the longest dependency chain.
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let sin_poly = fma(z4, fma(z, S6, S5), fma(z2, fma(z, S4, S3), fma(z, S2, S1)));
+    let cos_poly = fma(z4, fma(z, C6, C5), fma(z2, fma(z, C4, C3), fma(z, C2, C1)));
+    let sr = fma(r * z, sin_poly, r);
+    let hz = 0.5 * z;
+    let one_minus_hz = 1.0 - hz;
+    // fdlibm's compensation keeps 1 − z/2 accurate to the last bit.
+    let cr = one_minus_hz + fma(z2, cos_poly, (1.0 - one_minus_hz) - hz);
+    quadrant!(n, sr, cr, f64, u64, 1u64 << 63)
+}
+
+#[inline(always)]
+fn sin_cos_f32_reduced(x: f32) -> (f32, f32) {
+    const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
+    // π/2 in three parts with trailing zeros, so that k·P1 and k·P2 are exact.
+    const P1: f32 = 1.570_312_5;
+    const P2: f32 = 4.837_513e-4;
+    const P3: f32 = 7.549_79e-8;
+    const ROUND: f32 = 12_582_912.0; // 1.5·2^23
+    // Cephes sinf / cosf kernels, |r| ≤ π/4.
+    const S1: f32 = -1.666_665_5e-1;
+    const S2: f32 = 8.332_161e-3;
+    const S3: f32 = -1.951_529_6e-4;
+    const C1: f32 = 4.166_664_6e-2;
+    const C2: f32 = -1.388_731_6e-3;
+    const C3: f32 = 2.443_315_7e-5;
+
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
+    let n = shifted.to_bits();
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    let z = r * r;
+    let sr = r + r * z * (S1 + z * (S2 + z * S3));
+    let cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * C3));
+    quadrant!(n, sr, cr, f32, u32, 1u32 << 31)
+}
+
+#[cfg(test)]
+mod tests;
