@@ -22,6 +22,16 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
     let leg = black_box(Leg::<T>::paper_default());
     let [q, qd, tau, qdd] = sample_state::<T>();
     let mut group = c.benchmark_group(format!("{scalar}/algorithms"));
+    // What every quantity pays first: `Leg::at` evaluates the sines and cosines of the two
+    // pitch angles (the crate's own kernel, one two-lane pass), and those of the yaw angle
+    // only when a quantity reads them. Against it, the platform's functions on the same two.
+    group.bench_function("leg_at_pitch_sin_cos", |b| b.iter(|| leg.at(black_box(&q))));
+    group.bench_function("trig_platform_sin_cos2", |b| {
+        b.iter(|| {
+            let x = black_box([q.y, q.z]);
+            x.map(|v| (v.sin(), v.cos()))
+        })
+    });
     group.bench_function("forward_kinematics", |b| {
         b.iter(|| leg.forward_kinematics(black_box(&q)))
     });

@@ -1,5 +1,7 @@
 //! A leg at one configuration `q`, with the sines and cosines of `q` computed once.
 
+use core::cell::Cell;
+
 use nalgebra::Vector3;
 
 use crate::leg::{Coefficients, Leg};
@@ -8,51 +10,32 @@ use crate::scalar::{Arithmetic, Real};
 /// Sines and cosines of a configuration: `sᵢ = sin qᵢ`, `cᵢ = cos qᵢ`,
 /// `s23 = sin(q2 + q3)`, `c23 = cos(q2 + q3)` (the last two by the angle-sum identities,
 /// without further trigonometric calls).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct JointTrig<T> {
-    /// `sin q1`.
-    pub s1: T,
-    /// `cos q1`.
-    pub c1: T,
-    /// `sin q2`.
-    pub s2: T,
-    /// `cos q2`.
-    pub c2: T,
-    /// `sin q3`.
-    pub s3: T,
-    /// `cos q3`.
-    pub c3: T,
-    /// `sin(q2 + q3)`.
-    pub s23: T,
-    /// `cos(q2 + q3)`.
-    pub c23: T,
-}
-
-impl<T: Real> JointTrig<T> {
-    /// Evaluates the sines and cosines of `q` (rad): the pitch joints' in one two-lane
-    /// [`crate::trig::FastTrig::sin_cos2`], the yaw joint's by
-    /// [`crate::trig::FastTrig::sin_cos_fast`].
-    #[inline]
-    pub(crate) fn new(q: &Vector3<T>) -> Self {
-        Self::with_yaw(q, true)
-    }
+///
+/// The pitch joints' (q2, q3) are evaluated on construction, in one two-lane pass: every
+/// quantity reads them. The yaw joint's (q1) only on the first [`JointTrig::yaw`]: D and C
+/// never need them, G only for gravity with a horizontal component, the dynamics also for a
+/// foot force. Either way each sine and cosine is evaluated at most once.
+#[derive(Debug, Clone)]
+pub(crate) struct JointTrig<S: Copy> {
+    q1: S,
+    /// `(sin q1, cos q1)`, once evaluated.
+    yaw: Cell<Option<(S, S)>>,
+    pub(crate) s2: S,
+    pub(crate) c2: S,
+    pub(crate) s3: S,
+    pub(crate) c3: S,
+    pub(crate) s23: S,
+    pub(crate) c23: S,
 }
 
 impl<S: Arithmetic> JointTrig<S> {
-    /// As [`JointTrig::new`], but with `s1 = c1 = NaN` unless `yaw`, so that a use of the
-    /// yaw angle's sine or cosine where it was skipped would show.
+    /// The pitch joints' sines and cosines of `q` (rad), now; the yaw joint's on demand.
     #[inline(always)]
-    pub(crate) fn with_yaw(q: &Vector3<S>, yaw: bool) -> Self {
+    pub(crate) fn new(q: &Vector3<S>) -> Self {
         let ([s2, s3], [c2, c3]) = S::sin_cos_of_pair(q.y, q.z);
-        let (s1, c1) = if yaw {
-            q.x.sin_cos_of()
-        } else {
-            let nan = S::constant(f64::NAN);
-            (nan, nan)
-        };
         Self {
-            s1,
-            c1,
+            q1: q.x,
+            yaw: Cell::new(None),
             s2,
             c2,
             s3,
@@ -61,14 +44,31 @@ impl<S: Arithmetic> JointTrig<S> {
             c23: c2 * c3 - s2 * s3,
         }
     }
+
+    /// `(s1, c1)`, evaluated on the first call and remembered.
+    #[inline(always)]
+    pub(crate) fn yaw(&self) -> (S, S) {
+        if let Some(yaw) = self.yaw.get() {
+            return yaw;
+        }
+        let yaw = self.q1.sin_cos_of();
+        self.yaw.set(Some(yaw));
+        yaw
+    }
 }
 
-/// A [`Leg`] at the configuration `q`: every quantity of the model at `q` (kinematics, D, C,
-/// G, dynamics, energy) from one evaluation of the trigonometry.
+/// A [`Leg`] at the joint angles `q` (rad): every quantity of the model at `q` (kinematics,
+/// D, C, G, dynamics, energy; see `docs/model.md` §5–§11), all from one evaluation of the
+/// sines and cosines of `q`.
 ///
-/// Made by [`Leg::at`]; cheap to copy, holds a reference to the leg.
-#[derive(Debug, Clone, Copy)]
-pub struct Configuration<'a, T> {
+/// Made by [`Leg::at`]. The methods of [`Leg`] that take `q` are this, one call each:
+/// `leg.mass_matrix(&q)` is `leg.at(&q).mass_matrix()`, at the same cost. On construction
+/// it evaluates `sin` and `cos` of q2 and q3, which every quantity reads; those of q1 on
+/// the first quantity that reads them (foot position and Jacobian, a foot force, or gravity
+/// with a horizontal component), once. Holds a reference to the leg; not `Sync`, since it
+/// remembers the yaw angle's sine and cosine behind a shared reference.
+#[derive(Debug, Clone)]
+pub struct Configuration<'a, T: Real> {
     pub(crate) leg: &'a Leg<T>,
     pub(crate) q: Vector3<T>,
     pub(crate) trig: JointTrig<T>,
@@ -76,7 +76,7 @@ pub struct Configuration<'a, T> {
 
 impl<'a, T: Real> Configuration<'a, T> {
     /// The leg at `q` (rad).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(leg: &'a Leg<T>, q: &Vector3<T>) -> Self {
         Self {
             leg,
@@ -85,16 +85,7 @@ impl<'a, T: Real> Configuration<'a, T> {
         }
     }
 
-    /// The leg at `q` for quantities that need the yaw angle's sines and cosines only when
-    /// `yaw_needed`: D and C never do (D depends on q2 and q3 alone), G only for gravity with
-    /// a horizontal component, the dynamics also for a foot force.
-    #[inline]
-    pub(crate) fn for_pitch(leg: &'a Leg<T>, q: &Vector3<T>, yaw_needed: bool) -> Self {
-        let trig = JointTrig::with_yaw(q, yaw_needed);
-        Self { leg, q: *q, trig }
-    }
-
-    /// The joint angles `q` (rad).
+    /// The joint angles `q = (q1, q2, q3)` (rad): hip yaw, hip pitch, knee pitch.
     pub fn q(&self) -> &Vector3<T> {
         &self.q
     }
@@ -106,10 +97,10 @@ impl<'a, T: Real> Configuration<'a, T> {
 
     /// The closed forms' view of this configuration.
     #[inline(always)]
-    pub(crate) fn kernel(&self) -> Kernel<'a, T> {
+    pub(crate) fn kernel(&self) -> Kernel<'_, T> {
         Kernel {
             k: &self.leg.k,
-            trig: self.trig,
+            trig: &self.trig,
         }
     }
 }
@@ -117,9 +108,9 @@ impl<'a, T: Real> Configuration<'a, T> {
 /// What the closed forms of D, C q̇, G and the dynamics read: the leg's constants and the
 /// trigonometry of one configuration, in scalars or in lanes (the same code serves both).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Kernel<'a, S> {
+pub(crate) struct Kernel<'a, S: Arithmetic> {
     pub(crate) k: &'a Coefficients<S>,
-    pub(crate) trig: JointTrig<S>,
+    pub(crate) trig: &'a JointTrig<S>,
 }
 
 impl<S: Arithmetic> Kernel<'_, S> {
@@ -141,7 +132,7 @@ impl<S: Arithmetic> Kernel<'_, S> {
     #[inline(always)]
     pub(crate) fn first_moments(&self) -> (S, S) {
         let k = self.k;
-        let t = &self.trig;
+        let t = self.trig;
         (
             k.moment_thigh * t.c2 + k.moment_shank * t.c23,
             k.moment_thigh * t.s2 + k.moment_shank * t.s23,

@@ -1,5 +1,5 @@
 //! Forward dynamics (Eq. 25) and inverse dynamics of the full and the simplified model
-//! (SPEC §3).
+//! (`docs/model.md` §11).
 
 use nalgebra::Vector3;
 
@@ -16,8 +16,9 @@ impl<S: Arithmetic> Kernel<'_, S> {
 }
 
 impl<T: Real> Configuration<'_, T> {
-    /// The bias torque `C(q, q̇) q̇ + G(q)` (N m): what the actuators must supply, beyond
-    /// `D q̈`, to move the frictionless, unloaded leg.
+    /// The bias torque `C(q, q̇) q̇ + G(q)` (N m, 3) at the joint velocities `qd` (rad/s):
+    /// what the actuators must supply, beyond `D q̈`, to move the frictionless, unloaded leg
+    /// (`docs/model.md` §7, §8).
     #[inline]
     pub fn bias_torque(&self, qd: &Vector3<T>) -> Vector3<T> {
         self.kernel().bias_torque(qd)
@@ -43,10 +44,11 @@ impl<T: Real> Configuration<'_, T> {
         tau
     }
 
-    /// Joint accelerations `q̈` (rad/s², 3) under the actuator torques `tau` (N m) at
-    /// velocities `qd` (rad/s), with an optional force `f_ext` (N, in H) on the foot:
-    /// `q̈ = D⁻¹ (u + τ_f + Jᵀ F_e − C q̇ − G)` (full) or without `C q̇ + G` (simplified),
-    /// solved with the structured LDLᵀ of [`crate::MassMatrix::solve`].
+    /// Joint accelerations `q̈` (rad/s², 3) under the actuator torques `tau` (N m, 3) at
+    /// velocities `qd` (rad/s, 3), with an optional force `f_ext` (N, in H) on the foot:
+    /// `q̈ = D⁻¹ (u + τ_f + Jᵀ F_e − C q̇ − G)` (full) or `D⁻¹ (u + τ_f + Jᵀ F_e)`
+    /// (simplified), Eq. 25 (`docs/model.md` §11), solved by D's structure
+    /// ([`crate::MassMatrix::solve`]).
     #[inline]
     pub fn forward_dynamics(
         &self,
@@ -56,12 +58,13 @@ impl<T: Real> Configuration<'_, T> {
         model: Model,
     ) -> Vector3<T> {
         let rhs = tau + self.passive_torque(qd, f_ext, model);
-        self.mass_matrix_structured().solve(&rhs)
+        self.mass_matrix_structured().solved(&rhs)
     }
 
-    /// Actuator torques `u` (N m, 3) that produce the accelerations `qdd` (rad/s²) at
-    /// velocities `qd` (rad/s) with the foot force `f_ext` (N, in H):
-    /// `u = D q̈ + C q̇ + G − τ_f − Jᵀ F_e` (full) or without `C q̇ + G` (simplified).
+    /// Actuator torques `u` (N m, 3) that produce the accelerations `qdd` (rad/s², 3) at
+    /// velocities `qd` (rad/s, 3) with the foot force `f_ext` (N, in H):
+    /// `u = D q̈ + C q̇ + G − τ_f − Jᵀ F_e` (full) or `D q̈ − τ_f − Jᵀ F_e` (simplified),
+    /// `docs/model.md` §11.
     #[inline]
     pub fn inverse_dynamics(
         &self,
@@ -70,13 +73,16 @@ impl<T: Real> Configuration<'_, T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        self.mass_matrix_structured().mul(qdd) - self.passive_torque(qd, f_ext, model)
+        self.mass_matrix_structured().times(qdd) - self.passive_torque(qd, f_ext, model)
     }
 }
 
 impl<T: Real> Leg<T> {
-    /// Joint accelerations `q̈` (rad/s²) at `(q, q̇)` under torques `tau` (N m) and foot force
-    /// `f_ext` (N, in H); see [`Configuration::forward_dynamics`].
+    /// Joint accelerations `q̈` (rad/s², 3) at `(q, q̇)` (rad, rad/s) under the torques `tau`
+    /// (N m) and the foot force `f_ext` (N, in H), `q̈ = D⁻¹ (u + τ_f + Jᵀ F_e − C q̇ − G)`
+    /// for [`Model::Full`], without `C q̇ + G` for [`Model::Simplified`]:
+    /// `self.at(q).forward_dynamics(qd, tau, f_ext, model)`; see
+    /// [`Configuration::forward_dynamics`].
     pub fn forward_dynamics(
         &self,
         q: &Vector3<T>,
@@ -85,11 +91,13 @@ impl<T: Real> Leg<T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        self.at_pitch(q, f_ext.is_some())
-            .forward_dynamics(qd, tau, f_ext, model)
+        self.at(q).forward_dynamics(qd, tau, f_ext, model)
     }
 
-    /// Actuator torques `u` (N m) for accelerations `qdd` (rad/s²) at `(q, q̇)`; see
+    /// Actuator torques `u` (N m, 3) for the accelerations `qdd` (rad/s²) at `(q, q̇)` (rad,
+    /// rad/s) with the foot force `f_ext` (N, in H), `u = D q̈ + C q̇ + G − τ_f − Jᵀ F_e`
+    /// for [`Model::Full`], without `C q̇ + G` for [`Model::Simplified`]:
+    /// `self.at(q).inverse_dynamics(qd, qdd, f_ext, model)`; see
     /// [`Configuration::inverse_dynamics`].
     pub fn inverse_dynamics(
         &self,
@@ -99,12 +107,12 @@ impl<T: Real> Leg<T> {
         f_ext: Option<&Vector3<T>>,
         model: Model,
     ) -> Vector3<T> {
-        self.at_pitch(q, f_ext.is_some())
-            .inverse_dynamics(qd, qdd, f_ext, model)
+        self.at(q).inverse_dynamics(qd, qdd, f_ext, model)
     }
 
-    /// The bias torque `C q̇ + G` (N m) at `(q, q̇)`; see [`Configuration::bias_torque`].
+    /// The bias torque `C(q, q̇) q̇ + G(q)` (N m, 3) at `(q, q̇)` (rad, rad/s):
+    /// `self.at(q).bias_torque(qd)`; see [`Configuration::bias_torque`].
     pub fn bias_torque(&self, q: &Vector3<T>, qd: &Vector3<T>) -> Vector3<T> {
-        self.at_pitch(q, false).bias_torque(qd)
+        self.at(q).bias_torque(qd)
     }
 }

@@ -1,4 +1,4 @@
-//! Kinetic and potential energy (SPEC §3).
+//! Kinetic and potential energy (`docs/model.md` §10).
 
 use nalgebra::Vector3;
 
@@ -8,14 +8,15 @@ use crate::scalar::{Real, lit};
 
 impl<T: Real> Configuration<'_, T> {
     /// Kinetic energy `K = ½ q̇ᵀ D(q) q̇` (J) at joint velocities `qd` (rad/s), armature
-    /// included.
+    /// included (`docs/model.md` §10).
     #[inline]
     pub fn kinetic_energy(&self, qd: &Vector3<T>) -> T {
-        qd.dot(&self.mass_matrix_structured().mul(qd)) * lit(0.5)
+        qd.dot(&self.mass_matrix_structured().times(qd)) * lit(0.5)
     }
 
-    /// Potential energy `V = −Σᵢ mᵢ gᵀ pᵢ` (J) of the centres of mass `pᵢ` in H, zero at the
-    /// hip origin.
+    /// Potential energy `V = −Σᵢ mᵢ gᵀ pᵢ` (J) of the centres of mass `pᵢ` (m, in H) in the
+    /// gravity `g` (m/s², in H) of the parameters, zero at the hip origin
+    /// (`docs/model.md` §10); `G = ∂V/∂q`.
     #[inline]
     pub fn potential_energy(&self) -> T {
         let kernel = self.kernel();
@@ -26,10 +27,11 @@ impl<T: Real> Configuration<'_, T> {
 }
 
 impl<T: Real> Leg<T> {
-    /// `(K, V)` (J): kinetic and potential energy at `(q, q̇)` (rad, rad/s); see
-    /// [`Configuration::kinetic_energy`] and [`Configuration::potential_energy`].
+    /// `(K, V)` (J): kinetic energy `½ q̇ᵀ D q̇` and potential energy `−Σᵢ mᵢ gᵀ pᵢ` at
+    /// `(q, q̇)` (rad, rad/s), from one [`Leg::at`]; see [`Configuration::kinetic_energy`]
+    /// and [`Configuration::potential_energy`].
     pub fn energy(&self, q: &Vector3<T>, qd: &Vector3<T>) -> (T, T) {
-        let at = self.at_pitch(q, false);
+        let at = self.at(q);
         (at.kinetic_energy(qd), at.potential_energy())
     }
 }

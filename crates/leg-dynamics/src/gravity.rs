@@ -1,4 +1,5 @@
-//! The gravity torque G(q) = −Σᵢ mᵢ J_{L,i}(q)ᵀ g (SPEC §3, Eq. 16 corrected).
+//! The gravity torque G(q) = −Σᵢ mᵢ J_{L,i}(q)ᵀ g (`docs/model.md` §8, Eq. 16
+//! corrected).
 
 use nalgebra::Vector3;
 
@@ -8,7 +9,8 @@ use crate::scalar::{Arithmetic, Real};
 
 impl<S: Arithmetic> Kernel<'_, S> {
     /// Components of gravity in the leg's vertical plane and across it (m/s²):
-    /// `g_r = c1 g_x + s1 g_y`, `g_t = c1 g_y − s1 g_x`.
+    /// `g_r = c1 g_x + s1 g_y`, `g_t = c1 g_y − s1 g_x`; exactly zero for level gravity,
+    /// without the yaw angle's sine and cosine.
     #[inline(always)]
     pub(crate) fn gravity_in_leg_plane(&self) -> (S, S) {
         if self.k.level_gravity {
@@ -16,8 +18,8 @@ impl<S: Arithmetic> Kernel<'_, S> {
             return (zero, zero);
         }
         let g = &self.k.gravity;
-        let t = &self.trig;
-        (t.c1 * g.x + t.s1 * g.y, t.c1 * g.y - t.s1 * g.x)
+        let (s1, c1) = self.trig.yaw();
+        (c1 * g.x + s1 * g.y, c1 * g.y - s1 * g.x)
     }
 
     /// G(q); see [`Configuration::gravity_torque`].
@@ -26,7 +28,7 @@ impl<S: Arithmetic> Kernel<'_, S> {
         let (p_c, p_s) = self.first_moments();
         let (g_r, g_t) = self.gravity_in_leg_plane();
         let g_z = self.k.gravity.z;
-        let t = &self.trig;
+        let t = self.trig;
         Vector3::new(
             -p_c * g_t,
             p_s * g_r - p_c * g_z,
@@ -36,8 +38,10 @@ impl<S: Arithmetic> Kernel<'_, S> {
 }
 
 impl<T: Real> Configuration<'_, T> {
-    /// The gravity torque G(q) (N m, 3) for the gravity vector `g` of the parameters (in H):
-    /// with the first moments `P_c = (m2 r2 + m3 a2) c2 + m3 r3 c23` and
+    /// The gravity torque G(q) (N m, 3) for the gravity vector `g` (m/s², in H) of the
+    /// parameters, `G = −Σᵢ mᵢ J_{L,i}ᵀ g` (`docs/model.md` §8): with `g_r = c1 g_x + s1 g_y`
+    /// and `g_t = c1 g_y − s1 g_x` the components of `g` along and across the leg's plane,
+    /// and the first moments `P_c = (m2 r2 + m3 a2) c2 + m3 r3 c23` and
     /// `P_s = (m2 r2 + m3 a2) s2 + m3 r3 s23`,
     /// `G = (−P_c g_t, P_s g_r − P_c g_z, m3 r3 (s23 g_r − c23 g_z))`.
     /// For level gravity `(0, 0, g_z)`: `G1 = 0`, `G2 = −g_z P_c`, `G3 = −g_z m3 r3 c23`.
@@ -48,8 +52,9 @@ impl<T: Real> Configuration<'_, T> {
 }
 
 impl<T: Real> Leg<T> {
-    /// The gravity torque G(q) (N m) at `q` (rad); see [`Configuration::gravity_torque`].
+    /// The gravity torque G(q) (N m, 3) at `q` (rad): `self.at(q).gravity_torque()`; see
+    /// [`Configuration::gravity_torque`].
     pub fn gravity_torque(&self, q: &Vector3<T>) -> Vector3<T> {
-        self.at_pitch(q, false).gravity_torque()
+        self.at(q).gravity_torque()
     }
 }

@@ -218,9 +218,10 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
         qd: &Vector3<Lanes<T, N>>,
         tau: &Vector3<Lanes<T, N>>,
     ) -> Vector3<Lanes<T, N>> {
+        let trig = JointTrig::new(q);
         let kernel = Kernel {
             k: &self.k,
-            trig: JointTrig::with_yaw(q, !self.k.level_gravity),
+            trig: &trig,
         };
         let friction = self.k.friction_torque(qd);
         let passive = if self.any_full {

@@ -7,7 +7,7 @@ use crate::error::LegError;
 use crate::params::LegParams;
 use crate::scalar::{Real, lit};
 
-/// Which model of the leg's dynamics (SPEC §3) a computation uses.
+/// Which model of the leg's dynamics (`docs/model.md` §11) a computation uses.
 ///
 /// Its text form, in [`core::str::FromStr`], [`core::fmt::Display`] and serde, is `"full"`
 /// or `"simplified"`.
@@ -69,18 +69,19 @@ impl core::str::FromStr for Model {
 }
 
 /// A leg: validated [`LegParams`] and the parameter combinations of the closed-form D, C
-/// and G, computed once.
+/// and G (`docs/model.md` §6–§8), computed once.
 ///
-/// Every quantity is available two ways: on the leg with the configuration `q` as argument
-/// (`leg.mass_matrix(&q)`), or on a [`Configuration`] from [`Leg::at`], which evaluates the
-/// sines and cosines of `q` once for all the quantities asked of it.
+/// Every quantity at a configuration `q` (rad) is a method of the [`Configuration`] that
+/// [`Leg::at`] returns; the methods of the leg that take `q` (`leg.mass_matrix(&q)`) are
+/// `leg.at(&q).mass_matrix()`, the same computation at the same cost. Ask several
+/// quantities of one configuration to share its sines and cosines.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leg<T> {
     pub(crate) params: LegParams<T>,
     pub(crate) k: Coefficients<T>,
 }
 
-/// Parameter combinations of SPEC §3, with `ρ3 = a2 c2 + r3 c23`:
+/// Parameter combinations of `docs/model.md` §6, with `ρ3 = a2 c2 + r3 c23`:
 /// `D11 = d11_0 + α2 c2² + α3 c23² + m3 ρ3²`, `D22 = d22_0 + 2 h0 c3`,
 /// `D23 = d23_0 + h0 c3`, `D33 = d33`.
 /// Also the parameters the closed forms read directly, so that the constants of lanes of
@@ -179,15 +180,9 @@ impl<T: Real> Leg<T> {
         &self.params
     }
 
-    /// The leg at `q` for D, C, G and the dynamics without a foot force: the yaw angle's
-    /// trigonometry is skipped when gravity is level (see [`Configuration::for_pitch`]).
-    #[inline]
-    pub(crate) fn at_pitch(&self, q: &Vector3<T>, foot_force: bool) -> Configuration<'_, T> {
-        Configuration::for_pitch(self, q, foot_force || !self.k.level_gravity)
-    }
-
-    /// The sines and cosines of `q` (rad, joint order 1–3), evaluated once, for every
-    /// quantity of this leg at that configuration.
+    /// The leg at the joint angles `q = (q1, q2, q3)` (rad; hip yaw, hip pitch, knee pitch):
+    /// every quantity of the model at `q` from one evaluation of the sines and cosines of
+    /// `q` (those of q1 only if a quantity asked of it needs them).
     #[inline]
     pub fn at(&self, q: &Vector3<T>) -> Configuration<'_, T> {
         Configuration::new(self, q)

@@ -1,4 +1,5 @@
-//! The joint-space mass matrix D(q) (SPEC §3, Eq. 23 corrected) and its structured solve.
+//! The joint-space mass matrix D(q) (`docs/model.md` §6, Eq. 23 corrected) and its
+//! structured solve.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -6,8 +7,9 @@ use crate::configuration::{Configuration, Kernel};
 use crate::leg::Leg;
 use crate::scalar::{Arithmetic, Real};
 
-/// The mass matrix in its block structure: yaw decouples from the pitch joints
-/// (`D12 = D13 = 0`), leaving a scalar and a symmetric 2×2 block (kg m²).
+/// The mass matrix D(q) in its block structure (kg m², joint order 1–3): yaw decouples from
+/// the pitch joints (`D12 = D13 = 0`), leaving a scalar and a symmetric 2×2 block. D is
+/// symmetric positive definite for every valid leg and configuration.
 ///
 /// ```text
 ///     [ d11   0    0  ]
@@ -16,18 +18,18 @@ use crate::scalar::{Arithmetic, Real};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassMatrix<T> {
-    /// `D11`, the yaw inertia.
+    /// `D11`, the inertia about the yaw axis z_H (kg m²).
     pub d11: T,
-    /// `D22`.
+    /// `D22`, the inertia of links 2 and 3 about the hip pitch axis (kg m²).
     pub d22: T,
-    /// `D23 = D32`.
+    /// `D23 = D32`, the coupling of hip and knee pitch (kg m²).
     pub d23: T,
-    /// `D33`.
+    /// `D33`, the inertia of link 3 about the knee axis (kg m²).
     pub d33: T,
 }
 
 impl<T: Real> MassMatrix<T> {
-    /// The full 3×3 matrix.
+    /// The full 3×3 matrix D (kg m²).
     #[inline]
     pub fn matrix(&self) -> Matrix3<T> {
         let z = T::zero();
@@ -88,7 +90,7 @@ impl<S: Arithmetic> Kernel<'_, S> {
     #[inline(always)]
     pub(crate) fn mass_matrix(&self) -> MassMatrix<S> {
         let k = self.k;
-        let t = &self.trig;
+        let t = self.trig;
         let rho3 = self.rho3();
         let h = k.h0 * t.c3;
         MassMatrix {
@@ -103,18 +105,20 @@ impl<S: Arithmetic> Kernel<'_, S> {
 }
 
 impl<T: Real> Configuration<'_, T> {
-    /// The mass matrix in block form (kg m²):
+    /// The mass matrix D(q) in block form (kg m²; `docs/model.md` §6), with the link-frame
+    /// inertias `(Ixx, Iyy, Izz)` of the parameters, `ρ3 = a2 c2 + r3 c23` and the
+    /// armature `arm`:
     /// `D11 = I1zz + I2xx s2² + I2zz c2² + I3xx s23² + I3zz c23² + m2 r2² c2² + m3 ρ3² + arm1`,
     /// `D22 = I2yy + I3yy + m2 r2² + m3 (a2² + r3² + 2 a2 r3 c3) + arm2`,
-    /// `D23 = I3yy + m3 (r3² + a2 r3 c3)`, `D33 = I3yy + m3 r3² + arm3`,
-    /// with `ρ3 = a2 c2 + r3 c23`.
+    /// `D23 = I3yy + m3 (r3² + a2 r3 c3)`, `D33 = I3yy + m3 r3² + arm3`.
+    /// Depends on q2 and q3 only.
     #[inline]
     pub fn mass_matrix_structured(&self) -> MassMatrix<T> {
         self.kernel().mass_matrix()
     }
 
-    /// The mass matrix D(q) (kg m², 3×3, symmetric positive definite); see
-    /// [`Configuration::mass_matrix_structured`] for its entries.
+    /// The mass matrix D(q) (kg m², 3×3, symmetric positive definite), so that the kinetic
+    /// energy is `½ q̇ᵀ D q̇`; see [`Configuration::mass_matrix_structured`] for its entries.
     #[inline]
     pub fn mass_matrix(&self) -> Matrix3<T> {
         self.mass_matrix_structured().matrix()
@@ -122,8 +126,9 @@ impl<T: Real> Configuration<'_, T> {
 }
 
 impl<T: Real> Leg<T> {
-    /// The mass matrix D(q) (kg m², 3×3) at `q` (rad); see [`Configuration::mass_matrix`].
+    /// The mass matrix D(q) (kg m², 3×3) at `q` (rad): `self.at(q).mass_matrix()`; see
+    /// [`Configuration::mass_matrix`].
     pub fn mass_matrix(&self, q: &Vector3<T>) -> Matrix3<T> {
-        Configuration::for_pitch(self, q, false).mass_matrix()
+        self.at(q).mass_matrix()
     }
 }
