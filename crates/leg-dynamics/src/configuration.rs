@@ -109,7 +109,7 @@ impl<'a, T: Real> Configuration<'a, T> {
 /// trigonometry of one configuration, in scalars or in lanes (the same code serves both).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Kernel<'a, S: Arithmetic> {
-    pub(crate) k: &'a Coefficients<S>,
+    pub(crate) k: &'a Coefficients<S, S::Mask>,
     pub(crate) trig: &'a JointTrig<S>,
 }
 

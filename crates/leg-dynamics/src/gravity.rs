@@ -13,13 +13,20 @@ impl<S: Arithmetic> Kernel<'_, S> {
     /// without the yaw angle's sine and cosine.
     #[inline(always)]
     pub(crate) fn gravity_in_leg_plane(&self) -> (S, S) {
-        if self.k.level_gravity {
-            let zero = S::constant(0.0);
+        let zero = S::constant(0.0);
+        let level = self.k.level_gravity;
+        if S::all_set(level) {
             return (zero, zero);
         }
         let g = &self.k.gravity;
         let (s1, c1) = self.trig.yaw();
-        (c1 * g.x + s1 * g.y, c1 * g.y - s1 * g.x)
+        let (g_r, g_t) = (c1 * g.x + s1 * g.y, c1 * g.y - s1 * g.x);
+        if !S::any_set(level) {
+            return (g_r, g_t);
+        }
+        // Lanes that mix level and tilted legs: a level lane takes the zeros its scalar
+        // call takes (`c1 · 0 + s1 · 0` may be −0, and is NaN for a non-finite q1).
+        (S::choose(level, zero, g_r), S::choose(level, zero, g_t))
     }
 
     /// G(q); see [`Configuration::gravity_torque`].

@@ -1,12 +1,19 @@
-//! Lanes: `N` independent evaluations of the closed forms in lockstep.
+//! Lanes: `N` independent evaluations of forward dynamics in lockstep.
 //!
 //! A simulation pays the latency of forward dynamics, not its throughput: each RK4 stage
 //! waits for the last. Evaluating `N` independent states together (the full and the
 //! simplified plant of a study, or several manoeuvres) turns `N` dependent chains into one
-//! chain of `N`-wide operations, which the compiler maps onto SIMD registers. The formulas
-//! are the crate's own, written once for scalars and lanes alike; a lane's result is bit for
-//! bit what the scalar call gives (Rust never fuses a multiply and an add behind the code's
-//! back, and each angle's sine and cosine depend on that angle alone).
+//! chain of `N`-wide operations, which the compiler maps onto SIMD registers.
+//!
+//! - [`Lanes<T, N>`]: `N` scalars; `+ − × ÷` and negation lane by lane, [`Lanes::splat`],
+//!   [`Lanes::select`].
+//! - [`to_lanes`], [`from_lanes`]: `N` vectors to one vector of lanes and back.
+//! - [`LegLanes`]: `N` legs, each with its model, and their forward dynamics.
+//!
+//! The formulas are the crate's own, written once for scalars and lanes alike; each lane's
+//! result is bit for bit what the scalar call gives, for every input (Rust never fuses a
+//! multiply and an add behind the code's back, and each sine and cosine depends on its own
+//! angle only).
 
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -16,7 +23,8 @@ use crate::configuration::{JointTrig, Kernel};
 use crate::leg::{Coefficients, Leg, Model};
 use crate::scalar::{Arithmetic, Real};
 
-/// `N` scalars operated on together, lane by lane.
+/// `N` scalars operated on together, lane by lane: lane `i` of `a + b` is `a.0[i] + b.0[i]`,
+/// and likewise for `−`, `×`, `÷` and negation (IEEE 754, as the scalar operation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lanes<T, const N: usize>(pub [T; N]);
 
@@ -27,7 +35,7 @@ impl<T: Real, const N: usize> Lanes<T, N> {
         Self([x; N])
     }
 
-    /// Lane `i` of `a` where `mask[i]`, else of `b`.
+    /// Lane `i` of `a` where `mask[i]`, else of `b` (by bit masks, without a branch).
     #[inline(always)]
     pub fn select(mask: &[bool; N], a: Self, b: Self) -> Self {
         let mut out = b.0;
@@ -44,7 +52,7 @@ impl<T: Real, const N: usize> Lanes<T, N> {
     }
 }
 
-/// One vector of lanes per component: `Vector3<Lanes>` from `N` vectors.
+/// `N` vectors as one vector of lanes: lane `i` of component `j` is `v[i][j]`.
 #[inline(always)]
 pub fn to_lanes<T: Real, const N: usize>(v: &[Vector3<T>; N]) -> Vector3<Lanes<T, N>> {
     Vector3::new(
@@ -54,7 +62,8 @@ pub fn to_lanes<T: Real, const N: usize>(v: &[Vector3<T>; N]) -> Vector3<Lanes<T
     )
 }
 
-/// The `N` vectors held in a vector of lanes.
+/// The `N` vectors held in a vector of lanes: vector `i` is lane `i` of each component
+/// (the inverse of [`to_lanes`]).
 #[inline(always)]
 pub fn from_lanes<T: Real, const N: usize>(v: &Vector3<Lanes<T, N>>) -> [Vector3<T>; N] {
     let mut out = [Vector3::zeros(); N];
@@ -154,18 +163,19 @@ impl<T: Real, const N: usize> Arithmetic for Lanes<T, N> {
 /// `N` legs, each with the model its dynamics use, evaluated in lockstep (the same leg `N`
 /// times with [`LegLanes::splat`]).
 ///
-/// Lane `i` of every result equals, bit for bit, the scalar call on leg `i` with model `i`
-/// (but for the sign of a zero torque term where lanes mix level and tilted gravity: a
-/// level lane then takes the tilted path, which is exact for it too).
+/// Lane `i` of every result equals, bit for bit, the scalar call on leg `i` with model `i`,
+/// for every input: angles beyond the fast trigonometry's range, NaN and ±∞ included, and
+/// lanes that mix full and simplified models, level and tilted gravity, legs with and
+/// without Coulomb friction. A lane's result never depends on the other lanes'.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegLanes<T, const N: usize> {
-    k: Coefficients<Lanes<T, N>>,
+    k: Coefficients<Lanes<T, N>, [bool; N]>,
     full: [bool; N],
     any_full: bool,
 }
 
 impl<T: Real, const N: usize> LegLanes<T, N> {
-    /// Lane `i` is `legs[i]` with `models[i]`.
+    /// Lane `i` is `legs[i]` with `models[i]` ([`Model::Full`] or [`Model::Simplified`]).
     pub fn new(legs: [&Leg<T>; N], models: [Model; N]) -> Self {
         let k = legs.map(|leg| &leg.k);
         let lanes = |f: &dyn Fn(&Coefficients<T>) -> T| Lanes(k.map(f));
@@ -185,10 +195,8 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
                 moment_thigh: lanes(&|c| c.moment_thigh),
                 moment_shank: lanes(&|c| c.moment_shank),
                 potential_0: lanes(&|c| c.potential_0),
-                // Gravity is level in every lane or G reads the yaw angle in all of them:
-                // a level lane's G is then computed the general way, which is exact there.
-                level_gravity: k.iter().all(|c| c.level_gravity),
-                has_coulomb: k.iter().any(|c| c.has_coulomb),
+                level_gravity: k.map(|c| c.level_gravity),
+                has_coulomb: k.map(|c| c.has_coulomb),
                 inv_smoothing: lanes(&|c| c.inv_smoothing),
                 m3: lanes(&|c| c.m3),
                 a2: lanes(&|c| c.a2),
@@ -207,10 +215,12 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
         Self::new([leg; N], models)
     }
 
-    /// Joint accelerations `q̈` (rad/s², 3 lanes of `N`) of each lane's leg at `(q, q̇)` (rad,
-    /// rad/s) under the actuator torques `tau` (N m), without foot force:
-    /// `q̈ = D⁻¹ (u + τ_f − C q̇ − G)` for a full lane, `D⁻¹ (u + τ_f)` for a simplified one;
-    /// lane `i` is [`Leg::forward_dynamics`] of lane `i`, bit for bit.
+    /// Joint accelerations `q̈` (rad/s², 3 components of `N` lanes) of each lane's leg at
+    /// `(q, q̇)` (rad, rad/s) under the actuator torques `tau` (N m), without foot force:
+    /// `q̈ = D⁻¹ (u + τ_f − C q̇ − G)` for a full lane, `D⁻¹ (u + τ_f)` for a simplified one
+    /// (`docs/model.md` §11). Lane `i` is, bit for bit,
+    /// `legs[i].forward_dynamics(&q_i, &qd_i, &tau_i, None, models[i])`
+    /// ([`Leg::forward_dynamics`]).
     #[inline]
     pub fn forward_dynamics(
         &self,

@@ -85,9 +85,10 @@ pub struct Leg<T> {
 /// `D11 = d11_0 + α2 c2² + α3 c23² + m3 ρ3²`, `D22 = d22_0 + 2 h0 c3`,
 /// `D23 = d23_0 + h0 c3`, `D33 = d33`.
 /// Also the parameters the closed forms read directly, so that the constants of lanes of
-/// legs ([`crate::LegLanes`]) are this same type with lanes for scalars.
+/// legs ([`crate::LegLanes`]) are this same type with lanes for scalars and a flag per lane
+/// (`M = [bool; N]`) for each flag.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Coefficients<T> {
+pub(crate) struct Coefficients<T, M = bool> {
     /// `I1zz + I2xx + I3xx + arm1`.
     pub d11_0: T,
     /// `I2zz + m2 r2² − I2xx`.
@@ -110,9 +111,9 @@ pub(crate) struct Coefficients<T> {
     /// `−g_z (m1 d1/2 + (m2 + m3) d1)`.
     pub potential_0: T,
     /// Whether gravity is along z_H, so that G does not depend on q1.
-    pub level_gravity: bool,
+    pub level_gravity: M,
     /// Whether any Coulomb coefficient is non-zero (skips three `tanh` otherwise).
-    pub has_coulomb: bool,
+    pub has_coulomb: M,
     /// `1/ω_s`.
     pub inv_smoothing: T,
     /// `m3`.

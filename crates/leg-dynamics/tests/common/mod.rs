@@ -138,3 +138,84 @@ pub fn rk4_unactuated(
         qd + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0),
     )
 }
+
+/// The same legs with level gravity `(±0, ±0, g)` (signed zeros included: both are level).
+pub fn level_leg() -> impl Strategy<Value = Leg<f64>> {
+    (
+        prop_oneof![leg(), leg_with_friction()],
+        any::<bool>(),
+        any::<bool>(),
+        5.0f64..15.0,
+    )
+        .prop_map(|(leg, neg_x, neg_y, g)| {
+            let zero = |negative: bool| if negative { -0.0 } else { 0.0 };
+            let params = LegParams {
+                gravity: Vector3::new(zero(neg_x), zero(neg_y), g),
+                ..*leg.params()
+            };
+            Leg::new(params).expect("level gravity is valid")
+        })
+}
+
+/// Legs at the edges of the friction model that are still valid: Coulomb coefficients of
+/// `±0` (no Coulomb friction, whatever the sign of zero), viscous friction or none, and a
+/// smoothing speed `ω_s` so small (subnormal in f64 or in f32) that `1/ω_s` is huge or
+/// infinite and `q̇/ω_s` at rest is NaN.
+pub fn edge_friction_leg() -> impl Strategy<Value = Leg<f64>> {
+    (
+        prop_oneof![leg(), level_leg()],
+        [any::<bool>(), any::<bool>(), any::<bool>()],
+        prop_oneof![Just(Vector3::zeros()), vec3(0.001..0.05)],
+        prop_oneof![Just(0.01), Just(1e-40), Just(1e-310)],
+    )
+        .prop_map(|(leg, negative, viscous, smoothing)| {
+            let params = LegParams {
+                viscous,
+                coulomb: Vector3::from(negative.map(|n| if n { -0.0 } else { 0.0 })),
+                friction_smoothing: smoothing,
+                ..*leg.params()
+            };
+            Leg::new(params).expect("zero Coulomb friction and a tiny smoothing are valid")
+        })
+}
+
+/// Any of the legs above: tilted or level gravity, with or without friction (boxed: the
+/// unboxed strategy is deep enough to overflow a test thread's stack in arrays of legs).
+pub fn any_leg() -> BoxedStrategy<Leg<f64>> {
+    prop_oneof![
+        3 => leg().boxed(),
+        3 => leg_with_friction().boxed(),
+        3 => level_leg().boxed(),
+        1 => edge_friction_leg().boxed(),
+    ]
+    .boxed()
+}
+
+/// The leg's parameters rounded to `f32`, if they still make a valid leg (rounding can
+/// break an inertia's triangle inequality at the edge).
+pub fn to_f32(leg: &Leg<f64>) -> Option<Leg<f32>> {
+    let p = leg.params();
+    let v = |x: &Vector3<f64>| x.cast::<f32>();
+    Leg::new(LegParams {
+        d1: p.d1 as f32,
+        a2: p.a2 as f32,
+        a3: p.a3 as f32,
+        r2: p.r2 as f32,
+        r3: p.r3 as f32,
+        m1: p.m1 as f32,
+        m2: p.m2 as f32,
+        m3: p.m3 as f32,
+        inertia1: v(&p.inertia1),
+        inertia2: v(&p.inertia2),
+        inertia3: v(&p.inertia3),
+        gravity: v(&p.gravity),
+        armature: v(&p.armature),
+        viscous: v(&p.viscous),
+        coulomb: v(&p.coulomb),
+        friction_smoothing: p.friction_smoothing as f32,
+        torque_limit: v(&p.torque_limit),
+        joint_lower: v(&p.joint_lower),
+        joint_upper: v(&p.joint_upper),
+    })
+    .ok()
+}
