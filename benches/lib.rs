@@ -15,10 +15,10 @@ pub fn sample_state<T: Real>() -> [Vector3<T>; 4] {
 }
 
 /// The baseline the leg-dynamics issue's targets are set against: a naive closed form of the
-/// forward dynamics (SPEC §3), as one would first write it from the paper. Two calls of the
-/// platform's `sin_cos`, D and C formed as full 3 × 3 matrices in the SPEC's own terms (ρ3,
-/// ζ3), level gravity, viscous friction, and nalgebra's general 3 × 3 inverse. f64 only; `q̈`
-/// in rad/s².
+/// forward dynamics (`docs/model.md` §11), as one would first write it from the paper. Two
+/// calls of the platform's `sin_cos`, D and C formed as full 3 × 3 matrices in the terms of
+/// `docs/model.md` §6–§7 (ρ3, ζ3), level gravity, viscous friction, and nalgebra's general
+/// 3 × 3 inverse. f64 only; `q̈` in rad/s².
 pub mod naive {
     use leg_dynamics::nalgebra::{Matrix3, Vector3};
     use leg_dynamics::{LegParams, Model};
@@ -61,7 +61,7 @@ pub mod naive {
         );
         let mut rhs = tau - p.viscous.component_mul(qd);
         if model == Model::Full {
-            // Christoffel symbols of D (SPEC §3).
+            // Christoffel symbols of D (`docs/model.md` §7).
             let alpha2 = i2.z + p.m2 * p.r2 * p.r2 - i2.x;
             let alpha3 = i3.z - i3.x;
             let e2 = alpha2 * s2 * c2 + alpha3 * s23 * c23 + p.m3 * rho3 * zeta3;

@@ -1,8 +1,8 @@
 """Reference values of the leg model from Pinocchio, for the Rust cross-validation tests.
 
-Builds the geometry of SPEC §2 as a Pinocchio model (three revolute joints, link inertias
-diagonal in their link frames, armature, gravity vector), samples parameter sets within
-±50 % of the paper's defaults and random states, and writes what Pinocchio computes:
+Builds the geometry of docs/model.md §3 as a Pinocchio model (three revolute joints, link
+inertias diagonal in their link frames, armature, gravity vector), samples parameter sets
+within ±50 % of the paper's defaults and random states, and writes what Pinocchio computes:
 CRBA mass matrix, Coriolis matrix, generalized gravity, foot placement and Jacobian, ABA
 forward dynamics and RNEA inverse dynamics (with the foot force as an external spatial force
 on link 3), kinetic and potential energy.
@@ -74,8 +74,8 @@ def random_params(rng, level):
 
 
 def build_model(p):
-    """The SPEC §2 leg: joint 1 about z_H at the origin, joints 2 and 3 about the pitch axis,
-    which is −y in the frame of joint 1 (a = (s1, −c1, 0) in H)."""
+    """The leg of docs/model.md §3: joint 1 about z_H at the origin, joints 2 and 3 about the
+    pitch axis, which is −y in the frame of joint 1 (a = (s1, −c1, 0) in H)."""
     model = pin.Model()
     pitch = np.array([0.0, -1.0, 0.0])
     j1 = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "hip_yaw")

@@ -7,13 +7,27 @@
 //! The leg obeys `D(q) q̈ + C(q, q̇) q̇ + G(q) = u + τ_f(q̇) + Jᵀ(q) F_e` (Eq. 18) in the hip
 //! frame H (z toward the ground); the paper's *simplified* model drops `C` and `G`.
 //!
-//! - `#![no_std]`, no allocation, no panics on the controller path; generic over `f32` and
-//!   `f64` ([`Real`]); builds for bare-metal targets such as `thumbv7em-none-eabihf` with
-//!   `--no-default-features --features libm`.
-//! - Every quantity of a configuration shares one evaluation of its sines and cosines:
-//!   [`Leg::at`] returns a [`Configuration`].
-//! - Independent states (a simulation's plants, a batch) can be evaluated in lockstep,
-//!   `N` lanes wide, with [`LegLanes`]: the same formulas, one chain of SIMD operations.
+//! `#![no_std]`, no allocation, no panics on the controller path; generic over `f32` and
+//! `f64`; builds for bare-metal targets such as `thumbv7em-none-eabihf` with
+//! `--no-default-features --features libm`. The model, its frames and every equation are in
+//! `docs/model.md`; the docs below cite its sections.
+//!
+//! The surface:
+//!
+//! - [`LegParams`] (lengths, masses, inertias, gravity, friction, limits; §4) and
+//!   [`bar_inertia`]; [`Leg::new`] validates them into a [`Leg`], or returns a [`LegError`].
+//! - [`Leg::at`]`(&q)` gives the [`Configuration`] at the joint angles `q` (rad), whose
+//!   methods are every quantity at `q`: foot position and Jacobian (§5), D (§6, also as a
+//!   [`MassMatrix`]), C (§7), G (§8), energy (§10), forward and inverse dynamics under a
+//!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
+//!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
+//!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
+//! - [`control`]: PD and model-based joint controllers behind one guard (§12).
+//! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
+//!   lane bit for bit its scalar call.
+//! - [`Real`]: the scalar, `f32` or `f64`. Sines and cosines are the crate's own within
+//!   1e5 rad (`f64`) or 8192 rad (`f32`), to `ε` absolute (`T::EPSILON`), the platform's
+//!   beyond.
 //!
 //! ```
 //! use leg_dynamics::{Leg, Model};

@@ -1,4 +1,5 @@
-//! Leg parameters (SPEC §2, §3, §5) and their validation.
+//! Leg parameters (`docs/model.md` §3 geometry, §4 parameters, §13 the paper's leg) and their
+//! validation.
 
 use nalgebra::Vector3;
 
@@ -87,7 +88,7 @@ pub fn bar_inertia<T: Real>(m: T, l: T, t: T) -> Vector3<T> {
 }
 
 impl<T: Real> LegParams<T> {
-    /// The paper's leg (SPEC §5, from Table 1): a 2.0 kg leg with a 0.12 m thigh and an
+    /// The paper's leg (`docs/model.md` §13, from Table 1): a 2.0 kg leg with a 0.12 m thigh and an
     /// 0.08 m shank of 0.02 m square section, `d1 = 0.03` m, level gravity 9.81 m/s²,
     /// no armature, no friction, no torque limit and joint limits of ±π.
     pub fn paper_default() -> Self {

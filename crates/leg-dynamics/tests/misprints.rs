@@ -1,5 +1,5 @@
-//! One test per misprint of SPEC §6 that can be checked numerically: the formula as printed
-//! in the paper fails a check that the corrected one (the crate's) passes.
+//! One test per misprint of `docs/model.md` §14 that can be checked numerically: the formula
+//! as printed in the paper fails a check that the corrected one (the crate's) passes.
 
 mod common;
 
