@@ -23,12 +23,13 @@ fn algorithms<T: Real>(c: &mut Criterion, scalar: &str) {
     let leg = black_box(Leg::<T>::paper_default());
     let [q, qd, tau, qdd] = sample_state::<T>();
     let mut group = c.benchmark_group(format!("{scalar}/algorithms"));
-    group.bench_function("trig_fast_sin_cos3", |b| {
-        b.iter(|| T::sin_cos3(black_box([q.x, q.y, q.z])))
-    });
-    group.bench_function("trig_platform_sin_cos3", |b| {
+    // What every quantity pays first: `Leg::at` evaluates the sines and cosines of the two
+    // pitch angles (the crate's own kernel, one two-lane pass), and those of the yaw angle
+    // only when a quantity reads them. Against it, the platform's functions on the same two.
+    group.bench_function("leg_at_pitch_sin_cos", |b| b.iter(|| leg.at(black_box(&q))));
+    group.bench_function("trig_platform_sin_cos2", |b| {
         b.iter(|| {
-            let x = black_box([q.x, q.y, q.z]);
+            let x = black_box([q.y, q.z]);
             x.map(|v| (v.sin(), v.cos()))
         })
     });
