@@ -1,4 +1,4 @@
-//! Joint controllers (SPEC §4): PD (Eq. 30) and the model-based laws beyond the paper.
+//! Joint controllers (docs/model.md §12): PD (Eq. 30) and the model-based laws beyond the paper.
 //!
 //! A controller is a *control law* ([`ControlLaw`]: the bare equation, which may return
 //! anything, NaN included) inside a [`Guard`], paired by [`Guarded`]. The pair implements
@@ -153,7 +153,7 @@ pub(crate) fn validate_gains<T: Real>(
     Ok(())
 }
 
-/// Diagonal PD gains (SPEC §4) of the torque laws [`Pd`], [`PdGravity`] and
+/// Diagonal PD gains (docs/model.md §12) of the torque laws [`Pd`], [`PdGravity`] and
 /// [`Feedforward`]: `K_p` (N m/rad, positive) and `K_d` (N m s/rad, non-negative), one per
 /// joint (3-vectors).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -173,7 +173,7 @@ impl<T: Real> PdGains<T> {
         Ok(Self { kp, kd })
     }
 
-    /// The paper's gains (SPEC §5): `K_p = diag(30, 30, 10)` N m/rad,
+    /// The paper's gains (docs/model.md §13): `K_p = diag(30, 30, 10)` N m/rad,
     /// `K_d = diag(0.7, 0.7, 0.12)` N m s/rad.
     pub fn paper_default() -> Self {
         Self {
