@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every check of the project, in the order a failure is cheapest to find. CI runs this.
 # Needs only the Rust toolchain (rustup), python3 and pip; installs the rest:
-# rustfmt, clippy, the thumbv7em-none-eabihf target, and in .venv Pinocchio, MuJoCo, maturin
-# (through pip's build of pyquadleg), pytest and mypy.
+# rustfmt, clippy, the thumbv7em-none-eabihf target, qemu-system-arm (apt-get, if missing), and
+# in .venv Pinocchio, MuJoCo, maturin (through pip's build of pyquadleg), pytest and mypy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,6 +24,14 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 
 step "cargo test"
 cargo test --workspace
+
+step "firmware: the controllers in f32 on an emulated Cortex-M4F (QEMU): loop, faults, counts, sizes"
+command -v qemu-system-arm >/dev/null || (apt-get update -qq && apt-get install -y -qq qemu-system-arm >/dev/null)
+rustup target add thumbv7em-none-eabihf >/dev/null
+# The f64 reference runs use the leg-sim CLI that `cargo test` has just built (dev profile:
+# the same bits as a release build, Rust neither fuses nor reorders float operations).
+target_dir="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
+LEG_SIM="$target_dir/debug/leg-sim" examples/firmware/run.sh
 
 step "docs with warnings denied"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
