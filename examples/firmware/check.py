@@ -536,7 +536,9 @@ def check_counts(checks: Checks, out: str) -> dict:
     sane = all(0 < r["min"] <= r["nominal"] <= r["max"] < 100_000 for r in table.values())
     checks.check(sane, "counts are positive and ordered (min ≤ mean ≤ max)", "")
     (_, stack), = lines_of(out, "stack")
+    (_, objects), = lines_of(out, "sizes")
     return {
+        "objects": {k: int(v) for k, v in objects.items()},
         "ops": table, "reps": int(method["reps"]), "states": int(method["states"]),
         "high_water": int(stack["high_water_bytes"]), "stack_size": int(stack["size_bytes"]),
     }
@@ -646,6 +648,11 @@ def report(calibration, runs, faults, counts, sizes, elapsed) -> str:
         f"Stack high-water mark of the firmware image: {counts['high_water']} bytes of "
         f"{counts['stack_size']}. DWT CYCCNT advanced by {calibration['dwt_delta']} over "
         "20 000 instructions" + (" (not modelled by QEMU)." if calibration["dwt_delta"] == 0 else ".")
+    )
+    objects = counts["objects"]
+    out.append(
+        "Bytes of RAM per object (`size_of`): "
+        + ", ".join(f"`{k}` {v}" for k, v in objects.items()) + "."
     )
     out.append(f"Faults: {faults['answers']} answers ({faults['cases']} cases × 7 controllers) checked.")
     out.append(f"Check time: {elapsed:.0f} s.")

@@ -86,6 +86,19 @@ fn run(p: &mut Peripherals) -> bool {
         Ok(leg) => leg,
         Err(_) => return false,
     };
+    {
+        use core::mem::size_of;
+        use leg_dynamics::control::{ComputedTorque, Feedforward, Pd, PdGravity};
+        hprintln!(
+            "sizes leg={} pd={} pd_gravity={} feedforward={} computed_torque={} any_controller={}",
+            size_of::<Leg<f32>>(),
+            size_of::<Pd<f32>>(),
+            size_of::<PdGravity<f32>>(),
+            size_of::<Feedforward<f32>>(),
+            size_of::<ComputedTorque<f32>>(),
+            size_of::<AnyController>()
+        );
+    }
     for r in &RUNS {
         ok &= closed_loop(&mut p.SYST, r, &paper);
     }

@@ -16,9 +16,21 @@ const STEPS: u32 = 8;
 /// A panic handler that calls a function no one defines: an image whose optimised code still
 /// has a path to a panic fails to link, naming `a_panic_path_is_linked_into_this_image`;
 /// one with none drops the handler and links (the technique of the `panic-never` crate).
+/// Release builds only: unoptimised code keeps panic paths that optimisation proves dead,
+/// so a debug build gets a handler that exits with failure instead.
 #[macro_export]
 macro_rules! panic_never {
     () => {
+        #[cfg(debug_assertions)]
+        #[panic_handler]
+        fn panic(_: &core::panic::PanicInfo<'_>) -> ! {
+            cortex_m_semihosting::debug::exit(cortex_m_semihosting::debug::EXIT_FAILURE);
+            loop {
+                cortex_m::asm::wfi();
+            }
+        }
+
+        #[cfg(not(debug_assertions))]
         #[panic_handler]
         fn panic(_: &core::panic::PanicInfo<'_>) -> ! {
             unsafe extern "Rust" {
