@@ -28,6 +28,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -139,10 +140,20 @@ def firmware_env() -> dict[str, str]:
 
 
 def cargo_firmware(*args: str, timeout: float | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        ["cargo", *args], cwd=HERE, env=firmware_env(), text=True, capture_output=True,
-        timeout=timeout,
-    )
+    """`cargo ARGS` in the crate; on a timeout the whole process group (cargo and the QEMU
+    it runs) is killed and subprocess.TimeoutExpired raised."""
+    command = ["cargo", *args]
+    with subprocess.Popen(
+        command, cwd=HERE, env=firmware_env(), text=True, stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, start_new_session=True,
+    ) as process:
+        try:
+            stdout, stderr = process.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
+            raise
+    return subprocess.CompletedProcess(command, process.returncode, stdout, stderr)
 
 
 # ----------------------------------------------------------------------------------------
