@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 step() { printf '\n==> %s\n' "$*"; }
 
 step "toolchain components and the Cortex-M4F target"
-rustup component add rustfmt clippy >/dev/null
+rustup component add rustfmt clippy llvm-tools >/dev/null
 rustup target add thumbv7em-none-eabihf >/dev/null
 
 step "cargo fmt --check"
