@@ -311,14 +311,14 @@ fn foot_force(forces: &[ForceSection]) -> Result<Vec<(f64, Vector3<f64>)>, Scena
         if !f.t.is_finite() {
             return Err(ScenarioError::NotFinite { key, value: f.t });
         }
-        if let Some(&(previous, _)) = out.last() {
-            if f.t <= previous {
-                return Err(ScenarioError::NotIncreasing {
-                    key,
-                    value: f.t,
-                    previous,
-                });
-            }
+        if let Some(&(previous, _)) = out.last()
+            && f.t <= previous
+        {
+            return Err(ScenarioError::NotIncreasing {
+                key,
+                value: f.t,
+                previous,
+            });
         }
         out.push((f.t, finite(&format!("foot_force[{i}].force"), f.force)?));
     }

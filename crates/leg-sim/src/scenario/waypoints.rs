@@ -83,10 +83,10 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
             .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
             .collect::<Option<_>>()
             .ok_or(WaypointsError::Row { line })?;
-        if let Some(&previous) = t.last() {
-            if !(values[0] > previous) {
-                return Err(WaypointsError::NotIncreasing { line, t: values[0] });
-            }
+        if let Some(&previous) = t.last()
+            && !(values[0] > previous)
+        {
+            return Err(WaypointsError::NotIncreasing { line, t: values[0] });
         }
         t.push(values[0]);
         q.push(Vector3::new(
