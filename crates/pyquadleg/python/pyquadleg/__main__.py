@@ -7,7 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from .study import controller_costs, forward_dynamics_timing, paper_study_runs
+from ._pyquadleg import paper_study_raw
+from .study import StepRun, controller_costs
 
 
 def main(argv: "list[str] | None" = None) -> int:
@@ -23,11 +24,14 @@ def main(argv: "list[str] | None" = None) -> int:
         print(f"pyquadleg: plotting needs matplotlib (pip install 'pyquadleg[plot]'): {e}", file=sys.stderr)
         return 2
     print("running the paper's study: 3 manoeuvres x 2 steps x 2 models ...", file=sys.stderr)
-    summary, markdown, runs = paper_study_runs(measure=True)
+    # One run of the study gives its results, its table and the measured cost together.
+    study = paper_study_raw(measure=True)
+    summary, markdown, timing = study["summary"], study["markdown"], study["timing"]
+    runs = [StepRun(**run) for run in study["runs"]]
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-        (args.out / "timing.json").write_text(json.dumps(forward_dynamics_timing(), indent=2) + "\n")
+        (args.out / "timing.json").write_text(json.dumps(timing, indent=2) + "\n")
         (args.out / "summary.md").write_text(markdown)
         paths = plotting.write_figures(runs, args.out)
         comparison, costs, _ = controller_costs()
