@@ -229,6 +229,11 @@ ALLOC_SYMBOL = re.compile(
     r"|__rg_alloc|__rdl_alloc|_ZN5alloc|Cs\w+_5alloc"
 )
 PANIC_SYMBOL = re.compile(r"_ZN4core9panicking|rust_begin_unwind|panic_fmt|panic_bounds_check")
+# libm's single-precision trigonometry (software double inside): the crate's own kernels and
+# range reduction replace it for every f32 angle.
+LIBM_TRIG_SYMBOL = re.compile(
+    r"_ZN4libm4math\d+(k_sinf|k_cosf|sinf|cosf|sincosf|tanf|rem_pio2f|rem_pio2_large)"
+)
 
 
 def llvm_size() -> str | None:
@@ -569,6 +574,8 @@ def check_images(checks: Checks) -> dict:
         symbols = elf_symbols(path)
         allocs = sorted({s for s in symbols if ALLOC_SYMBOL.search(s)})
         checks.check(not allocs and symbols, f"{name}: no allocator or alloc code linked", str(allocs[:5]))
+        trig = sorted({s for s in symbols if LIBM_TRIG_SYMBOL.search(s)})
+        checks.check(not trig and symbols, f"{name}: no libm trigonometry linked", str(trig[:5]))
         if name != FIRMWARE:
             panics = sorted({s for s in symbols if PANIC_SYMBOL.search(s)})
             checks.check(not panics, f"{name}: no panic machinery in the symbol table", str(panics[:5]))

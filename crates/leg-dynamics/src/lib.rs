@@ -25,9 +25,9 @@
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
 //!   lane bit for bit its scalar call.
-//! - [`Real`]: the scalar, `f32` or `f64`. Sines and cosines are the crate's own within
-//!   1e5 rad (`f64`) or 8192 rad (`f32`), to `ε` absolute (`T::EPSILON`), the platform's
-//!   beyond.
+//! - [`Real`]: the scalar, `f32` or `f64`. Sines and cosines are the crate's own, to `ε`
+//!   absolute (`T::EPSILON`), for every finite `f32` angle and within 1e5 rad for `f64`
+//!   (the platform's beyond).
 //!
 //! ```
 //! use leg_dynamics::{Leg, Model};

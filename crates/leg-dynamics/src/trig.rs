@@ -6,11 +6,16 @@
 //! an angle by π/2 (Cody–Waite: two parts of π/2 for `f64`, three for `f32`) and evaluate
 //! minimax polynomials on [−π/4, π/4] (the fdlibm kernels for `f64` by Estrin's scheme, the
 //! Cephes kernels for `f32`), branch-free, so that the compiler vectorises them across the
-//! angles of one call.
+//! angles of one call. Beyond the Cody–Waite range, an `f32` angle is reduced in integer
+//! arithmetic against 224 bits of 2/π (Payne–Hanek) and goes through the same polynomials:
+//! no `f32` angle reaches the platform's trigonometry, which on a microcontroller without
+//! a double-precision unit computes in software `f64` (tens of times the kernel's cost and
+//! about 8 KB of code).
 //!
 //! # Contract
 //!
-//! For every float `x` with `|x| ≤ LIMIT` (1e5 rad for `f64`, 8192 rad for `f32`), with `ε`
+//! For every float `x` with `|x| ≤ LIMIT` (1e5 rad for `f64`; for `f32` every finite
+//! float, the kernel's own reduction up to 8192 rad and the integer one beyond), with `ε`
 //! the type's machine epsilon (2⁻⁵² for `f64`, 2⁻²³ for `f32`) and `sin x`, `cos x` the
 //! exact values of the real functions at `x`:
 //!
@@ -31,16 +36,19 @@
 //!   angles spread over the range and next to (±64 floats) every multiple of π/2 up to
 //!   the limit; at and next to the multiples, 0.23 ε.
 //! - `f32`: checked exhaustively, every float in [−8192, 8192] against the platform's
-//!   `f64` functions: 0.79 ε at worst (sin at 2100.9021, cos at 3.9085).
+//!   `f64` functions: 0.79 ε at worst (sin at 2100.9021, cos at 3.9085). Beyond, the integer
+//!   reduction's `r` is off by under 2⁻²⁹ rad before its one rounding, so the same bound
+//!   holds; checked exhaustively too, every finite float beyond 8192: 0.80 ε at worst (sin at
+//!   5.968e16, cos at 5.617e14).
 //!
-//! The unit tests assert `≤ ε` on dense grids and at and next to the multiples of π/2 in
-//! every run; the exhaustive and the denser sweeps are `#[ignore]`d tests for a release
-//! build.
+//! The unit tests assert `≤ ε` on dense grids, at and next to the multiples of π/2, and for
+//! `f32` on a stride through every binade beyond 8192, in every run; the exhaustive and the
+//! denser sweeps are `#[ignore]`d tests for a release build.
 //!
-//! Beyond the limit, and for NaN and ±∞, the platform's `sin` and `cos` are used (NaN for a
-//! non-finite angle). The decision is made per angle: each angle's result is a function of
-//! that angle alone, whichever other angles share its call, so a lane of
-//! [`crate::LegLanes`] computes exactly the bits of the scalar call.
+//! Beyond the limit of `f64`, the platform's `sin` and `cos` are used. A NaN or ±∞ gives
+//! NaN, in `f32` without calling any function. The decision is made per angle: each angle's
+//! result is a function of that angle alone, whichever other angles share its call, so a
+//! lane of [`crate::LegLanes`] computes exactly the bits of the scalar call.
 
 // The kernels' coefficients are quoted as their sources print them.
 #![allow(clippy::excessive_precision)]
@@ -57,8 +65,13 @@ pub trait FastTrig: RealField + Copy {
     /// harmless (no trap, no panic) for any `x`.
     fn sin_cos_kernel(x: Self) -> (Self, Self);
 
-    /// `(sin x, cos x)` of each of `N` angles (rad): the kernel for |x| ≤ the limit, the
-    /// platform's functions otherwise, decided per angle.
+    /// `(sin x, cos x)` for |x| > [`FastTrig::LIMIT`], NaN and ±∞ (NaN for those two):
+    /// the platform's functions for `f64`, the integer reduction and the kernel's
+    /// polynomials for `f32`.
+    fn sin_cos_beyond(x: Self) -> (Self, Self);
+
+    /// `(sin x, cos x)` of each of `N` angles (rad): the kernel for |x| ≤ the limit,
+    /// [`FastTrig::sin_cos_beyond`] otherwise, decided per angle.
     ///
     /// The common path, every angle in range, is the kernel alone, which the compiler
     /// evaluates for all the angles together in SIMD lanes. Otherwise each angle goes
@@ -98,8 +111,8 @@ pub trait FastTrig: RealField + Copy {
     }
 }
 
-/// `(*s, *c) = (sin x, cos x)`: the kernel's if |x| ≤ the limit, the platform's otherwise
-/// (and for NaN). The same kernel as inline, so the same bits.
+/// `(*s, *c) = (sin x, cos x)`: the kernel's if |x| ≤ the limit, else
+/// [`FastTrig::sin_cos_beyond`]'s. The same kernel as inline, so the same bits.
 ///
 /// Cold and out of line, and shaped like the platform's `sincos` (results through
 /// pointers): the common path of [`FastTrig::sin_cos_n`] then compiles as it does with
@@ -112,7 +125,7 @@ fn sin_cos_on_its_own<F: FastTrig>(x: F, s: &mut F, c: &mut F) {
     (*s, *c) = if x.abs() <= F::LIMIT {
         F::sin_cos_kernel(x)
     } else {
-        (x.sin(), x.cos())
+        F::sin_cos_beyond(x)
     };
 }
 
@@ -140,6 +153,13 @@ impl FastTrig for f64 {
     fn sin_cos_kernel(x: f64) -> (f64, f64) {
         sin_cos_f64_reduced(x)
     }
+
+    fn sin_cos_beyond(x: f64) -> (f64, f64) {
+        (
+            nalgebra::ComplexField::sin(x),
+            nalgebra::ComplexField::cos(x),
+        )
+    }
 }
 
 impl FastTrig for f32 {
@@ -149,6 +169,15 @@ impl FastTrig for f32 {
     #[inline(always)]
     fn sin_cos_kernel(x: f32) -> (f32, f32) {
         sin_cos_f32_reduced(x)
+    }
+
+    fn sin_cos_beyond(x: f32) -> (f32, f32) {
+        if x.is_finite() {
+            let (n, r) = reduce_f32_large(x);
+            sin_cos_f32_of_reduced(n, r)
+        } else {
+            (f32::NAN, f32::NAN)
+        }
     }
 }
 
@@ -215,6 +244,17 @@ fn sin_cos_f32_reduced(x: f32) -> (f32, f32) {
     const P2: f32 = 4.837_513e-4;
     const P3: f32 = 7.549_79e-8;
     const ROUND: f32 = 12_582_912.0; // 1.5·2^23
+
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
+    let n = shifted.to_bits();
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    sin_cos_f32_of_reduced(n, r)
+}
+
+/// `(sin x, cos x)` of `x = n·π/2 + r`, |r| ≤ π/4 (the quadrant `n` taken mod 4).
+#[inline(always)]
+fn sin_cos_f32_of_reduced(n: u32, r: f32) -> (f32, f32) {
     // Cephes sinf / cosf kernels, |r| ≤ π/4.
     const S1: f32 = -1.666_665_5e-1;
     const S2: f32 = 8.332_161e-3;
@@ -223,14 +263,67 @@ fn sin_cos_f32_reduced(x: f32) -> (f32, f32) {
     const C2: f32 = -1.388_731_6e-3;
     const C3: f32 = 2.443_315_7e-5;
 
-    let shifted = x * FRAC_2_PI + ROUND;
-    let k = shifted - ROUND;
-    let n = shifted.to_bits();
-    let r = ((x - k * P1) - k * P2) - k * P3;
     let z = r * r;
     let sr = r + r * z * (S1 + z * (S2 + z * S3));
     let cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * C3));
     quadrant!(n, sr, cr, f32, u32, 1u32 << 31)
+}
+
+/// The bits of 2/π, most significant first, behind one word of zeros: bit `i` of the
+/// expansion `2/π = Σ bᵢ 2⁻ⁱ` (i ≥ 1) is bit `i + 31` of the table, counted from the top of
+/// its first word. (The unit tests recompute them.)
+const TWO_OVER_PI: [u32; 8] = [
+    0x0000_0000,
+    0xA2F9_836E,
+    0x4E44_1529,
+    0xFC27_57D1,
+    0xF534_DDC0,
+    0xDB62_9599,
+    0x3C43_9041,
+    0xFE51_63AB,
+];
+
+/// `(n, r)` with `x = n·π/2 + r` (n mod 4), |r| ≤ π/4, for a finite `|x| > 8192`, in
+/// integer arithmetic (Payne–Hanek): no float is formed until `r`.
+///
+/// With `|x| = m·2^(e−23)` (m the 24-bit significand, 13 ≤ e ≤ 127), `|x|·2/π mod 4` needs
+/// the bits of 2/π from `b_(e−24)` on: the earlier ones contribute multiples of 4. A
+/// 96-bit window of them times `m` holds that product with 94 fraction bits; its bits 32–95
+/// give the quadrant (2 bits) and the fraction in Q62. The dropped tail is below 2⁻⁶²
+/// of a quadrant. The fraction, rounded to Q32 and multiplied by π/2 in Q30, gives `r`
+/// in Q30 (an error below 2⁻²⁹ rad, ε/64), which one conversion to `f32` rounds to
+/// within half an ulp: `r` is as accurate as the kernel's own reduction below 8192.
+#[inline(always)]
+fn reduce_f32_large(x: f32) -> (u32, f32) {
+    const PIO2_Q30: i64 = 0x6487_ED51; // ⌊π/2 · 2³⁰⌋
+    let bits = x.to_bits();
+    let e = ((bits >> 23) & 0xff) as usize; // biased: 140..=254 here
+    let m = u64::from((bits & 0x007f_ffff) | 0x0080_0000);
+    // Position of b_(e−24) in the table: (e_unbiased − 24) + 31 = e_biased − 120.
+    let start = e.saturating_sub(120);
+    let (word, shift) = ((start >> 5).min(4), start & 31);
+    // `word + 3 ≤ 7`: every read is in the table (`get` keeps the code free of a panic path).
+    let bits_at = |j: usize| u64::from(TWO_OVER_PI.get(word + j).copied().unwrap_or(0));
+    let window = |i: usize| {
+        let pair = (bits_at(i) << 32) | bits_at(i + 1);
+        (pair >> (32 - shift)) as u32 as u64
+    };
+    let (w2, w1, w0) = (window(0), window(1), window(2));
+    // Bits 32..96 of m·(w2:w1:w0): 2 bits of quadrant, 62 of fraction.
+    let q = ((m * w2) << 32)
+        .wrapping_add(m * w1)
+        .wrapping_add((m * w0) >> 32);
+    // Round to the nearest quadrant; the fraction is then in [−1/2, 1/2).
+    let t = q.wrapping_add(1 << 61);
+    let n = (t >> 62) as u32;
+    let fraction_q32 = (((t & ((1 << 62) - 1)) as i64 - (1 << 61)) >> 30) as i32;
+    let r_q62 = i64::from(fraction_q32) * PIO2_Q30;
+    let r = ((r_q62 >> 32) as i32) as f32 * (1.0 / 1_073_741_824.0); // · 2⁻³⁰
+    if x < 0.0 {
+        (n.wrapping_neg(), -r)
+    } else {
+        (n, r)
+    }
 }
 
 #[cfg(test)]

@@ -320,13 +320,170 @@ fn each_angle_decides_for_itself() {
         assert_eq!(c[1].to_bits(), platform.1.to_bits(), "cos {far}");
     }
     let (s, c) = f32::sin_cos_n([9000.0f32, 1.0, f32::NAN]);
-    assert_eq!(s[0], nalgebra::ComplexField::sin(9000.0f32));
-    assert_eq!(c[0], nalgebra::ComplexField::cos(9000.0f32));
+    assert_eq!(
+        (s[0].to_bits(), c[0].to_bits()),
+        (
+            f32::sin_cos_beyond(9000.0).0.to_bits(),
+            f32::sin_cos_beyond(9000.0).1.to_bits()
+        )
+    );
     assert_eq!((s[1].to_bits(), c[1].to_bits()), {
         let (s, c) = f32::sin_cos_kernel(1.0);
         (s.to_bits(), c.to_bits())
     });
     assert!(s[2].is_nan() && c[2].is_nan());
+    for far in [f32::INFINITY, f32::NEG_INFINITY, -f32::NAN] {
+        let (s, c) = f32::sin_cos_n([far, 1.0]);
+        assert!(s[0].is_nan() && c[0].is_nan(), "{far}");
+    }
+}
+
+/// Worst absolute errors, in ε, of the `f32` functions (kernel and reduction beyond the
+/// limit, as [`FastTrig::sin_cos_n`] chooses) at `x` and `−x`, against the platform's `f64`
+/// `sin` and `cos`, which reduce every `f64` exactly (Payne–Hanek) and round within an `f64`
+/// ulp: 2⁻²⁹ of an `f32` ε.
+fn f32_against_f64(worst: &mut Worst, x: f32) {
+    for x in [x, -x] {
+        let (s, c) = f32::sin_cos_n([x]);
+        let wide = f64::from(x);
+        let es =
+            (f64::from(s[0]) - nalgebra::ComplexField::sin(wide)).abs() / f64::from(f32::EPSILON);
+        let ec =
+            (f64::from(c[0]) - nalgebra::ComplexField::cos(wide)).abs() / f64::from(f32::EPSILON);
+        if !(es <= worst.sin) {
+            (worst.sin, worst.sin_at) = (es, wide);
+        }
+        if !(ec <= worst.cos) {
+            (worst.cos, worst.cos_at) = (ec, wide);
+        }
+    }
+}
+
+/// Beyond 8192 rad, every finite `f32` is reduced by the crate's own integer reduction:
+/// the same ε contract, from the limit to `f32::MAX`, over every binade (a stride through
+/// the bit patterns) and at the floats next to the limit and to the largest.
+#[test]
+fn f32_absolute_error_beyond_the_limit() {
+    let mut worst = Worst::default();
+    let (first, last) = (f32::LIMIT.to_bits() + 1, f32::MAX.to_bits());
+    for bits in (first..=last).step_by(1999) {
+        f32_against_f64(&mut worst, f32::from_bits(bits));
+    }
+    for bits in (first..first + 4096).chain(last - 4096..=last) {
+        f32_against_f64(&mut worst, f32::from_bits(bits));
+    }
+    worst.assert_within(BOUND, "f32 beyond the limit");
+}
+
+/// The floats nearest the multiples of π/2 in each binade beyond the limit are where the
+/// reduction cancels most: sin or cos there is tiny, and must be tiny to within ε.
+#[test]
+fn f32_beyond_the_limit_next_to_multiples_of_half_pi() {
+    let mut worst = Worst::default();
+    let mut x = 8192.0f64;
+    while x < f64::from(f32::MAX) / 2.0 {
+        // A few hundred multiples of π/2 from the start of each binade.
+        let k0 = (x / core::f64::consts::FRAC_PI_2).ceil();
+        for j in 0..256 {
+            let multiple = (k0 + f64::from(j)) * core::f64::consts::FRAC_PI_2;
+            let nearest = multiple as f32;
+            for step in -2..=2 {
+                let y = Tested::next_up(nearest, step);
+                if y.is_finite() && y > f32::LIMIT {
+                    f32_against_f64(&mut worst, y);
+                }
+            }
+        }
+        x *= 2.0;
+    }
+    worst.assert_within(BOUND, "f32 beyond the limit, next to multiples of π/2");
+}
+
+/// The table of 2/π bits the reduction reads, recomputed: π by Machin's formula in
+/// 320-bit fixed point, then `table · π = 2` to within the table's truncation.
+#[test]
+#[allow(clippy::indexing_slicing)] // limb arithmetic; a test may panic
+fn two_over_pi_table_is_two_over_pi() {
+    // Little-endian 32-bit limbs of a fixed-point number with `FRAC` fraction limbs.
+    const FRAC: usize = 10;
+    fn div_small(a: &[u32], d: u64) -> std::vec::Vec<u32> {
+        let mut out = std::vec![0u32; a.len()];
+        let mut rem = 0u64;
+        for i in (0..a.len()).rev() {
+            let cur = (rem << 32) | u64::from(a[i]);
+            out[i] = (cur / d) as u32;
+            rem = cur % d;
+        }
+        out
+    }
+    fn add(a: &mut [u32], b: &[u32], subtract: bool) {
+        let mut carry = 0i64;
+        for i in 0..a.len() {
+            let v = i64::from(a[i])
+                + carry
+                + if subtract {
+                    -i64::from(b[i])
+                } else {
+                    i64::from(b[i])
+                };
+            a[i] = v.rem_euclid(1 << 32) as u32;
+            carry = v.div_euclid(1 << 32);
+        }
+    }
+    fn arctan_inverse(x: u64) -> std::vec::Vec<u32> {
+        // atan(1/x) = Σ (−1)^k / ((2k+1) x^(2k+1)).
+        let mut one = std::vec![0u32; FRAC + 1];
+        one[FRAC] = 1;
+        let mut power = div_small(&one, x);
+        let mut sum = std::vec![0u32; FRAC + 1];
+        let mut k = 0u64;
+        while power.iter().any(|&w| w != 0) {
+            add(&mut sum, &div_small(&power, 2 * k + 1), k % 2 == 1);
+            power = div_small(&power, x * x);
+            k += 1;
+        }
+        sum
+    }
+    let mut pi = std::vec![0u32; FRAC + 1];
+    for (x, weight, subtract) in [(5u64, 16u64, false), (239, 4, true)] {
+        let term = arctan_inverse(x);
+        let mut scaled = std::vec![0u32; FRAC + 1];
+        for _ in 0..weight {
+            add(&mut scaled, &term, false);
+        }
+        add(&mut pi, &scaled, subtract);
+    }
+    // table = Σ TWO_OVER_PI[j] 2^(−32 j): seven words of fraction after the zero word.
+    let table = &super::TWO_OVER_PI;
+    assert_eq!(table[0], 0);
+    let mut product = std::vec![0u64; FRAC + 1 + table.len()];
+    for (j, &t) in table.iter().enumerate().skip(1) {
+        for (i, &p) in pi.iter().enumerate() {
+            // Weight of limb i of π is 2^(32(i − FRAC)); of table word j, 2^(−32 j).
+            let at = i + table.len() - j;
+            let wide = u64::from(t) * u64::from(p);
+            let mut k = at;
+            let mut carry = wide;
+            while carry != 0 {
+                let v = u128::from(product[k]) + u128::from(carry & 0xffff_ffff);
+                product[k] = (v & 0xffff_ffff) as u64;
+                carry = (carry >> 32) + (v >> 32) as u64;
+                k += 1;
+            }
+        }
+    }
+    // Limb `at` weighs 2^(32(at − table.len() − FRAC)): the units are at FRAC + table.len().
+    let unit = FRAC + table.len();
+    // 2 − 2^(−32·6): the table truncates 2/π after 224 bits, so table·π is just below 2.
+    assert_eq!(product[unit], 1, "integer part of table·π");
+    for limb in (unit - 6..unit).rev() {
+        assert_eq!(
+            product[limb], 0xffff_ffff,
+            "fraction limb {limb} of table·π"
+        );
+    }
+    // The last: 2 − table·π = π (2/π − table) is below π·2⁻²²⁴, under 4 of its units.
+    assert!(product[unit - 7] >= 0xffff_fffc, "last limb of table·π");
 }
 
 /// Every `f32` in [−8192, 8192] (2.3·10⁹ of them), against the platform's `f64` `sin` and
@@ -357,6 +514,20 @@ fn f32_exhaustive() {
         }
     }
     worst.assert_within(BOUND, "f32 exhaustive");
+}
+
+/// Every finite `f32` beyond 8192 rad (1.9·10⁹ of them, both signs), against the
+/// platform's `f64` functions: the reduction's contract without sampling. A few minutes in a
+/// release build:
+/// `cargo test -p leg-dynamics --lib --release -- --ignored f32_exhaustive_beyond --nocapture`.
+#[test]
+#[ignore = "exhaustive: run in a release build"]
+fn f32_exhaustive_beyond_the_limit() {
+    let mut worst = Worst::default();
+    for bits in f32::LIMIT.to_bits() + 1..=f32::MAX.to_bits() {
+        f32_against_f64(&mut worst, f32::from_bits(bits));
+    }
+    worst.assert_within(BOUND, "f32 exhaustive beyond the limit");
 }
 
 /// The f64 grids a hundred times denser, and next to the multiples of π/2 up to 64 floats
