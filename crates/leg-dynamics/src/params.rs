@@ -125,19 +125,22 @@ impl<T: Real> LegParams<T> {
     /// # Errors
     /// The [`LegError`] variant naming the offending field and value.
     pub fn validate(&self) -> Result<(), LegError> {
+        // Every test in T: an f32 leg validates without software f64 arithmetic on a
+        // microcontroller; values are widened only into the error.
+        let zero = T::zero();
         let f = |x: T| x.as_f64();
         for (name, v) in [("d1", self.d1), ("a2", self.a2), ("a3", self.a3)] {
-            if !(f(v) > 0.0 && f(v).is_finite()) {
+            if !(v > zero && v.is_finite()) {
                 return Err(LegError::NonPositiveLength { name, value: f(v) });
             }
         }
         for (name, v) in [("m1", self.m1), ("m2", self.m2), ("m3", self.m3)] {
-            if !(f(v) > 0.0 && f(v).is_finite()) {
+            if !(v > zero && v.is_finite()) {
                 return Err(LegError::NonPositiveMass { name, value: f(v) });
             }
         }
         for (name, r, l) in [("r2", self.r2, self.a2), ("r3", self.r3, self.a3)] {
-            if !(f(r) >= 0.0 && f(r) <= f(l)) {
+            if !(r >= zero && r <= l) {
                 return Err(LegError::ComBeyondLink {
                     name,
                     value: f(r),
@@ -152,9 +155,12 @@ impl<T: Real> LegParams<T> {
         ] {
             check_inertia(name, &inertia)?;
         }
-        for (axis, value) in widen(&self.gravity).into_iter().enumerate() {
+        for (axis, &value) in self.gravity.iter().enumerate() {
             if !value.is_finite() {
-                return Err(LegError::NonFiniteGravity { axis, value });
+                return Err(LegError::NonFiniteGravity {
+                    axis,
+                    value: f(value),
+                });
             }
         }
         for (name, coeffs) in [
@@ -162,15 +168,19 @@ impl<T: Real> LegParams<T> {
             ("viscous", self.viscous),
             ("coulomb", self.coulomb),
         ] {
-            for (joint, value) in widen(&coeffs).into_iter().enumerate() {
-                if !(value >= 0.0 && value.is_finite()) {
-                    return Err(LegError::NegativeCoefficient { name, joint, value });
+            for (joint, &value) in coeffs.iter().enumerate() {
+                if !(value >= zero && value.is_finite()) {
+                    return Err(LegError::NegativeCoefficient {
+                        name,
+                        joint,
+                        value: f(value),
+                    });
                 }
             }
         }
-        let ws = f(self.friction_smoothing);
-        if !(ws > 0.0 && ws.is_finite()) {
-            return Err(LegError::NonPositiveSmoothing { value: ws });
+        let ws = self.friction_smoothing;
+        if !(ws > zero && ws.is_finite()) {
+            return Err(LegError::NonPositiveSmoothing { value: f(ws) });
         }
         check_limits(&self.torque_limit, &self.joint_lower, &self.joint_upper)?;
         Ok(())
@@ -204,50 +214,49 @@ pub(crate) fn check_limits<T: Real>(
     lower: &Vector3<T>,
     upper: &Vector3<T>,
 ) -> Result<(), LegError> {
-    let joints = widen(torque)
-        .into_iter()
-        .zip(widen(lower).into_iter().zip(widen(upper)));
-    for (joint, (value, (lower, upper))) in joints.enumerate() {
-        if !(value > 0.0) {
-            return Err(LegError::NonPositiveTorqueLimit { joint, value });
+    for joint in 0..3 {
+        let (value, lower, upper) = (torque[joint], lower[joint], upper[joint]);
+        if !(value > T::zero()) {
+            return Err(LegError::NonPositiveTorqueLimit {
+                joint,
+                value: value.as_f64(),
+            });
         }
         if !(lower < upper) {
             return Err(LegError::InvalidJointLimits {
                 joint,
-                lower,
-                upper,
+                lower: lower.as_f64(),
+                upper: upper.as_f64(),
             });
         }
     }
     Ok(())
 }
 
-/// The components of `v` as `f64`, for validation and error messages.
-fn widen<T: Real>(v: &Vector3<T>) -> [f64; 3] {
-    [v.x.as_f64(), v.y.as_f64(), v.z.as_f64()]
-}
-
+/// Checks one link's principal moments of inertia (kg m², 3): each non-negative and finite,
+/// and none above the sum of the other two (the triangle inequality of a rigid body), with
+/// a relative slack of `max(1e-9, 4ε)` for moments rounded from a shape's formula (`ε` the
+/// type's machine epsilon; the sums are in `T`).
 fn check_inertia<T: Real>(name: &'static str, inertia: &Vector3<T>) -> Result<(), LegError> {
-    let i = [
-        inertia[0].as_f64(),
-        inertia[1].as_f64(),
-        inertia[2].as_f64(),
-    ];
-    for (axis, &value) in i.iter().enumerate() {
-        if !(value >= 0.0 && value.is_finite()) {
-            return Err(LegError::NegativeInertia { name, axis, value });
+    for (axis, &value) in inertia.iter().enumerate() {
+        if !(value >= T::zero() && value.is_finite()) {
+            return Err(LegError::NegativeInertia {
+                name,
+                axis,
+                value: value.as_f64(),
+            });
         }
     }
-    let total = i[0] + i[1] + i[2];
-    for (axis, &value) in i.iter().enumerate() {
+    let slack = lit::<T>(1e-9).max(lit::<T>(4.0) * T::default_epsilon());
+    let total = inertia.x + inertia.y + inertia.z;
+    for (axis, &value) in inertia.iter().enumerate() {
         let sum_of_others = total - value;
-        // A relative slack absorbs rounding in moments computed from shapes.
-        if value > sum_of_others * (1.0 + 1e-9) + f64::MIN_POSITIVE {
+        if value > sum_of_others * (T::one() + slack) + T::smallest_normal() {
             return Err(LegError::InertiaTriangle {
                 name,
                 axis,
-                value,
-                sum_of_others,
+                value: value.as_f64(),
+                sum_of_others: sum_of_others.as_f64(),
             });
         }
     }

@@ -67,14 +67,32 @@ pub trait Arithmetic:
 ///
 /// It adds to nalgebra's [`RealField`] the conversion of `f64` constants. Every sine and
 /// cosine the crate computes is accurate to `ε` absolute (`ε` = `T::EPSILON`, 2⁻⁵² for `f64`,
-/// 2⁻²³ for `f32`) for angles up to 1e5 rad (`f64`) or 8192 rad (`f32`), by the crate's own
-/// kernel; beyond, and for NaN or ±∞, by the platform's `sin` and `cos`.
+/// 2⁻²³ for `f32`) for angles up to 1e5 rad (`f64`) or any finite angle (`f32`), by the
+/// crate's own kernels; an `f64` angle beyond 1e5 rad goes to the platform's `sin` and
+/// `cos`. A NaN or ±∞ angle gives NaN.
 pub trait Real: RealField + Copy + sealed::Sealed {
     /// Converts an `f64` constant or parameter (rounding to nearest for `f32`).
     fn cast_f64(x: f64) -> Self;
 
     /// Converts to `f64` (exact).
     fn as_f64(self) -> f64;
+
+    /// The smallest positive normal value (`MIN_POSITIVE`).
+    #[doc(hidden)]
+    fn smallest_normal() -> Self;
+
+    /// The sign bit of [`Real::raw_bits`].
+    #[doc(hidden)]
+    const SIGN_BIT: u64;
+
+    /// The IEEE 754 bits, zero-extended.
+    #[doc(hidden)]
+    fn raw_bits(self) -> u64;
+
+    /// The exponent field plus one at its lowest bit: [`Real::SIGN_BIT`] is set in the
+    /// result exactly when the value is NaN or ±∞.
+    #[doc(hidden)]
+    fn exponent_carry(self) -> u64;
 }
 
 macro_rules! scalar {
@@ -88,6 +106,25 @@ macro_rules! scalar {
             #[inline(always)]
             fn as_f64(self) -> f64 {
                 self.into()
+            }
+
+            #[inline(always)]
+            fn smallest_normal() -> Self {
+                <$float>::MIN_POSITIVE
+            }
+
+            const SIGN_BIT: u64 = 1 << (<$bits>::BITS - 1);
+
+            #[inline(always)]
+            fn raw_bits(self) -> u64 {
+                self.to_bits().into()
+            }
+
+            #[inline(always)]
+            fn exponent_carry(self) -> u64 {
+                let exponent_lsb: $bits = 1 << (<$float>::MANTISSA_DIGITS - 1);
+                let exponent = self.to_bits() & (<$float>::INFINITY.to_bits());
+                (exponent + exponent_lsb).into()
             }
         }
 

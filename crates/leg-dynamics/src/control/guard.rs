@@ -52,14 +52,23 @@ impl<T: Real> Guard<T> {
 
     /// The guard of the module documentation around `law`.
     ///
-    /// The nominal path is branch-free but for one test: the law runs on the clamped
-    /// reference, and a single probe, [`sum_is_finite`] of the torque plus every input
-    /// (`q`, `q̇`, `q_d` as given, `q̇_d`, `q̈_d`), holds when every one of them is finite.
-    /// Only when it does not are they tested one by one, and the fault classified and the
-    /// fallback computed if one was not finite. Probing every input, rather than relying
-    /// on the torque to carry a non-finite input through, is what makes the guard sound
-    /// for any law: one that ignores `q` must still fault on a NaN `q`, and an infinite
-    /// `q_d` clamps to a finite limit.
+    /// The nominal path is two tests, one before the law and one after, each a single
+    /// branch on bits gathered without comparisons (a comparison on a Cortex-M4F costs
+    /// three instructions and a pipeline transfer):
+    ///
+    /// - before: the sum of every input (`q`, `q̇`, `q_d`, `q̇_d`, `q̈_d`) is finite, which
+    ///   holds when each of them is, and every `q_d − lower` and `upper − q_d` has a clear
+    ///   sign bit, which holds when each angle is within its limits. Otherwise
+    ///   [`Guard::admit`] tests the inputs one by one, answers a non-finite one with the
+    ///   fallback before the law runs (no trigonometry for a NaN), and clamps the
+    ///   reference.
+    /// - after: the torque's sum is finite and every `τ_max − |τ|` has a clear sign bit.
+    ///   Otherwise [`Guard::finish`] falls back for a non-finite torque or saturates.
+    ///
+    /// Both tests are conservative (a false alarm only takes the exact path): a sum that
+    /// overflows, or a `−0` margin, is sorted out there. Probing every input, rather than
+    /// relying on the torque to carry a non-finite input through, is what makes the guard
+    /// sound for any law: one that ignores `q` must still fault on a NaN `q`.
     #[inline(always)]
     fn run<L: ControlLaw<T>>(
         &self,
@@ -68,26 +77,88 @@ impl<T: Real> Guard<T> {
         reference: &JointReference<T>,
     ) -> ControlOutput<T> {
         let limits = &self.limits;
+        let inputs = (state.q + state.qd) + (reference.q + reference.qd) + reference.qdd;
+        let sum_bits = non_finite_bits(inputs.x + inputs.y + inputs.z);
+        let margin_bits = sign_bits(&[reference.q - limits.lower, limits.upper - reference.q]);
+        let admitted;
+        let (reference, reference_clamped) = if (sum_bits | margin_bits) == 0 {
+            (reference, false)
+        } else {
+            match self.admit(state, reference, sum_bits == 0) {
+                Ok((clamped, was_clamped)) => {
+                    admitted = clamped;
+                    (&admitted, was_clamped)
+                }
+                Err(fallback) => return fallback,
+            }
+        };
+        let torque = law.torque(state, reference);
+        let margin = limits.torque - torque.abs();
+        if (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) != 0 {
+            return self.finish(torque, state, reference_clamped);
+        }
+        ControlOutput {
+            torque,
+            fault: None,
+            saturated: false,
+            reference_clamped,
+        }
+    }
+
+    /// The exact test of the inputs, when the probe before the law was not clear: the
+    /// fallback if one is not finite, else the reference with its angles clamped into the
+    /// joint limits and whether that changed them. A finite sum of the inputs (`sum_finite`)
+    /// already proves each of them finite.
+    #[cold]
+    #[inline(never)]
+    fn admit(
+        &self,
+        state: &JointState<T>,
+        reference: &JointReference<T>,
+        sum_finite: bool,
+    ) -> Result<(JointReference<T>, bool), ControlOutput<T>> {
+        let limits = &self.limits;
+        let fault = if sum_finite {
+            None
+        } else if !finite(&[state.q, state.qd]) {
+            Some(Fault::NonFiniteState)
+        } else if !finite(&[reference.q, reference.qd, reference.qdd]) {
+            Some(Fault::NonFiniteReference)
+        } else {
+            None
+        };
+        if let Some(fault) = fault {
+            return Err(fallback(&self.damping, limits, &state.qd, fault));
+        }
         let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
-        let torque = law.torque(
-            state,
-            &JointReference {
+        Ok((
+            JointReference {
                 q: clamped_q,
                 ..*reference
             },
-        );
-        // A sum that overflows fails the probe too; the exact test behind it tells it
-        // apart. The inputs' sum does not wait for the law, only its last addition does.
-        let inputs = (state.q + state.qd) + (reference.q + reference.qd) + reference.qdd;
-        let probe_clear = sum_is_finite(&(inputs + torque));
-        if !probe_clear && !all_finite(state, reference, &torque) {
-            return fallback(&self.damping, limits, state, reference);
+            changed(&reference.q, &clamped_q),
+        ))
+    }
+
+    /// The exact test of the law's torque, when the probe after the law was not clear: the
+    /// fallback if it is not finite, else the torque saturated to `±τ_max`.
+    #[cold]
+    #[inline(never)]
+    fn finish(
+        &self,
+        torque: Vector3<T>,
+        state: &JointState<T>,
+        reference_clamped: bool,
+    ) -> ControlOutput<T> {
+        let limits = &self.limits;
+        if !finite(&[torque]) {
+            return fallback(&self.damping, limits, &state.qd, Fault::NonFiniteTorque);
         }
         let limit = &limits.torque;
         let saturated_torque = clamp(&torque, &(-limit), limit);
         ControlOutput {
             saturated: changed(&torque, &saturated_torque),
-            reference_clamped: changed(&reference.q, &clamped_q),
+            reference_clamped,
             torque: saturated_torque,
             fault: None,
         }
@@ -134,19 +205,36 @@ impl<T: Real, L: ControlLaw<T>> Controller<T> for Guarded<T, L> {
     }
 }
 
+/// Whether every component of `vectors` is finite (exactly): an exponent field of all ones
+/// carries into the sign bit when one is added to its lowest bit, so one OR over the
+/// components and one test decide, with no float comparison.
 #[inline(always)]
-fn finite<T: Real>(v: &Vector3<T>) -> bool {
-    v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
+fn finite<T: Real, const N: usize>(vectors: &[Vector3<T>; N]) -> bool {
+    let mut carries = 0;
+    for v in vectors {
+        carries |= v.x.exponent_carry() | v.y.exponent_carry() | v.z.exponent_carry();
+    }
+    carries & T::SIGN_BIT == 0
 }
 
-/// Whether the sum of the components of `v` is finite, by `x − x`: zero for a finite `x`,
-/// NaN otherwise. A sum with a NaN or an infinity in it is not finite (nor is one that
-/// overflows), so one comparison covers every component.
+/// Zero if `x` is finite, else non-zero: `x − x` is `+0` for a finite `x` and NaN
+/// otherwise. (A sum that overflows is not finite either: a conservative probe.)
 #[inline(always)]
-#[allow(clippy::eq_op)] // x − x is the point: 0 or NaN
-fn sum_is_finite<T: Real>(v: &Vector3<T>) -> bool {
-    let sum = v.x + v.y + v.z;
-    sum - sum == T::zero()
+#[allow(clippy::eq_op)] // x − x is the point: +0 or NaN
+fn non_finite_bits<T: Real>(x: T) -> u64 {
+    (x - x).raw_bits()
+}
+
+/// The OR of the sign bits of every component of `margins`: zero when each is `+0`, positive
+/// or a NaN without its sign (which [`non_finite_bits`] of a sum catches). Gathered by OR,
+/// with no float comparison.
+#[inline(always)]
+fn sign_bits<T: Real, const N: usize>(margins: &[Vector3<T>; N]) -> u64 {
+    let mut signs = 0;
+    for m in margins {
+        signs |= m.x.raw_bits() | m.y.raw_bits() | m.z.raw_bits();
+    }
+    signs & T::SIGN_BIT
 }
 
 /// Clamps each component of `v` to `[lower, upper]`; a NaN stays NaN.
@@ -175,48 +263,21 @@ fn changed<T: Real>(before: &Vector3<T>, after: &Vector3<T>) -> bool {
     d.x.abs() + d.y.abs() + d.z.abs() > T::zero()
 }
 
-/// Whether every measured and reference component and the torque are finite: the exact
-/// test, run only when the probe was not clear (inline: a call would make the nominal path
-/// save registers for it).
-#[inline(always)]
-fn all_finite<T: Real>(
-    state: &JointState<T>,
-    reference: &JointReference<T>,
-    torque: &Vector3<T>,
-) -> bool {
-    finite(&state.q)
-        & finite(&state.qd)
-        & finite(&reference.q)
-        & finite(&reference.qd)
-        & finite(&reference.qdd)
-        & finite(torque)
-}
-
-/// The safe output for a step whose inputs or torque were not all finite.
+/// The safe output of a step with `fault`: pure damping `−b ⊙ q̇` within `±τ_max` for a
+/// finite `q̇`, else zero torque.
 #[cold]
 #[inline(never)]
 fn fallback<T: Real>(
     damping: &Vector3<T>,
     limits: &Limits<T>,
-    state: &JointState<T>,
-    reference: &JointReference<T>,
+    qd: &Vector3<T>,
+    fault: Fault,
 ) -> ControlOutput<T> {
-    let fault = if !(finite(&state.q) & finite(&state.qd)) {
-        Fault::NonFiniteState
-    } else if !(finite(&reference.q) & finite(&reference.qd) & finite(&reference.qdd)) {
-        Fault::NonFiniteReference
-    } else {
-        Fault::NonFiniteTorque
-    };
-    let torque = if finite(&state.qd) {
-        let limit = &limits.torque;
-        clamp(&(-damping.component_mul(&state.qd)), &(-limit), limit)
-    } else {
-        Vector3::zeros()
-    };
+    let damped = -damping.component_mul(qd);
     // Pure damping can itself overflow (|b q̇| beyond the float range with no torque limit).
-    let torque = if finite(&torque) {
-        torque
+    let torque = if finite(&[damped]) {
+        let limit = &limits.torque;
+        clamp(&damped, &(-limit), limit)
     } else {
         Vector3::zeros()
     };

@@ -46,9 +46,11 @@
 //! form. (A damping fallback that itself overflows, `|b q̇|` beyond the float range, gives
 //! zero torque.)
 //!
-//! The law runs before the tests, on whatever it is given, so that the nominal path is
-//! the law and one comparison: [`ControlLaw::torque`] must not panic on non-finite input
-//! (its result is then discarded).
+//! The inputs are tested before the law runs, so a law only ever sees finite inputs, and a
+//! NaN or infinite input is answered without evaluating it (no trigonometry, no solve): the
+//! faulted step costs less than a nominal one. The nominal path is the law and two
+//! branch-on-bits tests, one on the inputs' sum and the reference's margins to its limits,
+//! one on the torque's sum and its margins to `τ_max`.
 //!
 //! # A law of your own
 //!
@@ -262,11 +264,10 @@ pub trait Controller<T: Real> {
 /// A bare control law: the torque `u(q, q̇, q_d, q̇_d, q̈_d)` (N m, 3) of an equation, with
 /// no guard. Wrap it in [`Guarded`] to make a [`Controller`].
 ///
-/// The reference it receives has its angles already clamped into the joint limits of the
-/// guard. Its inputs may hold NaNs or infinities (the guard tests them after the law, to
-/// keep the nominal path short), and it may return anything for any input, NaN included:
-/// the guard classifies and replaces a non-finite result. It must not panic, though, and
-/// should not allocate, for the step to keep those promises.
+/// The guard calls it with finite inputs only, the reference's angles within the joint
+/// limits of the guard. It may return anything, NaN included: the guard classifies and
+/// replaces a non-finite result. It must not panic, though, and should not allocate, for
+/// the step to keep those promises.
 ///
 /// Closures `Fn(&JointState<T>, &JointReference<T>) -> Vector3<T>` are laws.
 pub trait ControlLaw<T: Real> {
