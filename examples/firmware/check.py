@@ -12,8 +12,10 @@ Standard library only. From examples/firmware (run.sh calls it):
    instruction counts included. Runs each one-controller image, which must exit 0.
 3. Checks the closed-loop trajectories against leg-sim's f64 runs of the same scenarios
    (|Δq| ≤ 1e-3 rad at every streamed sample), the guard's answers to the injected inputs,
-   the calibration of the instruction counter, and the images' symbols (no allocator, no
-   panic machinery in the one-controller images).
+   the calibration of the instruction counter, the worst case (no injected input costs more
+   than 2× an operation's nominal count), and the images: no allocator, no libm
+   trigonometry, no panic machinery in the one-controller images, the computed-torque
+   image's `.text` within 10 KB.
 4. Writes the tables of BENCHMARKS.md's firmware section to target/firmware-report.md.
 
 The reference runs use the leg-sim binary named by $LEG_SIM, else one built here with
@@ -551,6 +553,11 @@ def check_counts(checks: Checks, out: str) -> dict:
         table[op] = row
     sane = all(0 < r["min"] <= r["nominal"] <= r["max"] < 100_000 for r in table.values())
     checks.check(sane, "counts are positive and ordered (min ≤ mean ≤ max)", "")
+    # The counts are deterministic, so the bound is a check, not a measurement to eyeball.
+    over = {op: f"{max(r['injected'].values())} against {r['max']}" for op, r in table.items()
+            if max(r["injected"].values()) > TARGET_WORST_RATIO * r["max"]}
+    checks.check(not over, f"no injected input costs more than {TARGET_WORST_RATIO:g}× nominal, "
+                 "for every operation and controller", str(over))
     (_, stack), = lines_of(out, "stack")
     (_, objects), = lines_of(out, "sizes")
     return {
@@ -586,6 +593,9 @@ def check_images(checks: Checks) -> dict:
                 all(theirs.get(s, 0) == n for s, n in sizes[name].items()),
                 f"{name}: the ELF parser agrees with llvm-size", f"{theirs} against {sizes[name]}",
             )
+    ct = sizes["image-computed-torque"][".text"]
+    checks.check(ct <= TARGET_CT_TEXT_BYTES,
+                 f"image-computed-torque: .text within {TARGET_CT_TEXT_BYTES} bytes", f"{ct} bytes")
     return sizes
 
 

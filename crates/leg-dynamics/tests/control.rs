@@ -385,6 +385,52 @@ fn user_laws_on_finite_input() {
     assert_eq!(c.law().0, Vector3::new(0.1, -0.2, 0.3));
 }
 
+/// A law is called on finite inputs only: a non-finite input is answered before it runs,
+/// and every input it does see is finite, on the nominal path and on the clamping one.
+#[test]
+fn a_law_never_sees_a_non_finite_input() {
+    use core::cell::Cell;
+    let leg = limited_leg(5.0);
+    let guard = Guard::new(Limits::of(&leg), Vector3::repeat(0.1)).unwrap();
+    let calls = Cell::new(0u32);
+    let spy = Guarded::from_parts(
+        |s: &JointState<f64>, r: &JointReference<f64>| {
+            calls.set(calls.get() + 1);
+            let all = [s.q, s.qd, r.q, r.qd, r.qdd];
+            assert!(
+                all.iter().all(|v| v.iter().all(|x| x.is_finite())),
+                "{s:?} {r:?}"
+            );
+            Vector3::zeros()
+        },
+        guard,
+    );
+    let state = JointState {
+        q: Vector3::new(0.1, 0.2, 1.0),
+        qd: Vector3::new(1.0, 0.5, -1.0),
+    };
+    let reference = JointReference::hold(Vector3::new(0.0, 0.3, 0.9));
+    for input in 0..5 {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (mut s, mut r) = (state, reference);
+            let slot = [&mut s.q, &mut s.qd, &mut r.q, &mut r.qd, &mut r.qdd];
+            slot.into_iter().nth(input).unwrap()[1] = bad;
+            assert!(spy.torque(&s, &r).fault.is_some());
+        }
+    }
+    assert_eq!(calls.get(), 0, "the law ran on a non-finite input");
+    // Finite inputs reach it, beyond the limits (clamped) and with an overflowing sum too.
+    let far = JointReference::hold(Vector3::new(0.0, 1e300, -1e300));
+    let huge = JointState {
+        q: Vector3::repeat(f64::MAX),
+        qd: Vector3::repeat(f64::MAX),
+    };
+    for (s, r) in [(state, reference), (state, far), (huge, reference)] {
+        assert!(spy.torque(&s, &r).fault.is_none());
+    }
+    assert_eq!(calls.get(), 3);
+}
+
 /// The reference a law receives has its angles clamped into the joint limits.
 #[test]
 fn a_law_sees_the_reference_clamped() {

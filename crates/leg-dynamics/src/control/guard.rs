@@ -80,28 +80,55 @@ impl<T: Real> Guard<T> {
         let inputs = (state.q + state.qd) + (reference.q + reference.qd) + reference.qdd;
         let sum_bits = non_finite_bits(inputs.x + inputs.y + inputs.z);
         let margin_bits = sign_bits(&[reference.q - limits.lower, limits.upper - reference.q]);
-        let admitted;
-        let (reference, reference_clamped) = if (sum_bits | margin_bits) == 0 {
-            (reference, false)
-        } else {
-            match self.admit(state, reference, sum_bits == 0) {
-                Ok((clamped, was_clamped)) => {
-                    admitted = clamped;
-                    (&admitted, was_clamped)
-                }
-                Err(fallback) => return fallback,
-            }
-        };
+        if (sum_bits | margin_bits) != 0 {
+            return self.run_exact(law, state, reference, sum_bits == 0);
+        }
         let torque = law.torque(state, reference);
-        let margin = limits.torque - torque.abs();
-        if (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) != 0 {
-            return self.finish(torque, state, reference_clamped);
+        if !self.torque_clear(&torque) {
+            return self.finish(torque, state, false);
         }
         ControlOutput {
             torque,
             fault: None,
             saturated: false,
-            reference_clamped,
+            reference_clamped: false,
+        }
+    }
+
+    /// The probe after the law: the torque's sum is finite and each `τ_max − |τ|` has a
+    /// clear sign bit (then it needs no saturation).
+    #[inline(always)]
+    fn torque_clear(&self, torque: &Vector3<T>) -> bool {
+        let margin = self.limits.torque - torque.abs();
+        (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) == 0
+    }
+
+    /// The step when the probe before the law was not clear: [`Guard::admit`], then the
+    /// law on the clamped reference and [`Guard::finish`]. Out of line, with its own copy
+    /// of the law, so that the nominal path keeps nothing alive across a call.
+    #[cold]
+    #[inline(never)]
+    fn run_exact<L: ControlLaw<T>>(
+        &self,
+        law: &L,
+        state: &JointState<T>,
+        reference: &JointReference<T>,
+        sum_finite: bool,
+    ) -> ControlOutput<T> {
+        match self.admit(state, reference, sum_finite) {
+            Ok((clamped, reference_clamped)) => {
+                let torque = law.torque(state, &clamped);
+                if !self.torque_clear(&torque) {
+                    return self.finish(torque, state, reference_clamped);
+                }
+                ControlOutput {
+                    torque,
+                    fault: None,
+                    saturated: false,
+                    reference_clamped,
+                }
+            }
+            Err(fallback) => fallback,
         }
     }
 
@@ -109,8 +136,7 @@ impl<T: Real> Guard<T> {
     /// fallback if one is not finite, else the reference with its angles clamped into the
     /// joint limits and whether that changed them. A finite sum of the inputs (`sum_finite`)
     /// already proves each of them finite.
-    #[cold]
-    #[inline(never)]
+    #[inline(always)]
     fn admit(
         &self,
         state: &JointState<T>,
@@ -140,8 +166,8 @@ impl<T: Real> Guard<T> {
         ))
     }
 
-    /// The exact test of the law's torque, when the probe after the law was not clear: the
-    /// fallback if it is not finite, else the torque saturated to `±τ_max`.
+    /// The exact test of the law's torque: the fallback if it is not finite, else the
+    /// torque saturated to `±τ_max`.
     #[cold]
     #[inline(never)]
     fn finish(
