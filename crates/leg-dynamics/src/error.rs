@@ -116,6 +116,33 @@ pub enum LegError {
         /// The offending ω (rad/s).
         value: f64,
     },
+    /// The mass matrix is not safely invertible at every configuration: a lower bound of
+    /// one block's least eigenvalue is not positive, or the bound on the condition number
+    /// exceeds [`crate::bounds::max_condition`] (see [`crate::bounds`]).
+    IllConditionedMassMatrix {
+        /// `"yaw"` (D11) or `"pitch"` (the block of D22, D23, D33).
+        block: &'static str,
+        /// The lower bound of that block's least eigenvalue over all q (kg m²).
+        lambda_min: f64,
+        /// The upper bound of D's largest eigenvalue over all q (kg m²).
+        lambda_max: f64,
+        /// The largest accepted condition number.
+        limit: f64,
+        /// The parameters that make up that block.
+        fields: &'static str,
+    },
+    /// A bound of the dynamics over all configurations exceeds the documented magnitude
+    /// (see [`crate::bounds`]).
+    DynamicsOutOfRange {
+        /// What is bounded, with its unit.
+        quantity: &'static str,
+        /// The bound (NaN or ∞ if it overflows).
+        bound: f64,
+        /// The largest accepted bound.
+        limit: f64,
+        /// The field behind the bound's largest term.
+        name: &'static str,
+    },
 }
 
 impl fmt::Display for LegError {
@@ -188,6 +215,25 @@ impl fmt::Display for LegError {
             Self::InvalidGain { name, joint, value } => write!(
                 f,
                 "{name}[{joint}] must be finite and non-negative (kp positive), got {value}"
+            ),
+            Self::IllConditionedMassMatrix {
+                block,
+                lambda_min,
+                lambda_max,
+                limit,
+                fields,
+            } => write!(
+                f,
+                "the mass matrix's {block} block is singular or ill-conditioned at some configuration: least eigenvalue bound {lambda_min} kg m^2 against a largest of {lambda_max} (condition limit {limit}); check {fields}"
+            ),
+            Self::DynamicsOutOfRange {
+                quantity,
+                bound,
+                limit,
+                name,
+            } => write!(
+                f,
+                "{name} makes the {quantity} reach {bound} at some configuration, beyond the limit {limit}"
             ),
             Self::InvalidBandwidth { value } => write!(
                 f,

@@ -131,13 +131,18 @@ pub(crate) struct Coefficients<T, M = bool> {
 }
 
 impl<T: Real> Leg<T> {
-    /// Validates `params` and precomputes the model's constants.
+    /// Validates `params`, precomputes the model's constants and checks that the dynamics
+    /// they give are sound at every configuration (see [`crate::bounds`]): D positive
+    /// definite and well conditioned, D and G within documented magnitudes.
     ///
     /// # Errors
-    /// The [`LegError`] of [`LegParams::validate`].
+    /// The [`LegError`] of [`LegParams::validate`], or
+    /// [`LegError::IllConditionedMassMatrix`] or [`LegError::DynamicsOutOfRange`].
     pub fn new(params: LegParams<T>) -> Result<Self, LegError> {
         params.validate()?;
-        Ok(Self::from_validated(params))
+        let leg = Self::from_validated(params);
+        crate::bounds::check_dynamics(&leg.params, &leg.k)?;
+        Ok(leg)
     }
 
     /// The paper's leg, [`LegParams::paper_default`] (whose validity a test checks).

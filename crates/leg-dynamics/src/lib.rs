@@ -22,6 +22,7 @@
 //!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
 //!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
 //!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
+//! - [`bounds`]: what `Leg::new` proves of the dynamics at every configuration.
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
 //!   lane bit for bit its scalar call.
@@ -63,6 +64,7 @@ compile_error!("leg-dynamics needs a float library: enable the `std` or the `lib
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod bounds;
 mod configuration;
 pub mod control;
 mod coriolis;
@@ -79,6 +81,7 @@ mod params;
 mod scalar;
 mod trig;
 
+pub use bounds::DynamicsBounds;
 pub use configuration::Configuration;
 pub use error::LegError;
 pub use kinematics::KneeBend;

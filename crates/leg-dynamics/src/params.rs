@@ -179,7 +179,8 @@ impl<T: Real> LegParams<T> {
             }
         }
         let ws = self.friction_smoothing;
-        if !(ws > zero && ws.is_finite()) {
+        // 1/ω_s must be finite too: the friction law divides by it.
+        if !(ws > zero && ws.is_finite() && (T::one() / ws).is_finite()) {
             return Err(LegError::NonPositiveSmoothing { value: f(ws) });
         }
         check_limits(&self.torque_limit, &self.joint_lower, &self.joint_upper)?;

@@ -159,14 +159,15 @@ pub fn level_leg() -> impl Strategy<Value = Leg<f64>> {
 
 /// Legs at the edges of the friction model that are still valid: Coulomb coefficients of
 /// `±0` (no Coulomb friction, whatever the sign of zero), viscous friction or none, and a
-/// smoothing speed `ω_s` so small (subnormal in f64 or in f32) that `1/ω_s` is huge or
-/// infinite and `q̇/ω_s` at rest is NaN.
+/// smoothing speed `ω_s` so small that `1/ω_s` is huge (1e40, 1e300: in f32 the first is
+/// subnormal and the second zero, so those legs do not convert; a `1/ω_s` that overflows
+/// is refused).
 pub fn edge_friction_leg() -> impl Strategy<Value = Leg<f64>> {
     (
         prop_oneof![leg(), level_leg()],
         [any::<bool>(), any::<bool>(), any::<bool>()],
         prop_oneof![Just(Vector3::zeros()), vec3(0.001..0.05)],
-        prop_oneof![Just(0.01), Just(1e-40), Just(1e-310)],
+        prop_oneof![Just(0.01), Just(1e-40), Just(1e-300)],
     )
         .prop_map(|(leg, negative, viscous, smoothing)| {
             let params = LegParams {
