@@ -92,3 +92,11 @@ pub use params::{LegParams, bar_inertia};
 pub use scalar::Real;
 
 pub use nalgebra;
+
+/// Deserialising exactly three elements (`[E; 3]` that refuses a fourth), for the other
+/// crates of the workspace; not part of the API.
+#[cfg(feature = "serde")]
+#[doc(hidden)]
+pub mod serde_support {
+    pub use crate::params::three::array as exactly_three;
+}

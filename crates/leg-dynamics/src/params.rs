@@ -52,18 +52,25 @@ pub struct LegParams<T> {
     /// Mass of link 3 (kg).
     pub m3: T,
     /// Principal moments `(Ixx, Iyy, Izz)` of link 1 about its centre of mass (kg m²).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub inertia1: Vector3<T>,
     /// Principal moments of link 2 about its centre of mass (kg m²).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub inertia2: Vector3<T>,
     /// Principal moments of link 3 about its centre of mass (kg m²).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub inertia3: Vector3<T>,
     /// Gravitational acceleration in H (m/s²); `(0, 0, 9.81)` for a level body.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub gravity: Vector3<T>,
     /// Reflected rotor inertia `N² J_m` per joint (kg m²), added to D's diagonal.
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub armature: Vector3<T>,
     /// Viscous friction coefficient `b` per joint (N m s/rad).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub viscous: Vector3<T>,
     /// Coulomb friction torque `f_c` per joint (N m).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub coulomb: Vector3<T>,
     /// Speed `ω_s` (rad/s) of the smooth Coulomb model `f_c tanh(q̇/ω_s)`.
     pub friction_smoothing: T,
@@ -74,8 +81,10 @@ pub struct LegParams<T> {
     )]
     pub torque_limit: Vector3<T>,
     /// Lower joint limit per joint (rad).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub joint_lower: Vector3<T>,
     /// Upper joint limit per joint (rad).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "three::vector"))]
     pub joint_upper: Vector3<T>,
 }
 
@@ -201,10 +210,62 @@ mod unlimited_as_null {
         D: Deserializer<'de>,
         T: Real + Deserialize<'de>,
     {
-        let limits = <[Option<T>; 3]>::deserialize(deserializer)?;
+        let limits: [Option<T>; 3] = super::three::array(deserializer)?;
         Ok(Vector3::from(
             limits.map(|x| x.unwrap_or_else(|| lit(f64::INFINITY))),
         ))
+    }
+}
+
+/// Exactly three elements: serde's fixed-size arrays stop reading after the third and
+/// leave any further element unchecked; this reads them all and refuses a fourth.
+#[cfg(feature = "serde")]
+pub(crate) mod three {
+    use core::fmt;
+    use core::marker::PhantomData;
+
+    use nalgebra::Vector3;
+    use serde::de::{Error, IgnoredAny, SeqAccess, Visitor};
+    use serde::{Deserialize, Deserializer};
+
+    use crate::scalar::Real;
+
+    pub(crate) fn vector<'de, D, T>(deserializer: D) -> Result<Vector3<T>, D::Error>
+    where
+        D: Deserializer<'de>,
+        T: Real + Deserialize<'de>,
+    {
+        array(deserializer).map(Vector3::from)
+    }
+
+    /// `[E; 3]` from a sequence of exactly three elements.
+    pub fn array<'de, D, E>(deserializer: D) -> Result<[E; 3], D::Error>
+    where
+        D: Deserializer<'de>,
+        E: Deserialize<'de>,
+    {
+        struct Three<E>(PhantomData<E>);
+        impl<'de, E: Deserialize<'de>> Visitor<'de> for Three<E> {
+            type Value = [E; 3];
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an array of 3 numbers")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[E; 3], A::Error> {
+                let missing = |n: usize| A::Error::invalid_length(n, &"an array of 3 numbers");
+                let x = seq.next_element()?.ok_or_else(|| missing(0))?;
+                let y = seq.next_element()?.ok_or_else(|| missing(1))?;
+                let z = seq.next_element()?.ok_or_else(|| missing(2))?;
+                let mut len = 3;
+                while seq.next_element::<IgnoredAny>()?.is_some() {
+                    len += 1;
+                }
+                if len > 3 {
+                    return Err(missing(len));
+                }
+                Ok([x, y, z])
+            }
+        }
+        deserializer.deserialize_seq(Three(PhantomData))
     }
 }
 

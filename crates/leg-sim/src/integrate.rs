@@ -199,7 +199,7 @@ impl Plant<'_> {
             10.0,
             period,
             0.0,
-            100_000,
+            crate::simulate::DORMAND_PRINCE_MAX_STEPS,
             1000,
             ode_solvers::OutputType::Sparse,
         );

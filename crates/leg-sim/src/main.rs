@@ -20,7 +20,7 @@ use leg_sim::{LoopConfig, paper_study};
     name = "leg-sim",
     version,
     about,
-    after_help = "Examples:\n  leg-sim reproduce --out out/study\n  leg-sim simulate scenarios/paper_manoeuvre2_step1.toml --out run.csv\n  leg-sim montecarlo --samples 1000 --seed 2007 --out out/mc\n\nAngles are in degrees in files people write (scenarios, waypoint CSVs, outputs) and radians in the library."
+    after_help = "Examples:\n  leg-sim reproduce --out out/study\n  leg-sim simulate scenarios/paper_manoeuvre2_step1.toml --out run.csv\n  leg-sim montecarlo --samples 1000 --seed 2007 --out out/mc\n\nExit codes: 0 done, 1 a run that failed (diverged, or a file that could not be written), 2 bad input.\n\nAngles are in degrees in files people write (scenarios, waypoint CSVs, outputs) and radians in the library."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -61,8 +61,8 @@ enum Command {
     /// link thickness, masses) and report the mean and 5th/95th percentiles of each result.
     /// Writes montecarlo.json and montecarlo.md.
     Montecarlo {
-        /// Number of sampled legs.
-        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Number of sampled legs (at most 100 000: each runs the whole study).
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=montecarlo::MAX_SAMPLES as u64))]
         samples: u64,
         /// Seed: the same seed gives the same results, bit for bit, on any number of threads.
         #[arg(long, default_value_t = 2007)]
@@ -76,33 +76,46 @@ enum Command {
     },
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+/// Why a command failed: bad input (exit 2) or a failure while running it (exit 1).
+enum Failure {
+    /// A scenario, argument or parameter that is wrong: exit code 2.
+    Input(String),
+    /// A run that diverged, or a file that could not be written: exit code 1.
+    Run(String),
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    use Failure::{Input, Run};
     let config = LoopConfig::default();
     let gains = PdGains::paper_default();
     let leg = Leg::paper_default();
     match cli.command {
         Command::Reproduce { out } => {
+            // A folder that cannot be written fails now, not after the study.
+            drop(output::Staging::new(&out).map_err(|e| Run(e.to_string()))?);
             eprintln!("running the paper's study: 3 manoeuvres x 2 steps x 2 models ...");
             let study = paper_study(&leg, &gains, config);
             let timing = measure_forward_dynamics(&leg);
-            output::write_study(&out, &study, Some(&timing)).map_err(|e| e.to_string())?;
+            output::write_study(&out, &study, Some(&timing)).map_err(|e| Run(e.to_string()))?;
             print!("{}", markdown::summary(&study.summary(), Some(&timing)));
             eprintln!("wrote {}", out.display());
         }
         Command::Controllers { out } => {
+            drop(output::Staging::new(&out).map_err(|e| Run(e.to_string()))?);
             eprintln!("comparing 7 controllers on 4 tasks ...");
             let (comparison, timing) =
-                compare_controllers(&leg, config).map_err(|e| e.to_string())?;
+                compare_controllers(&leg, config).map_err(|e| Run(e.to_string()))?;
             output::write_controllers(&out, &comparison, Some(&timing))
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| Run(e.to_string()))?;
             print!("{}", markdown::controllers(&comparison, Some(&timing)));
             eprintln!("wrote {}", out.display());
         }
         Command::Simulate { scenario, out } => {
             let run = Scenario::from_file(&scenario)
-                .map_err(|e| format!("{}: {e}", scenario.display()))?
-                .run();
-            output::write_trajectory_csv(&out, &run).map_err(|e| e.to_string())?;
+                .map_err(|e| Input(format!("{}: {e}", scenario.display())))?
+                .run()
+                .map_err(|e| Run(format!("{}: {e}", scenario.display())))?;
+            output::write_trajectory_csv(&out, &run).map_err(|e| Run(e.to_string()))?;
             eprintln!("wrote {} ({} samples)", out.display(), run.t.len());
         }
         Command::Montecarlo {
@@ -117,11 +130,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 Spread::Uniform
             };
             let samples = usize::try_from(samples)
-                .map_err(|_| format!("--samples {samples} is too large"))?;
+                .map_err(|_| Input(format!("--samples {samples} is too large")))?;
+            drop(output::Staging::new(&out).map_err(|e| Run(e.to_string()))?);
             let bar = montecarlo::progress_bar(samples);
             let mc = montecarlo::run(samples, seed, spread, &gains, config, bar)
-                .map_err(|(i, e)| format!("sample {i} drew an invalid leg: {e}"))?;
-            output::write_monte_carlo(&out, &mc).map_err(|e| e.to_string())?;
+                .map_err(|(i, e)| Run(format!("sample {i} drew an invalid leg: {e}")))?;
+            output::write_monte_carlo(&out, &mc).map_err(|e| Run(e.to_string()))?;
             print!("{}", markdown::monte_carlo(&mc.summary()));
             eprintln!("wrote {}", out.display());
         }
@@ -140,9 +154,13 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Input(message)) => {
             eprintln!("leg-sim: {message}");
             ExitCode::from(2)
+        }
+        Err(Failure::Run(message)) => {
+            eprintln!("leg-sim: {message}");
+            ExitCode::from(1)
         }
     }
 }

@@ -38,9 +38,14 @@ pub fn pd_equilibrium(
     None
 }
 
+/// The longest settling run (s): [`settle`] gives up after this many seconds of simulated
+/// time. Its cost is that of a run this long ([`LoopConfig::ticks`] checks it).
+pub const MAX_SETTLE_DURATION: f64 = 30.0;
+
 /// The leg at rest under `controller` holding `q_d`: started at rest at `start` and run in
 /// 0.1 s chunks until still (‖q̇‖∞ < 1e-10 rad/s, no angle moving by 1e-12 rad over a chunk),
-/// at most 30 s. A start at the analytic rest point (see [`rest_point`]) only shortens the
+/// at most [`MAX_SETTLE_DURATION`]. A chunk that diverges ends the settling with its last
+/// sample. A start at the analytic rest point (see [`rest_point`]) only shortens the
 /// run.
 pub fn settle<C: Controller<f64>>(
     plant: &Plant<'_>,
@@ -67,7 +72,8 @@ pub fn settle_lanes<C: Controller<f64>, const N: usize>(
     let mut still = [false; N];
     let references = q_d.map(JointReference::hold);
     let ticks = (0.1 * config.rate).round().max(1.0) as usize;
-    for _ in 0..300 {
+    let chunks = (MAX_SETTLE_DURATION / 0.1).round() as usize;
+    for _ in 0..chunks {
         let runs = simulate_lanes(plants, controller, |_, _| references, states, ticks, config);
         for ((state, still), run) in states.iter_mut().zip(&mut still).zip(&runs) {
             if *still {
@@ -77,6 +83,12 @@ pub fn settle_lanes<C: Controller<f64>, const N: usize>(
                 *still = true;
                 continue;
             };
+            if run.stopped.is_some() {
+                // Diverged (or out of memory): stop here, the run that follows reports it.
+                *still = true;
+                *state = end;
+                continue;
+            }
             *still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
             *state = end;
         }

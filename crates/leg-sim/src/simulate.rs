@@ -6,9 +6,30 @@ use leg_dynamics::nalgebra::Vector3;
 
 use crate::integrate::{Integrator, Plant, PlantLanes, State};
 
-/// The most control ticks one run may have (10⁸: a day at 1 kHz), so that a mistyped
-/// duration is an error rather than an allocation the machine cannot make.
-pub const MAX_TICKS: usize = 100_000_000;
+/// The most control ticks one run may have (10⁶: 16 min at 1 kHz; its trajectory is about
+/// 100 MB), so that a mistyped duration is an error rather than an allocation the machine
+/// cannot make.
+pub const MAX_TICKS: usize = 1_000_000;
+
+/// The most integration steps one run may take: ticks × substeps (a Dormand–Prince tick
+/// counts as [`DORMAND_PRINCE_MAX_STEPS`], its most). At 10⁸ the longest run is seconds of
+/// work (about 80 ns per RK4 step), not hours.
+pub const MAX_STEPS: f64 = 1e8;
+
+/// The most steps Dormand–Prince may take over one control period before it gives up
+/// (the state then stops the run as non-finite).
+pub const DORMAND_PRINCE_MAX_STEPS: u32 = 1000;
+
+/// The control rates a loop may run at (Hz): 10⁻³ to 10⁷.
+pub const RATE_RANGE: (f64, f64) = (1e-3, 1e7);
+
+/// The most substeps of a fixed-step integrator per control period.
+pub const MAX_SUBSTEPS: u32 = 10_000;
+
+/// The envelope a simulated state must stay in: every angle within ±10⁴ rad and every
+/// speed within ±10⁴ rad/s (and finite). A run that leaves it stops there
+/// ([`Trajectory::stopped`]).
+pub const MAX_STATE: f64 = 1e4;
 
 /// Timing of the loop. Build it with [`LoopConfig::new`], which checks it; a run's length
 /// from its duration with [`LoopConfig::ticks`].
@@ -33,13 +54,16 @@ impl Default for LoopConfig {
 /// Why a loop's timing or a run's length is rejected.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LoopError {
-    /// The control rate (Hz) is not positive and finite.
+    /// The control rate (Hz) is outside [`RATE_RANGE`] (or NaN).
     Rate {
         /// The rate given (Hz).
         rate: f64,
     },
-    /// A fixed-step integrator with no substeps.
-    Substeps,
+    /// A fixed-step integrator with no substeps, or more than [`MAX_SUBSTEPS`].
+    Substeps {
+        /// The substeps given.
+        substeps: u32,
+    },
     /// A Dormand–Prince tolerance that is not positive and finite.
     Tolerance {
         /// `"rtol"` or `"atol"`.
@@ -57,6 +81,11 @@ pub enum LoopError {
         /// `duration × rate`.
         ticks: f64,
     },
+    /// A run of more than [`MAX_STEPS`] integration steps.
+    TooMuchWork {
+        /// Ticks × steps per tick.
+        steps: f64,
+    },
 }
 
 impl core::fmt::Display for LoopError {
@@ -64,9 +93,12 @@ impl core::fmt::Display for LoopError {
         match *self {
             Self::Rate { rate } => write!(
                 f,
-                "the rate must be a positive, finite number of Hz, got {rate}"
+                "the rate must be within [{}, {}] Hz, got {rate}",
+                RATE_RANGE.0, RATE_RANGE.1
             ),
-            Self::Substeps => f.write_str("substeps must be at least 1"),
+            Self::Substeps { substeps } => {
+                write!(f, "substeps must be 1 to {MAX_SUBSTEPS}, got {substeps}")
+            }
             Self::Tolerance { name, value } => {
                 write!(f, "{name} must be a positive, finite number, got {value}")
             }
@@ -77,6 +109,10 @@ impl core::fmt::Display for LoopError {
             Self::TooLong { ticks } => write!(
                 f,
                 "duration × rate = {ticks} ticks is more than the {MAX_TICKS} a run may have"
+            ),
+            Self::TooMuchWork { steps } => write!(
+                f,
+                "ticks × integration steps per tick = {steps} is more than the {MAX_STEPS} a run may take (fewer substeps, a lower rate or a shorter run)"
             ),
         }
     }
@@ -93,13 +129,13 @@ impl LoopConfig {
     /// [`LoopError::Tolerance`] for a Dormand–Prince tolerance that is not positive and
     /// finite.
     pub fn new(rate: f64, integrator: Integrator) -> Result<Self, LoopError> {
-        if !(rate > 0.0 && rate.is_finite()) {
+        if !(rate >= RATE_RANGE.0 && rate <= RATE_RANGE.1) {
             return Err(LoopError::Rate { rate });
         }
         match integrator {
             Integrator::Rk4 { substeps } | Integrator::SemiImplicitEuler { substeps } => {
-                if substeps == 0 {
-                    return Err(LoopError::Substeps);
+                if !(1..=MAX_SUBSTEPS).contains(&substeps) {
+                    return Err(LoopError::Substeps { substeps });
                 }
             }
             Integrator::DormandPrince { rtol, atol } => {
@@ -118,12 +154,21 @@ impl LoopConfig {
         1.0 / self.rate
     }
 
+    /// The most integration steps one control period may take.
+    pub fn steps_per_tick(&self) -> u32 {
+        match self.integrator {
+            Integrator::Rk4 { substeps } | Integrator::SemiImplicitEuler { substeps } => substeps,
+            Integrator::DormandPrince { .. } => DORMAND_PRINCE_MAX_STEPS,
+        }
+    }
+
     /// The control ticks of a run of `duration` (s): `round(duration × rate)`, the run then
     /// having `ticks + 1` samples.
     ///
     /// # Errors
     /// [`LoopError::Duration`] for a duration that is negative or not finite,
-    /// [`LoopError::TooLong`] for more than [`MAX_TICKS`] ticks.
+    /// [`LoopError::TooLong`] for more than [`MAX_TICKS`] ticks,
+    /// [`LoopError::TooMuchWork`] for more than [`MAX_STEPS`] integration steps.
     pub fn ticks(&self, duration: f64) -> Result<usize, LoopError> {
         if !(duration >= 0.0 && duration.is_finite()) {
             return Err(LoopError::Duration { duration });
@@ -131,6 +176,10 @@ impl LoopConfig {
         let ticks = duration * self.rate;
         if ticks > MAX_TICKS as f64 {
             return Err(LoopError::TooLong { ticks });
+        }
+        let steps = ticks.round() * f64::from(self.steps_per_tick());
+        if steps > MAX_STEPS {
+            return Err(LoopError::TooMuchWork { steps });
         }
         Ok(ticks.round() as usize)
     }
@@ -149,6 +198,60 @@ pub struct Trajectory {
     pub tau: Vec<Vector3<f64>>,
     /// The reference angles at that tick (rad).
     pub q_des: Vec<Vector3<f64>>,
+    /// Why the run ended before its last tick, if it did: the samples stop there.
+    pub stopped: Option<Stop>,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stop {
+    /// The state left the envelope of [`MAX_STATE`] (or became non-finite) at `tick`
+    /// (time `t`, s); the samples end at the tick before.
+    Diverged {
+        /// The tick whose state left the envelope.
+        tick: usize,
+        /// Its time (s).
+        t: f64,
+        /// What left it: `"a non-finite state"`, `"an angle beyond 1e4 rad"`,
+        /// `"a joint speed beyond 1e4 rad/s"`.
+        what: &'static str,
+    },
+    /// The trajectory's memory (`ticks + 1` samples) could not be reserved; no sample was
+    /// taken.
+    Memory {
+        /// The samples asked for.
+        samples: usize,
+    },
+}
+
+impl core::fmt::Display for Stop {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            Self::Diverged { tick, t, what } => write!(
+                f,
+                "the simulation diverged at t = {t} s (tick {tick}): {what}; the model or the controller cannot hold this motion (a smaller step, a lower gain or a slower reference may)"
+            ),
+            Self::Memory { samples } => {
+                write!(f, "not enough memory for a trajectory of {samples} samples")
+            }
+        }
+    }
+}
+
+impl std::error::Error for Stop {}
+
+/// Whether `state` is within the envelope of [`MAX_STATE`]: `None`, or what left it.
+fn outside_envelope(state: &State) -> Option<&'static str> {
+    let finite = state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite());
+    if !finite {
+        Some("a non-finite state")
+    } else if state.q.amax() > MAX_STATE {
+        Some("an angle beyond 1e4 rad")
+    } else if state.qd.amax() > MAX_STATE {
+        Some("a joint speed beyond 1e4 rad/s")
+    } else {
+        None
+    }
 }
 
 impl Trajectory {
@@ -162,7 +265,9 @@ impl Trajectory {
 }
 
 /// Runs the loop for `ticks` control periods from `initial`, with the reference of tick `k`
-/// (time `k / rate`) given by `reference(k, t)`.
+/// (time `k / rate`) given by `reference(k, t)`. A state that leaves the envelope of
+/// [`MAX_STATE`], or memory that cannot be reserved, ends the samples early with
+/// [`Trajectory::stopped`] saying when and why: a run never records a NaN state.
 pub fn simulate<C: Controller<f64>>(
     plant: &Plant<'_>,
     controller: &C,
@@ -195,13 +300,28 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
 ) -> [Trajectory; N] {
     let period = config.period();
     let lanes = PlantLanes::new(plants);
-    let mut out = [(); N].map(|()| Trajectory {
-        t: Vec::with_capacity(ticks + 1),
-        q: Vec::with_capacity(ticks + 1),
-        qd: Vec::with_capacity(ticks + 1),
-        tau: Vec::with_capacity(ticks + 1),
-        q_des: Vec::with_capacity(ticks + 1),
+    let samples = ticks.saturating_add(1);
+    let mut out = [(); N].map(|()| {
+        let mut trajectory = Trajectory::default();
+        let reserved = trajectory.t.try_reserve_exact(samples).is_ok()
+            && trajectory.q.try_reserve_exact(samples).is_ok()
+            && trajectory.qd.try_reserve_exact(samples).is_ok()
+            && trajectory.tau.try_reserve_exact(samples).is_ok()
+            && trajectory.q_des.try_reserve_exact(samples).is_ok();
+        if !reserved {
+            trajectory = Trajectory {
+                stopped: Some(Stop::Memory { samples }),
+                ..Trajectory::default()
+            };
+        }
+        trajectory
     });
+    if out.iter().any(|run| run.stopped.is_some()) {
+        return out.map(|_| Trajectory {
+            stopped: Some(Stop::Memory { samples }),
+            ..Trajectory::default()
+        });
+    }
     let mut states = initial;
     for k in 0..=ticks {
         let t = k as f64 * period;
@@ -210,6 +330,13 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
         for (((trajectory, state), r), tau) in
             out.iter_mut().zip(&states).zip(&references).zip(&mut taus)
         {
+            if trajectory.stopped.is_some() {
+                continue;
+            }
+            if let Some(what) = outside_envelope(state) {
+                trajectory.stopped = Some(Stop::Diverged { tick: k, t, what });
+                continue;
+            }
             *tau = controller
                 .torque(
                     &JointState {
@@ -224,6 +351,9 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
             trajectory.qd.push(state.qd);
             trajectory.tau.push(*tau);
             trajectory.q_des.push(r.q);
+        }
+        if out.iter().all(|run| run.stopped.is_some()) {
+            break;
         }
         if k < ticks {
             states = lanes.advance(&states, &taus, t, period, config.integrator);

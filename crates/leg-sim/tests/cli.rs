@@ -64,7 +64,7 @@ fn missing_argument_is_exit_code_2() {
 }
 
 #[test]
-fn unwritable_output_is_a_one_line_error_and_exit_code_2() {
+fn unwritable_output_is_a_one_line_error_and_exit_code_1() {
     let file = std::env::temp_dir().join(format!("leg-sim-file-{}", std::process::id()));
     std::fs::write(&file, "not a folder").unwrap();
     let out = leg_sim()
@@ -73,7 +73,8 @@ fn unwritable_output_is_a_one_line_error_and_exit_code_2() {
         .output()
         .unwrap();
     std::fs::remove_file(&file).unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    // An I/O failure, not bad input: exit code 1.
+    assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     let error_lines: Vec<_> = stderr
         .lines()

@@ -47,7 +47,7 @@ fn committed_scenarios_run_with_one_sample_per_tick() {
         .filter(|f| f.extension().is_some_and(|e| e == "toml"))
     {
         let scenario = Scenario::from_file(file).unwrap();
-        let run = scenario.run();
+        let run = scenario.run().expect("the scenario runs");
         assert_eq!(
             run.t.len(),
             (scenario.duration * scenario.config.rate).round() as usize + 1,
@@ -62,7 +62,7 @@ fn committed_scenarios_run_with_one_sample_per_tick() {
 fn minimal_scenario_uses_the_defaults() {
     let s = parse(MINIMAL).unwrap();
     assert_eq!(s.config.rate, 1000.0);
-    assert_eq!(s.run().t.len(), 51);
+    assert_eq!(s.run().unwrap().t.len(), 51);
 }
 
 #[test]
@@ -282,5 +282,5 @@ fn computed_torque_defaults_to_its_own_gains() {
     ))
     .unwrap();
     assert_eq!(s.controller.kind(), leg_sim::ControllerKind::ComputedTorque);
-    assert_eq!(s.run().t.len(), 51);
+    assert_eq!(s.run().unwrap().t.len(), 51);
 }

@@ -16,9 +16,11 @@ use crate::leg::Leg;
 fn loop_error(e: LoopError) -> PyErr {
     let argument = match e {
         LoopError::Rate { .. } => "rate",
-        LoopError::Substeps => "substeps",
+        LoopError::Substeps { .. } => "substeps",
         LoopError::Tolerance { name, .. } => name,
-        LoopError::Duration { .. } | LoopError::TooLong { .. } => "duration",
+        LoopError::Duration { .. } | LoopError::TooLong { .. } | LoopError::TooMuchWork { .. } => {
+            "duration"
+        }
     };
     argument_error(argument, format!("is not valid: {e}"))
 }
@@ -119,6 +121,13 @@ pub fn simulate_raw<'py>(
         let plant = Plant::unloaded(&leg.inner, plant_model);
         leg_sim::simulate(&plant, &law, |_, t| reference.at(t), start, ticks, config)
     });
+    match run.stopped {
+        Some(stop @ leg_sim::simulate::Stop::Memory { .. }) => {
+            return Err(pyo3::exceptions::PyMemoryError::new_err(stop.to_string()));
+        }
+        Some(stop) => return Err(pyo3::exceptions::PyRuntimeError::new_err(stop.to_string())),
+        None => {}
+    }
     let out = PyDict::new(py);
     out.set_item("t", PyArray1::from_vec(py, run.t))?;
     out.set_item("q", rows_out(py, &run.q)?)?;

@@ -14,14 +14,16 @@ fn write_rows(
     header: &[&str],
     rows: impl Iterator<Item = Vec<f64>>,
 ) -> Result<(), WriteError> {
-    let fail = |e: ::csv::Error| WriteError::new(path, e);
-    let mut w = ::csv::Writer::from_path(path).map_err(fail)?;
-    w.write_record(header).map_err(fail)?;
-    for row in rows {
-        w.write_record(row.iter().map(|x| format!("{x:.9e}")))
-            .map_err(fail)?;
-    }
-    w.flush().map_err(|e| WriteError::new(path, e))
+    super::write_atomically(path, |file| {
+        let fail = |e: ::csv::Error| WriteError::new(path, e);
+        let mut w = ::csv::Writer::from_writer(file);
+        w.write_record(header).map_err(fail)?;
+        for row in rows {
+            w.write_record(row.iter().map(|x| format!("{x:.9e}")))
+                .map_err(fail)?;
+        }
+        w.flush().map_err(|e| WriteError::new(path, e))
+    })
 }
 
 /// `v` in degrees.

@@ -3,6 +3,11 @@
 //! Results and measured times go to separate files: `summary.json` and `controllers.json`
 //! hold only results, the same bit for bit on every run, and `timing.json` and
 //! `controllers_timing.json` the times measured in that run.
+//!
+//! Output is all or nothing. Each file is written to a temporary file beside it and renamed
+//! into place; a study's files are written into a temporary folder beside the output folder
+//! and moved in only once every one of them is written. A failure leaves the output folder
+//! as it was.
 
 pub mod csv;
 pub mod markdown;
@@ -52,12 +57,110 @@ pub fn create_dir(dir: &Path) -> Result<(), WriteError> {
     fs::create_dir_all(dir).map_err(|e| WriteError::new(dir, e))
 }
 
-/// Writes `text` to `path`.
+/// Writes `path` through `write`, which is given a temporary file in the same folder; the
+/// file is renamed into place only if `write` succeeds, and removed otherwise.
+///
+/// # Errors
+/// The error of `write`, or the I/O error of creating or renaming the file.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut fs::File) -> Result<(), WriteError>,
+) -> Result<(), WriteError> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".leg-sim-partial-");
+    // A temporary file is private (0600); a result is an ordinary file (0666 less umask).
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut file = builder
+        .tempfile_in(folder)
+        .map_err(|e| WriteError::new(path, e))?;
+    write(file.as_file_mut())?;
+    file.persist(path)
+        .map(drop)
+        .map_err(|e| WriteError::new(path, e.error))
+}
+
+/// Writes `text` to `path` (all or nothing).
 ///
 /// # Errors
 /// The I/O error, with the file.
 pub fn write_text(path: &Path, text: &str) -> Result<(), WriteError> {
-    fs::write(path, text).map_err(|e| WriteError::new(path, e))
+    use std::io::Write;
+    write_atomically(path, |f| {
+        f.write_all(text.as_bytes())
+            .map_err(|e| WriteError::new(path, e))
+    })
+}
+
+/// A result folder being written: files go into a temporary folder beside `dir`, and
+/// [`Staging::commit`] moves them into `dir` once all are written. Dropped without a commit,
+/// it removes what it wrote.
+#[derive(Debug)]
+pub struct Staging {
+    dir: PathBuf,
+    temporary: tempfile::TempDir,
+}
+
+impl Staging {
+    /// Starts writing into `dir`: creates its parent if missing and a temporary folder
+    /// there, so that a folder that cannot be written fails before any work.
+    ///
+    /// # Errors
+    /// The I/O error, with the folder.
+    pub fn new(dir: &Path) -> Result<Self, WriteError> {
+        let parent = match dir.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        create_dir(parent)?;
+        if dir.exists() && !dir.is_dir() {
+            return Err(WriteError::new(dir, "exists and is not a folder"));
+        }
+        let temporary = tempfile::Builder::new()
+            .prefix(".leg-sim-partial-")
+            .tempdir_in(parent)
+            .map_err(|e| WriteError::new(dir, e))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            temporary,
+        })
+    }
+
+    /// Where to write the file `name` now.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.temporary.path().join(name)
+    }
+
+    /// Moves every file written into `dir` (created if missing), replacing files of the same
+    /// names. Each destination is checked first, so that a name taken by a folder fails
+    /// before any file moves.
+    ///
+    /// # Errors
+    /// The I/O error, with the file or folder.
+    pub fn commit(self) -> Result<(), WriteError> {
+        create_dir(&self.dir)?;
+        let entries = fs::read_dir(self.temporary.path())
+            .map_err(|e| WriteError::new(self.temporary.path(), e))?;
+        let mut names = Vec::new();
+        for entry in entries {
+            let entry = entry.map_err(|e| WriteError::new(self.temporary.path(), e))?;
+            let destination = self.dir.join(entry.file_name());
+            if destination.is_dir() {
+                return Err(WriteError::new(&destination, "is a folder"));
+            }
+            names.push(entry.file_name());
+        }
+        names.sort();
+        for name in names {
+            let (from, to) = (self.temporary.path().join(&name), self.dir.join(&name));
+            fs::rename(&from, &to).map_err(|e| WriteError::new(&to, e))?;
+        }
+        Ok(())
+    }
 }
 
 /// Writes `document` to `path` as pretty JSON with a final newline (infinities, which JSON
@@ -77,19 +180,22 @@ pub fn write_json(path: &Path, document: &impl Serialize) -> Result<(), WriteErr
 /// # Errors
 /// The first file that could not be written.
 pub fn write_study(dir: &Path, study: &Study, timing: Option<&Timing>) -> Result<(), WriteError> {
-    create_dir(dir)?;
+    let out = Staging::new(dir)?;
     for step in &study.steps {
         let m = &step.metrics;
-        let path = dir.join(format!("manoeuvre{}_step{}.csv", m.manoeuvre, m.step));
+        let path = out.path(&format!("manoeuvre{}_step{}.csv", m.manoeuvre, m.step));
         write_step_csv(&path, step)?;
     }
     let summary = study.summary();
-    write_json(&dir.join("summary.json"), &summary)?;
+    write_json(&out.path("summary.json"), &summary)?;
     write_text(
-        &dir.join("summary.md"),
+        &out.path("summary.md"),
         &markdown::summary(&summary, timing),
     )?;
-    timing.map_or(Ok(()), |t| write_json(&dir.join("timing.json"), t))
+    if let Some(t) = timing {
+        write_json(&out.path("timing.json"), t)?;
+    }
+    out.commit()
 }
 
 /// Writes `montecarlo.json` and `montecarlo.md` into `dir` (created if missing).
@@ -97,10 +203,11 @@ pub fn write_study(dir: &Path, study: &Study, timing: Option<&Timing>) -> Result
 /// # Errors
 /// The first file that could not be written.
 pub fn write_monte_carlo(dir: &Path, mc: &MonteCarlo) -> Result<(), WriteError> {
-    create_dir(dir)?;
+    let out = Staging::new(dir)?;
     let summary = mc.summary();
-    write_json(&dir.join("montecarlo.json"), &summary)?;
-    write_text(&dir.join("montecarlo.md"), &markdown::monte_carlo(&summary))
+    write_json(&out.path("montecarlo.json"), &summary)?;
+    write_text(&out.path("montecarlo.md"), &markdown::monte_carlo(&summary))?;
+    out.commit()
 }
 
 /// Writes `controllers.json` (results only), `controllers.md` (with the costs when given)
@@ -113,13 +220,14 @@ pub fn write_controllers(
     comparison: &Comparison,
     timing: Option<&ComparisonTiming>,
 ) -> Result<(), WriteError> {
-    create_dir(dir)?;
-    write_json(&dir.join("controllers.json"), comparison)?;
+    let out = Staging::new(dir)?;
+    write_json(&out.path("controllers.json"), comparison)?;
     write_text(
-        &dir.join("controllers.md"),
+        &out.path("controllers.md"),
         &markdown::controllers(comparison, timing),
     )?;
-    timing.map_or(Ok(()), |t| {
-        write_json(&dir.join("controllers_timing.json"), t)
-    })
+    if let Some(t) = timing {
+        write_json(&out.path("controllers_timing.json"), t)?;
+    }
+    out.commit()
 }

@@ -43,6 +43,23 @@ pub enum ScenarioError {
         /// The key it excludes.
         other: &'static str,
     },
+    /// A key that does not apply to the rest of the scenario (`loop.rtol` with RK4,
+    /// `initial.qd` when settled, `reference.from_deg` with a step…).
+    NotApplicable {
+        /// The key.
+        key: String,
+        /// What it does not apply to.
+        context: &'static str,
+    },
+    /// A number beyond the range it must lie in.
+    OutOfRange {
+        /// The key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+    },
     /// A number that must be finite is not.
     NotFinite {
         /// The key.
@@ -112,6 +129,8 @@ impl ScenarioError {
             Self::Syntax { key, .. }
             | Self::Missing { key, .. }
             | Self::Conflict { key, .. }
+            | Self::NotApplicable { key, .. }
+            | Self::OutOfRange { key, .. }
             | Self::NotFinite { key, .. }
             | Self::NotPositive { key, .. }
             | Self::NotIncreasing { key, .. }
@@ -134,6 +153,7 @@ impl ScenarioError {
             LegError::NonPositiveSmoothing { .. } => "leg.friction_smoothing".to_string(),
             LegError::NonPositiveTorqueLimit { joint, .. } => format!("leg.torque_limit[{joint}]"),
             LegError::InvalidJointLimits { joint, .. } => format!("leg.joint_lower[{joint}]"),
+            LegError::DynamicsOutOfRange { name, .. } => format!("leg.{name}"),
             _ => "leg".to_string(),
         };
         Self::Leg { key, error }
@@ -152,10 +172,12 @@ impl ScenarioError {
     pub(super) fn in_loop(error: LoopError) -> Self {
         let key = match error {
             LoopError::Rate { .. } => "loop.rate_hz",
-            LoopError::Substeps => "loop.substeps",
+            LoopError::Substeps { .. } => "loop.substeps",
             LoopError::Tolerance { name: "rtol", .. } => "loop.rtol",
             LoopError::Tolerance { .. } => "loop.atol",
-            LoopError::Duration { .. } | LoopError::TooLong { .. } => "duration",
+            LoopError::Duration { .. }
+            | LoopError::TooLong { .. }
+            | LoopError::TooMuchWork { .. } => "duration",
         };
         Self::Loop {
             key: key.to_string(),
@@ -183,6 +205,10 @@ impl fmt::Display for ScenarioError {
             }
             Self::Missing { needed_by, .. } => write!(f, "missing, and {needed_by} needs it"),
             Self::Conflict { other, .. } => write!(f, "excludes {other}"),
+            Self::NotApplicable { context, .. } => write!(f, "does not apply with {context}"),
+            Self::OutOfRange { value, limit, .. } => {
+                write!(f, "{value} is beyond ±{limit}")
+            }
             Self::NotFinite { value, .. } => write!(f, "must be finite, got {value}"),
             Self::NotPositive { value, .. } => {
                 write!(f, "must be a positive, finite number, got {value}")

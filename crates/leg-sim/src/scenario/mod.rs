@@ -59,8 +59,9 @@ pub use self::waypoints::{WAYPOINT_HEADER, WaypointsError, waypoints_from_csv};
 use crate::control::AnyController;
 use crate::integrate::{Integrator, Plant, State};
 use crate::reference::Reference;
+use crate::settle::MAX_SETTLE_DURATION;
 use crate::settle::settle;
-use crate::simulate::{LoopConfig, Trajectory, simulate};
+use crate::simulate::{LoopConfig, MAX_STATE, Stop, Trajectory, simulate};
 
 /// A validated scenario, ready to run.
 #[derive(Debug, Clone)]
@@ -120,7 +121,11 @@ impl Scenario {
     }
 
     /// Runs the scenario: [`Scenario::ticks`] ticks, sampled at every tick including 0.
-    pub fn run(&self) -> Trajectory {
+    ///
+    /// # Errors
+    /// The [`Stop`] of a run that diverged (its state leaving the envelope of
+    /// [`crate::simulate::MAX_STATE`]) or could not reserve its memory, with when and why.
+    pub fn run(&self) -> Result<Trajectory, Stop> {
         let plant = Plant {
             leg: &self.leg,
             model: self.plant_model,
@@ -131,14 +136,18 @@ impl Scenario {
             let unloaded = Plant::unloaded(&self.leg, self.plant_model);
             settle(&unloaded, &self.controller, &q0, &q0, self.config)
         });
-        simulate(
+        let run = simulate(
             &plant,
             &self.controller,
             |_, t| self.reference.at(t),
             initial,
             self.ticks,
             self.config,
-        )
+        );
+        match run.stopped {
+            Some(stop) => Err(stop),
+            None => Ok(run),
+        }
     }
 }
 
@@ -182,9 +191,34 @@ fn finite(key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     }
 }
 
+/// `v` finite and within ±[`MAX_STATE`] (in the unit `scale` converts to), else the error
+/// at `key[j]`.
+fn in_envelope(key: &str, v: [f64; 3], scale: f64) -> Result<Vector3<f64>, ScenarioError> {
+    let v = finite(key, v)?;
+    match v.iter().position(|x| (x * scale).abs() > MAX_STATE) {
+        Some(j) => Err(ScenarioError::OutOfRange {
+            key: format!("{key}[{j}]"),
+            value: v[j],
+            limit: MAX_STATE / scale,
+        }),
+        None => Ok(v * scale),
+    }
+}
+
 /// Angles in degrees at `key`, finite, in radians.
 fn angles(key: &str, deg: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     Ok(finite(key, deg)?.map(f64::to_radians))
+}
+
+/// [`ScenarioError::NotApplicable`] for each key of `keys` that is given.
+fn not_applicable(keys: &[(&str, bool)], context: &'static str) -> Result<(), ScenarioError> {
+    match keys.iter().find(|(_, given)| *given) {
+        Some((key, _)) => Err(ScenarioError::NotApplicable {
+            key: (*key).to_string(),
+            context,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// `value`, or [`ScenarioError::Missing`] at `key`.
@@ -212,6 +246,15 @@ fn build(file: ScenarioFile, base: &Path) -> Result<Scenario, ScenarioError> {
     let ticks = config
         .ticks(file.duration)
         .map_err(ScenarioError::in_loop)?;
+    if file.initial.settled {
+        // Settling may run for up to MAX_SETTLE_DURATION: its cost is checked as a run's.
+        config
+            .ticks(MAX_SETTLE_DURATION)
+            .map_err(|error| ScenarioError::Loop {
+                key: "initial.settled".into(),
+                error,
+            })?;
+    }
     Ok(Scenario {
         leg,
         plant_model: file.plant,
@@ -226,6 +269,19 @@ fn build(file: ScenarioFile, base: &Path) -> Result<Scenario, ScenarioError> {
 }
 
 fn loop_config(l: &LoopSection) -> Result<LoopConfig, ScenarioError> {
+    match l.integrator {
+        IntegratorName::DormandPrince => not_applicable(
+            &[("loop.substeps", l.substeps.is_some())],
+            "integrator = \"dormand_prince\" (adaptive)",
+        )?,
+        _ => not_applicable(
+            &[
+                ("loop.rtol", l.rtol.is_some()),
+                ("loop.atol", l.atol.is_some()),
+            ],
+            "a fixed-step integrator (rtol and atol are for \"dormand_prince\")",
+        )?,
+    }
     let substeps = l.substeps.unwrap_or(10);
     let integrator = match l.integrator {
         IntegratorName::Rk4 => Integrator::Rk4 { substeps },
@@ -239,6 +295,23 @@ fn loop_config(l: &LoopSection) -> Result<LoopConfig, ScenarioError> {
 }
 
 fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioError> {
+    let q_deg = ("reference.q_deg", r.q_deg.is_some());
+    let from = ("reference.from_deg", r.from_deg.is_some());
+    let to = ("reference.to_deg", r.to_deg.is_some());
+    let start = ("reference.start", r.start.is_some());
+    let duration = ("reference.duration", r.duration.is_some());
+    let file = ("reference.file", r.file.is_some());
+    match r.kind {
+        ReferenceKind::Step => {
+            not_applicable(&[from, to, start, duration, file], "kind = \"step\"")?;
+        }
+        ReferenceKind::MinimumJerk => {
+            not_applicable(&[q_deg, file], "kind = \"minimum_jerk\"")?;
+        }
+        ReferenceKind::Waypoints => {
+            not_applicable(&[q_deg, from, to, start, duration], "kind = \"waypoints\"")?;
+        }
+    }
     Ok(match r.kind {
         ReferenceKind::Step => Reference::Step {
             q: angles(
@@ -288,14 +361,18 @@ fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioErr
 
 fn initial_state(i: &InitialSection) -> Result<Option<State>, ScenarioError> {
     match (i.settled, i.q_deg) {
+        (true, None) if i.qd.is_some() => Err(ScenarioError::NotApplicable {
+            key: "initial.qd".into(),
+            context: "initial.settled = true (settled is at rest)",
+        }),
         (true, None) => Ok(None),
         (true, Some(_)) => Err(ScenarioError::Conflict {
             key: "initial.q_deg".into(),
             other: "initial.settled = true",
         }),
         (false, Some(q)) => Ok(Some(State {
-            q: angles("initial.q_deg", q)?,
-            qd: finite("initial.qd", i.qd.unwrap_or_default())?,
+            q: in_envelope("initial.q_deg", q, core::f64::consts::PI / 180.0)?,
+            qd: in_envelope("initial.qd", i.qd.unwrap_or_default(), 1.0)?,
         })),
         (false, None) => Err(ScenarioError::Missing {
             key: "initial.q_deg".into(),

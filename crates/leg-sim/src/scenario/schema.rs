@@ -36,7 +36,9 @@ pub(super) struct ControllerSection {
     pub kind: ControllerKind,
     #[serde(default)]
     pub model: Model,
+    #[serde(default, deserialize_with = "three")]
     pub kp: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "three")]
     pub kd: Option<[f64; 3]>,
 }
 
@@ -65,7 +67,9 @@ pub(super) struct LoopSection {
 pub(super) struct InitialSection {
     #[serde(default)]
     pub settled: bool,
+    #[serde(default, deserialize_with = "three")]
     pub q_deg: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "three")]
     pub qd: Option<[f64; 3]>,
 }
 
@@ -81,8 +85,11 @@ pub(super) enum ReferenceKind {
 #[serde(deny_unknown_fields)]
 pub(super) struct ReferenceSection {
     pub kind: ReferenceKind,
+    #[serde(default, deserialize_with = "three")]
     pub q_deg: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "three")]
     pub from_deg: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "three")]
     pub to_deg: Option<[f64; 3]>,
     pub start: Option<f64>,
     pub duration: Option<f64>,
@@ -93,5 +100,11 @@ pub(super) struct ReferenceSection {
 #[serde(deny_unknown_fields)]
 pub(super) struct ForceSection {
     pub t: f64,
+    #[serde(deserialize_with = "leg_dynamics::serde_support::exactly_three")]
     pub force: [f64; 3],
+}
+
+/// An optional array of exactly three numbers (a fourth is an error, not ignored).
+fn three<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 3]>, D::Error> {
+    leg_dynamics::serde_support::exactly_three(d).map(Some)
 }

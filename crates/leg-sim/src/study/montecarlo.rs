@@ -29,6 +29,10 @@ pub enum Spread {
 /// Table 1's relative tolerance on every dimension, mass and load.
 pub const TABLE1_TOLERANCE: f64 = 0.10;
 
+/// The most samples a Monte Carlo run may draw (each runs the whole study, about 15 ms on
+/// one core): the CLI and the Python binding refuse more before starting.
+pub const MAX_SAMPLES: usize = 100_000;
+
 /// Mean and the 5th and 95th percentiles of one metric over the samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Distribution3 {

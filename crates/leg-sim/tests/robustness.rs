@@ -1,0 +1,249 @@
+//! Nothing a user writes can hang, abort or quietly produce NaN: every run's cost is checked
+//! before it starts, a run that diverges stops with when and why, scenario keys are read
+//! strictly, and output is all or nothing.
+
+use std::path::Path;
+
+use leg_sim::output::{Staging, write_text};
+use leg_sim::scenario::{Scenario, ScenarioError};
+use leg_sim::{Integrator, LoopConfig, LoopError, Stop};
+
+const BASE: &str = r#"
+duration = 0.05
+[initial]
+q_deg = [0.0, 0.0, 90.0]
+[reference]
+kind = "step"
+q_deg = [10.0, 0.0, 90.0]
+"#;
+
+/// `BASE` with `replace` lines substituted (a `key = ` prefix replaces that line) and
+/// `extra` appended.
+fn scenario(replace: &[(&str, &str)], extra: &str) -> String {
+    let mut text: String = BASE
+        .lines()
+        .map(|line| {
+            replace
+                .iter()
+                .find(|(from, _)| line.starts_with(from))
+                .map_or(line.to_string(), |(_, to)| (*to).to_string())
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    text.push('\n');
+    text.push_str(extra);
+    text
+}
+
+fn key_of(text: &str) -> String {
+    match Scenario::from_toml(text, Path::new(".")) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => {
+            let line = e.to_string();
+            assert_eq!(line.lines().count(), 1, "{line}");
+            assert!(line.starts_with(e.key()) && !e.key().is_empty(), "{line}");
+            e.key().to_string()
+        }
+    }
+}
+
+#[test]
+fn arrays_must_have_exactly_three_numbers() {
+    for (section, key) in [
+        ("[controller]\nkp = [30, 30, 10, \"junk\"]", "controller.kp"),
+        ("[controller]\nkd = [1, 1, 1, 1]", "controller.kd"),
+        ("[leg]\ngravity = [0, 0, 9.81, 5]", "leg.gravity"),
+        ("[leg]\ninertia1 = [1e-4, 1e-4]", "leg.inertia1"),
+        ("[leg]\ntorque_limit = [1, 1, 1, 1]", "leg.torque_limit"),
+        (
+            "[[foot_force]]\nt = 0.0\nforce = [0, 0, -1, 0]",
+            "foot_force[0].force",
+        ),
+    ] {
+        assert_eq!(key_of(&scenario(&[], section)), key, "{section}");
+    }
+    let text = scenario(&[("q_deg = [10.0", "q_deg = [10.0, 0.0, 90.0, 1.0]")], "");
+    assert_eq!(key_of(&text), "reference.q_deg");
+}
+
+#[test]
+fn keys_that_do_not_apply_are_refused() {
+    let settled = "[initial]\nsettled = true\nqd = [1.0, 0.0, 0.0]";
+    let text = BASE.replace("[initial]\nq_deg = [0.0, 0.0, 90.0]", settled);
+    assert_eq!(key_of(&text), "initial.qd");
+    assert_eq!(key_of(&scenario(&[], "[loop]\nrtol = 1e-3")), "loop.rtol");
+    assert_eq!(key_of(&scenario(&[], "[loop]\natol = 1e-3")), "loop.atol");
+    assert_eq!(
+        key_of(&scenario(
+            &[],
+            "[loop]\nintegrator = \"dormand_prince\"\nsubsteps = 4"
+        )),
+        "loop.substeps"
+    );
+    let step_with_from = scenario(
+        &[("kind = \"step\"", "kind = \"step\"\nfrom_deg = [0, 0, 0]")],
+        "",
+    );
+    assert_eq!(key_of(&step_with_from), "reference.from_deg");
+    let jerk_with_q = scenario(
+        &[(
+            "kind = \"step\"",
+            "kind = \"minimum_jerk\"\nfrom_deg = [0, 0, 0]\nto_deg = [1, 1, 1]\nduration = 0.1",
+        )],
+        "",
+    );
+    assert_eq!(key_of(&jerk_with_q), "reference.q_deg");
+}
+
+#[test]
+fn every_run_has_a_bounded_cost_checked_before_it_starts() {
+    // The issue's cases: each an error naming its key, at once.
+    for (replace, extra, key) in [
+        (vec![], "[loop]\nrate_hz = 5e-324", "loop.rate_hz"),
+        (vec![], "[loop]\nrate_hz = 1e11", "loop.rate_hz"),
+        (vec![], "[loop]\nsubsteps = 1000000000", "loop.substeps"),
+        (
+            vec![("duration", "duration = 1.0")],
+            "[loop]\nrate_hz = 1e7",
+            "duration",
+        ),
+        (vec![("duration", "duration = 1e9")], "", "duration"),
+    ] {
+        assert_eq!(key_of(&scenario(&replace, extra)), key, "{extra}");
+    }
+    // Settling runs for up to 30 s: its cost is checked too.
+    let settled = BASE.replace(
+        "[initial]\nq_deg = [0.0, 0.0, 90.0]",
+        "[initial]\nsettled = true",
+    );
+    let fast = settled.replace("duration = 0.05", "duration = 1e-9")
+        + "[loop]\nrate_hz = 1e7\nsubsteps = 100";
+    assert_eq!(key_of(&fast), "initial.settled");
+    // The library's own checks behind them.
+    let rk4 = |substeps| Integrator::Rk4 { substeps };
+    assert!(matches!(
+        LoopConfig::new(1e8, rk4(1)),
+        Err(LoopError::Rate { .. })
+    ));
+    assert!(matches!(
+        LoopConfig::new(1e3, rk4(0)),
+        Err(LoopError::Substeps { .. })
+    ));
+    let config = LoopConfig::new(1e6, rk4(1000)).unwrap();
+    assert!(matches!(
+        config.ticks(1.0),
+        Err(LoopError::TooMuchWork { .. })
+    ));
+    assert_eq!(config.ticks(0.1), Ok(100_000));
+}
+
+#[test]
+fn angles_and_speeds_beyond_the_envelope_are_refused() {
+    let text = scenario(
+        &[("q_deg = [0.0, 0.0, 90.0]", "q_deg = [1e308, 0.0, 0.0]")],
+        "",
+    );
+    assert_eq!(key_of(&text), "initial.q_deg[0]");
+    let text = scenario(
+        &[(
+            "q_deg = [0.0, 0.0, 90.0]",
+            "q_deg = [0.0, 0.0, 90.0]\nqd = [0.0, 2e4, 0.0]",
+        )],
+        "",
+    );
+    assert_eq!(key_of(&text), "initial.qd[1]");
+    let text = scenario(
+        &[("kind = \"step\"", "kind = \"step\"")],
+        "[loop]\nrate_hz = 1000.0",
+    );
+    assert!(Scenario::from_toml(&text, Path::new(".")).is_ok());
+    let start_nan = scenario(
+        &[(
+            "kind = \"step\"",
+            "kind = \"minimum_jerk\"\nfrom_deg = [0, 0, 0]\nto_deg = [1, 1, 1]\nduration = 0.1\nstart = nan",
+        )],
+        "",
+    )
+    .replace("q_deg = [10.0, 0.0, 90.0]\n", "");
+    assert_eq!(key_of(&start_nan), "reference.start");
+}
+
+#[test]
+fn a_run_that_diverges_stops_with_when_and_why() {
+    // A stiff PD at 10 Hz with one Euler substep: unstable, the state grows without bound.
+    let text = scenario(
+        &[("duration", "duration = 20.0")],
+        "[controller]\nkp = [1e4, 1e4, 1e4]\nkd = [0, 0, 0]\n[loop]\nrate_hz = 10.0\nintegrator = \"semi_implicit_euler\"\nsubsteps = 1",
+    );
+    let s = Scenario::from_toml(&text, Path::new(".")).unwrap();
+    match s.run() {
+        Err(Stop::Diverged { tick, t, what }) => {
+            assert!(tick > 0 && tick < s.ticks && (t - tick as f64 * 0.1).abs() < 1e-9);
+            assert!(
+                what.contains("beyond") || what.contains("non-finite"),
+                "{what}"
+            );
+        }
+        other => panic!("expected a divergence, got {:?}", other.map(|r| r.t.len())),
+    }
+    // From the CLI: a one-line message and exit code 1, no file written.
+    let dir = std::env::temp_dir().join(format!("leg-sim-diverge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.toml");
+    std::fs::write(&file, &text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_leg-sim"))
+        .arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("run.csv"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("diverged at t ="), "{stderr}");
+    assert!(!dir.join("run.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn output_is_all_or_nothing() {
+    let root = std::env::temp_dir().join(format!("leg-sim-staging-{}", std::process::id()));
+    let dir = root.join("out");
+    std::fs::create_dir_all(dir.join("b.json")).unwrap(); // a folder where a file goes
+    std::fs::write(dir.join("keep.txt"), "mine").unwrap();
+    let staging = Staging::new(&dir).unwrap();
+    write_text(&staging.path("a.csv"), "a").unwrap();
+    write_text(&staging.path("b.json"), "b").unwrap();
+    let err = staging.commit().unwrap_err();
+    assert!(err.to_string().contains("b.json"), "{err}");
+    let mut left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["b.json", "keep.txt"], "nothing moved in");
+    // Nor is anything left beside it.
+    let beside: Vec<_> = std::fs::read_dir(&root).unwrap().collect();
+    assert_eq!(beside.len(), 1, "{beside:?}");
+    // A good commit moves every file in and keeps the others.
+    std::fs::remove_dir(dir.join("b.json")).unwrap();
+    let staging = Staging::new(&dir).unwrap();
+    write_text(&staging.path("a.csv"), "a").unwrap();
+    staging.commit().unwrap();
+    assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "a");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("keep.txt")).unwrap(),
+        "mine"
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn scenario_errors_are_typed() {
+    let err =
+        Scenario::from_toml(&scenario(&[], "[loop]\nrtol = 1e-3"), Path::new(".")).unwrap_err();
+    assert!(
+        matches!(err, ScenarioError::NotApplicable { .. }),
+        "{err:?}"
+    );
+}
