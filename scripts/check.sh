@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every check of the project, in the order a failure is cheapest to find. CI runs this.
 # Needs only the Rust toolchain (rustup), python3 and pip; installs the rest:
-# rustfmt, clippy, the thumbv7em-none-eabihf target, qemu-system-arm (apt-get, if missing), and
+# rustfmt, clippy, the thumbv7em-none-eabihf target, qemu-system-arm (apt-get, if missing),
+# a nightly toolchain and cargo-fuzz (for scripts/fuzz.sh), and
 # in .venv Pinocchio, MuJoCo, maturin (through pip's build of pyquadleg), pytest and mypy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +33,9 @@ rustup target add thumbv7em-none-eabihf >/dev/null
 # the same bits as a release build, Rust neither fuses nor reorders float operations).
 target_dir="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
 LEG_SIM="$target_dir/debug/leg-sim" examples/firmware/run.sh
+
+step "fuzzing: a short run of every cargo-fuzz target (nightly; scripts/fuzz.sh)"
+scripts/fuzz.sh 20
 
 step "docs with warnings denied"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps

@@ -5,7 +5,8 @@
 //! 1. D(q) is positive definite, with a condition number `κ(D) = λ_max/λ_min` of at most
 //!    [`max_condition`] `= 1/(256 ε)` (3.3·10⁴ in `f32`, 1.8·10¹³ in `f64`), so that the
 //!    solve of forward dynamics keeps at least 8 bits;
-//! 2. D's eigenvalues, and so its entries, are at most [`MAX_INERTIA`] = 10⁶ kg m²;
+//! 2. D's eigenvalues, and so its entries, are at most [`MAX_INERTIA`] = 10⁶ kg m², and at
+//!    least [`MIN_INERTIA`] = 10⁻¹² kg m²;
 //! 3. `|C(q, q̇) q̇|_∞ ≤ K_C |q̇|²_∞` with `K_C ≤` [`MAX_CORIOLIS`] = 10⁶ N m s², so within
 //!    10¹⁰ N m (the magnitude MuJoCo treats as divergence) for joint speeds up to 100 rad/s;
 //! 4. every component of G(q) is at most [`MAX_GRAVITY_TORQUE`] = 10⁸ N m.
@@ -37,6 +38,10 @@ use crate::scalar::{Real, lit};
 
 /// The largest accepted bound on D's eigenvalues, and so on its entries (kg m²).
 pub const MAX_INERTIA: f64 = 1e6;
+
+/// The smallest accepted lower bound on D's eigenvalues (kg m²): a gram at a millimetre is
+/// 10⁻⁹. With it, forward dynamics is finite in `f32` too for torques up to 10¹⁰ N m.
+pub const MIN_INERTIA: f64 = 1e-12;
 
 /// The largest accepted Coriolis coefficient `K_C` (N m s²).
 pub const MAX_CORIOLIS: f64 = 1e6;
@@ -133,7 +138,8 @@ pub(crate) fn check_dynamics<T: Real>(
         });
     }
     let kappa = max_condition::<T>();
-    let conditioned = |lower: T| lower > T::zero() && bounds.lambda_max <= lower * kappa;
+    let conditioned =
+        |lower: T| lower >= lit(MIN_INERTIA) && bounds.lambda_max <= lower * kappa;
     for (block, lower, fields) in [
         (
             "yaw",

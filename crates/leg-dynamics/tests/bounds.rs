@@ -3,7 +3,7 @@
 //! orders of magnitude (eigenvalues by nalgebra's symmetric eigensolver, not the closed
 //! forms), and the legs that cannot move are refused, naming what breaks them.
 
-use leg_dynamics::bounds::{MAX_CORIOLIS, MAX_GRAVITY_TORQUE, MAX_INERTIA, max_condition};
+use leg_dynamics::bounds::{MAX_CORIOLIS, MAX_GRAVITY_TORQUE, MAX_INERTIA, MIN_INERTIA, max_condition};
 use leg_dynamics::nalgebra::{SymmetricEigen, Vector3};
 use leg_dynamics::{Leg, LegError, LegParams, Model, bar_inertia};
 use proptest::prelude::*;
@@ -181,7 +181,7 @@ proptest! {
         let b = leg.dynamics_bounds();
         prop_assert!(b.lambda_max <= MAX_INERTIA && b.coriolis <= MAX_CORIOLIS);
         prop_assert!(b.gravity <= MAX_GRAVITY_TORQUE);
-        prop_assert!(b.lambda_min > 0.0 && b.condition() <= max_condition::<f64>());
+        prop_assert!(b.lambda_min >= MIN_INERTIA && b.condition() <= max_condition::<f64>());
         let slack = 1.0 + 1e-9;
         for (q, qd) in qs {
             let (q, qd) = (Vector3::from(q), Vector3::from(qd));
