@@ -1,7 +1,8 @@
 //! leg-dynamics against Pinocchio (CRBA, Coriolis matrix, generalized gravity, frame
-//! kinematics, ABA, RNEA, energies) on the reference data of
-//! `tests/pinocchio/generate_reference.py`: 32 parameter sets within ±50 % of the paper's,
-//! with armature, friction and tilted gravity, 10 random states each.
+//! kinematics, centres of mass, ABA, RNEA, energies) on the reference data of
+//! `tests/pinocchio/generate_reference.py`: 36 parameter sets within ±50 % of the paper's,
+//! with armature, friction and gravity level, tilted about a random horizontal axis or about
+//! x_H or y_H alone, 10 random states each.
 
 use leg_dynamics::{Leg, Model, Real};
 use quadleg_tests::{ReferenceState, load, matrix, relative_error, vector};
@@ -72,6 +73,14 @@ fn compare<T: Real>(leg: &Leg<T>, s: &ReferenceState, record: &mut impl FnMut(&'
         "jacobian",
         relative_error(wide_m(at.jacobian()), matrix(&s.jacobian).iter().copied()),
     );
+    // Per link, on the scale of that link's own distance from the hip.
+    for (link, com) in at.com_positions().iter().enumerate() {
+        let reference = &s.com_positions[3 * link..3 * link + 3];
+        record(
+            "com_positions",
+            relative_error(wide(*com), reference.iter().copied()),
+        );
+    }
     let fd = |model| wide(at.forward_dynamics(&qd, &tau, Some(&f), model));
     let id = |model| wide(at.inverse_dynamics(&qd, &qdd, Some(&f), model));
     record(
@@ -139,7 +148,7 @@ fn assert_within(worst: &[(&'static str, f64)], tolerance: f64, scalar: &str) {
         failures.is_empty(),
         "{scalar}: relative error above {tolerance:e} for {failures:?} (all: {worst:?})"
     );
-    assert_eq!(worst.len(), 16, "every quantity was compared");
+    assert_eq!(worst.len(), 17, "every quantity was compared");
 }
 
 #[test]
@@ -154,6 +163,32 @@ fn f32_agrees_with_pinocchio_to_1e_5() {
     let worst = worst_errors::<f32>();
     eprintln!("f32 worst relative errors: {worst:?}");
     assert_within(&worst, 1e-5, "f32");
+}
+
+/// The data holds a slope about x_H alone and one about y_H alone (one horizontal component of
+/// gravity exactly zero, the other not), each way, besides level and generally tilted gravity:
+/// a "level gravity" shortcut that looked at one component would pass the others.
+#[test]
+fn reference_data_has_slopes_about_one_horizontal_axis() {
+    let reference = load();
+    let gravity: Vec<[f64; 3]> = reference
+        .sets
+        .iter()
+        .map(|set| {
+            let g = set.params::<f64>().gravity;
+            [g.x, g.y, g.z]
+        })
+        .collect();
+    let has = |f: &dyn Fn(&[f64; 3]) -> bool| gravity.iter().any(f);
+    assert!(has(&|g| g[0] == 0.0 && g[1] == 0.0), "level");
+    assert!(
+        has(&|g| g[0] != 0.0 && g[1] != 0.0),
+        "tilted about a general axis"
+    );
+    assert!(has(&|g| g[0] == 0.0 && g[1] > 0.0), "about x_H, +");
+    assert!(has(&|g| g[0] == 0.0 && g[1] < 0.0), "about x_H, −");
+    assert!(has(&|g| g[1] == 0.0 && g[0] > 0.0), "about y_H, +");
+    assert!(has(&|g| g[1] == 0.0 && g[0] < 0.0), "about y_H, −");
 }
 
 #[test]

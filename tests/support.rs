@@ -40,6 +40,8 @@ pub struct ReferenceState {
     pub gravity_torque: [f64; 3],
     pub foot: [f64; 3],
     pub jacobian: [f64; 9],
+    /// Centres of mass of links 1, 2, 3 in H, one after the other.
+    pub com_positions: [f64; 9],
     pub forward_dynamics_full: [f64; 3],
     pub forward_dynamics_simplified: [f64; 3],
     pub inverse_dynamics_full: [f64; 3],

@@ -3,9 +3,13 @@
 Builds the geometry of docs/model.md §3 as a Pinocchio model (three revolute joints, link
 inertias diagonal in their link frames, armature, gravity vector), samples parameter sets
 within ±50 % of the paper's defaults and random states, and writes what Pinocchio computes:
-CRBA mass matrix, Coriolis matrix, generalized gravity, foot placement and Jacobian, ABA
-forward dynamics and RNEA inverse dynamics (with the foot force as an external spatial force
-on link 3), kinetic and potential energy.
+CRBA mass matrix, Coriolis matrix, generalized gravity, foot placement and Jacobian, the
+links' centres of mass, ABA forward dynamics and RNEA inverse dynamics (with the foot force
+as an external spatial force on link 3), kinetic and potential energy.
+
+Gravity is level (along z_H), tilted about a random horizontal axis, or, in the last sets,
+tilted about x_H alone or y_H alone (one horizontal component exactly zero): a slope about
+one axis is where a test of "is gravity level" that looks at one component goes wrong.
 
 The only model quantity computed here outside Pinocchio is joint friction,
 τ_f = −b q̇ − f_c tanh(q̇/ω_s), which Pinocchio does not model; it enters as a joint torque.
@@ -23,6 +27,8 @@ import pinocchio as pin
 
 SEED = 20070101
 PARAMETER_SETS = 32
+# After those, one set per slope about a single horizontal axis of H, each way: (axis, sign).
+SINGLE_AXIS_SLOPES = (("x", 1.0), ("x", -1.0), ("y", 1.0), ("y", -1.0))
 STATES_PER_SET = 10
 
 
@@ -46,9 +52,10 @@ def physical(inertia):
     return i[2] <= i[0] + i[1]
 
 
-def random_params(rng, level):
+def random_params(rng, level, slope=None):
     """Masses, lengths and inertias within ±50 % of the defaults; armature, friction and a
-    gravity vector tilted by up to 30° (or along z_H, if `level`)."""
+    gravity vector tilted by up to 30° (or along z_H, if `level`; or by 5° to 30° about the
+    single axis x_H or y_H, if `slope` is `(axis, sign)`)."""
     p = paper_default()
     spread = lambda x: x * rng.uniform(0.5, 1.5)
     for key in ("d1", "a2", "a3", "m1", "m2", "m3"):
@@ -66,6 +73,13 @@ def random_params(rng, level):
     g = 9.81 * rng.uniform(0.9, 1.1)
     p["gravity"] = [0.0, 0.0, g] if level else [
         g * math.sin(tilt) * math.cos(heading), g * math.sin(tilt) * math.sin(heading), g * math.cos(tilt)]
+    if slope is not None:
+        # A rotation of g about x_H alone moves it within the y-z plane, about y_H alone
+        # within the x-z plane: the other horizontal component is exactly zero.
+        axis, sign = slope
+        angle = sign * rng.uniform(math.radians(5.0), math.radians(30.0))
+        across = g * math.sin(angle)
+        p["gravity"] = [0.0, across, g * math.cos(angle)] if axis == "x" else [across, 0.0, g * math.cos(angle)]
     p["armature"] = list(rng.uniform(1e-5, 1e-3, 3))
     p["viscous"] = list(rng.uniform(0.0, 0.05, 3))
     p["coulomb"] = list(rng.uniform(0.0, 0.2, 3))
@@ -118,6 +132,8 @@ def reference_state(model, data, p, rng):
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     foot_position = data.oMf[foot].translation.copy()
+    # Each link's centre of mass in H: its inertia's lever placed by its joint's placement.
+    coms = [data.oMi[j].act(model.inertias[j].lever) for j in (1, 2, 3)]
     jacobian = pin.computeFrameJacobian(model, data, q, foot, pin.LOCAL_WORLD_ALIGNED)[:3].copy()
 
     # The foot force as a spatial force on link 3, in its joint frame, about its origin.
@@ -139,7 +155,7 @@ def reference_state(model, data, p, rng):
     return dict(
         q=as_list(q), qd=as_list(qd), tau=as_list(tau), qdd=as_list(qdd), f_ext=as_list(f_ext),
         mass_matrix=as_list(mass), coriolis_matrix=as_list(coriolis), gravity_torque=as_list(gravity),
-        foot=as_list(foot_position), jacobian=as_list(jacobian),
+        foot=as_list(foot_position), jacobian=as_list(jacobian), com_positions=as_list(coms),
         forward_dynamics_full=as_list(fd_full), forward_dynamics_simplified=as_list(fd_simplified),
         inverse_dynamics_full=as_list(id_full), inverse_dynamics_simplified=as_list(id_simplified),
         kinetic_energy=float(kinetic), potential_energy=float(potential),
@@ -153,14 +169,19 @@ def main():
     args = parser.parse_args()
     rng = np.random.default_rng(SEED)
     sets = []
-    for index in range(PARAMETER_SETS):
-        # A level body every fourth set: the code paths that skip the yaw trigonometry.
-        p = paper_default() if index == 0 else random_params(rng, level=index % 4 == 1)
+
+    def add_set(p):
         model = build_model(p)
         data = model.createData()
         states = [reference_state(model, data, p, rng) for _ in range(STATES_PER_SET)]
         sets.append(dict(params={k: (float(v) if np.isscalar(v) else [float(x) for x in v]) for k, v in p.items()},
                          states=states))
+
+    for index in range(PARAMETER_SETS):
+        # A level body every fourth set: the code paths that skip the yaw trigonometry.
+        add_set(paper_default() if index == 0 else random_params(rng, level=index % 4 == 1))
+    for slope in SINGLE_AXIS_SLOPES:
+        add_set(random_params(rng, level=False, slope=slope))
     document = dict(
         generator="tests/pinocchio/generate_reference.py", pinocchio_version=pin.__version__, seed=SEED,
         matrix_layout="row-major 3x3", sets=sets,
