@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Mutation testing of leg-dynamics and leg-sim with cargo-mutants: every small wrong formula
+# (an operator swapped, a comparison moved, a sign dropped) that the tests let pass.
+#
+#   scripts/mutants.sh                      every mutant of both crates (hours on two cores)
+#   scripts/mutants.sh --in-diff BASE       only the lines changed since the revision BASE
+#   scripts/mutants.sh --crate leg-sim ...  one crate only (leg-dynamics or leg-sim)
+#
+# Anything after `--` goes to cargo-mutants (e.g. `-- --file crates/leg-dynamics/src/leg.rs`).
+# leg-dynamics' mutants run its own tests and the Pinocchio comparison (quadleg-tests);
+# leg-sim's run leg-sim's. Equivalent mutants are excluded in .cargo/mutants.toml, each with
+# its reason. Results go to target/mutants/<crate>/mutants.out; the score printed is caught
+# over the mutants that built (caught + missed + timeouts). Exits non-zero if any was missed
+# or timed out. MUTANTS_JOBS (default 1) and MUTANTS_TIMEOUT (s, default 120) tune the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+version=27.1.0
+crates=(leg-dynamics leg-sim)
+base=""
+extra=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --in-diff) base="$2"; shift 2 ;;
+        --crate) crates=("$2"); shift 2 ;;
+        --) shift; extra=("$@"); break ;;
+        *) echo "usage: $0 [--in-diff BASE] [--crate leg-dynamics|leg-sim] [-- cargo-mutants args]" >&2; exit 64 ;;
+    esac
+done
+
+if ! cargo mutants --version 2>/dev/null | grep -qF "$version"; then
+    cargo install --locked "cargo-mutants@$version"
+fi
+
+out="target/mutants"
+mkdir -p "$out"
+diff_args=()
+if [ -n "$base" ]; then
+    diff_file="$out/changes.diff"
+    git diff "$base" -- crates > "$diff_file"
+    if [ ! -s "$diff_file" ]; then
+        echo "no change to crates/ since $base: nothing to mutate"
+        exit 0
+    fi
+    diff_args=(--in-diff "$diff_file")
+fi
+
+status=0
+summary=()
+for crate in "${crates[@]}"; do
+    case "$crate" in
+        leg-dynamics) tests=(--test-package leg-dynamics --test-package quadleg-tests) ;;
+        leg-sim) tests=(--test-package leg-sim) ;;
+        *) echo "unknown crate $crate" >&2; exit 64 ;;
+    esac
+    rm -rf "$out/$crate"
+    start=$(date +%s)
+    cargo mutants --package "$crate" "${tests[@]}" --jobs "${MUTANTS_JOBS:-1}" \
+        --timeout "${MUTANTS_TIMEOUT:-120}" --output "$out/$crate" \
+        ${diff_args[@]+"${diff_args[@]}"} ${extra[@]+"${extra[@]}"} || status=$?
+    count() { if [ -f "$out/$crate/mutants.out/$1.txt" ]; then grep -c . "$out/$crate/mutants.out/$1.txt" || true; else echo 0; fi; }
+    caught=$(count caught) missed=$(count missed) timeouts=$(count timeout) unviable=$(count unviable)
+    built=$((caught + missed + timeouts))
+    score=$(awk -v c="$caught" -v b="$built" 'BEGIN { if (b > 0) printf "%.1f %%", 100 * c / b; else print "n/a" }')
+    summary+=("$crate: $score caught ($caught caught, $missed missed, $timeouts timeouts, $unviable unviable) in $(($(date +%s) - start)) s")
+    if [ "$missed" -gt 0 ]; then
+        summary+=("  missed:" "$(sed 's/^/    /' "$out/$crate/mutants.out/missed.txt")")
+    fi
+done
+
+echo
+echo "mutation score (caught / built):"
+printf '%s\n' "${summary[@]}"
+# cargo-mutants exits 0 (all caught), 2 (missed), 3 (timeouts) or 4 (baseline failed).
+exit "$status"
