@@ -1,27 +1,116 @@
 //! numpy in and out: one state of shape `(3,)` or a batch of shape `(N, 3)`, float64.
+//!
+//! An array argument may be anything numpy reads as an array of real numbers: floats of any
+//! width, integers and booleans are converted to float64 (they are exact or rounded to the
+//! nearest float64, as numpy's `astype` does). Complex, datetime/timedelta, string,
+//! structured and object arrays are refused with an `ArgumentTypeError`: there is no real
+//! number they stand for that the binding could choose without guessing.
 
-use std::borrow::Cow;
+use std::ops::Range;
 
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
-use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn};
+use numpy::ndarray::{ArrayD, ArrayView2, Axis, Ix2, IxDyn};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 
-use crate::errors::argument_error;
+use crate::args::described;
+use crate::errors::{argument_error, memory_error, type_error};
 
-/// An array argument, converted to float64 if it is not.
-pub type ArrayArg<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+/// An array argument, as float64.
+pub type Array<'py> = PyReadonlyArrayDyn<'py, f64>;
 
-/// One argument's rows, read in place from a C-contiguous array (copied otherwise).
+static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// What a dtype kind that is not a real number holds, for the message refusing it.
+fn not_real_kind(kind: u8) -> Option<&'static str> {
+    Some(match kind {
+        b'b' | b'i' | b'u' | b'f' => return None,
+        b'c' => "complex numbers; pass .real if the imaginary part is to be dropped",
+        b'M' | b'm' => "dates or time spans",
+        b'S' | b'U' => "strings",
+        b'V' => "records of a structured dtype",
+        b'O' => "Python objects: None, mixed types or integers beyond 64 bits",
+        _ => "values that are not real numbers",
+    })
+}
+
+/// The argument `name` as a float64 array, converting real dtypes; an error naming it for
+/// anything numpy cannot read as an array of real numbers (None, a string, ragged lists, a
+/// complex or object array …).
+pub fn array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Array<'py>> {
+    let py = obj.py();
+    let readonly = |a: &Bound<'py, PyArrayDyn<f64>>| {
+        a.try_readonly()
+            .map_err(|e| argument_error(name, format!("cannot be read: {e}")))
+    };
+    // float64 arrays, the common case, are used in place.
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return readonly(a);
+    }
+    if obj.is_none() {
+        return Err(type_error(
+            name,
+            "must be an array of real numbers, of shape (3,) or (N, 3), got None",
+        ));
+    }
+    let untyped = match obj.cast::<PyUntypedArray>() {
+        Ok(a) => a.clone(),
+        Err(_) => {
+            let asarray = ASARRAY.import(py, "numpy", "asarray")?;
+            asarray
+                .call1((obj,))
+                .map_err(|e| conversion_error(py, name, obj, &e))?
+                .cast_into::<PyUntypedArray>()?
+        }
+    };
+    let dtype = untyped.dtype();
+    if let Some(holds) = not_real_kind(dtype.kind()) {
+        return Err(type_error(
+            name,
+            format!("must hold real numbers (float, int or bool), got dtype {dtype} ({holds})"),
+        ));
+    }
+    let converted = untyped
+        .call_method1("astype", (numpy::dtype::<f64>(py),))
+        .map_err(|e| conversion_error(py, name, obj, &e))?;
+    readonly(converted.cast::<PyArrayDyn<f64>>()?)
+}
+
+/// numpy's failure to read `obj` as an array, as the same kind of error naming `name`.
+fn conversion_error(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>, e: &PyErr) -> PyErr {
+    let why = e.value(py).to_string();
+    if e.is_instance_of::<PyMemoryError>(py) {
+        memory_error(name, format!("cannot be converted to float64: {why}"))
+    } else if e.is_instance_of::<PyTypeError>(py) {
+        type_error(
+            name,
+            format!(
+                "must be an array of real numbers, got {}: {why}",
+                described(obj)
+            ),
+        )
+    } else if e.is_instance_of::<PyValueError>(py) {
+        argument_error(name, format!("is not an array of numbers: {why}"))
+    } else {
+        e.clone_ref(py)
+    }
+}
+
+/// One argument's rows, read in place (any strides, no copy).
 pub struct Rows<'a> {
-    flat: Cow<'a, [f64]>,
+    view: ArrayView2<'a, f64>,
     /// Whether the argument was `(N, 3)` rather than `(3,)`.
     pub batch: bool,
 }
 
 impl<'a> Rows<'a> {
-    /// Checks the shape and finiteness of the argument `name`.
-    pub fn from_array(name: &str, array: &'a ArrayArg<'_>) -> PyResult<Self> {
+    /// Checks the shape of the argument `name`; its values are not read.
+    pub fn shaped(name: &str, array: &'a Array<'_>) -> PyResult<Self> {
         let view = array.as_array();
         let shape = view.shape().to_vec();
         let batch = match shape.as_slice() {
@@ -40,27 +129,55 @@ impl<'a> Rows<'a> {
                 ));
             }
         };
-        // In place only for standard (C) order: a Fortran-ordered array is contiguous too,
-        // but its rows are not consecutive.
-        let flat = match view.to_slice() {
-            Some(slice) => Cow::Borrowed(slice),
-            None => Cow::Owned(view.iter().copied().collect()),
+        let view = if batch {
+            view
+        } else {
+            view.insert_axis(Axis(0))
         };
-        if !flat.iter().all(|x| x.is_finite()) {
-            return Err(argument_error(name, "contains NaN or infinite values"));
+        let view = view
+            .into_dimensionality::<Ix2>()
+            .map_err(|e| argument_error(name, e))?;
+        Ok(Self { view, batch })
+    }
+
+    /// Checks the shape and finiteness of the argument `name`.
+    pub fn from_array(name: &str, array: &'a Array<'_>) -> PyResult<Self> {
+        let rows = Self::shaped(name, array)?;
+        rows.check_finite(name, 0..rows.len())?;
+        Ok(rows)
+    }
+
+    /// An error naming `name` (and the row, for a batch) if a value in `range` of rows (all
+    /// of a single state) is NaN or infinite.
+    pub fn check_finite(&self, name: &str, range: Range<usize>) -> PyResult<()> {
+        match self.first_non_finite(range) {
+            None => Ok(()),
+            Some(i) if self.batch => Err(argument_error(
+                name,
+                format!("contains NaN or infinite values (row {i})"),
+            )),
+            Some(_) => Err(argument_error(name, "contains NaN or infinite values")),
         }
-        Ok(Self { flat, batch })
+    }
+
+    /// The first row in `range` (the only row, for a single state) with a NaN or infinite
+    /// value.
+    pub fn first_non_finite(&self, range: Range<usize>) -> Option<usize> {
+        let range = if self.batch { range } else { 0..1 };
+        range
+            .into_iter()
+            .find(|&i| self.view.row(i).iter().any(|x| !x.is_finite()))
     }
 
     /// The number of rows (1 for a single state).
     pub fn len(&self) -> usize {
-        self.flat.len() / 3
+        self.view.nrows()
     }
 
     /// Row `i`, or the single state for every `i`.
     pub fn get(&self, i: usize) -> Vector3<f64> {
-        let k = if self.batch { 3 * i } else { 0 };
-        Vector3::new(self.flat[k], self.flat[k + 1], self.flat[k + 2])
+        let i = if self.batch { i } else { 0 };
+        Vector3::new(self.view[(i, 0)], self.view[(i, 1)], self.view[(i, 2)])
     }
 }
 
@@ -83,8 +200,9 @@ pub fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
 }
 
 /// A `(3,)` argument: one finite vector.
-pub fn vector(name: &str, array: &ArrayArg<'_>) -> PyResult<Vector3<f64>> {
-    let rows = Rows::from_array(name, array)?;
+pub fn vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
+    let array = array(name, obj)?;
+    let rows = Rows::from_array(name, &array)?;
     if rows.batch {
         return Err(argument_error(name, "must have shape (3,)"));
     }
@@ -107,7 +225,7 @@ pub fn array_out<'py>(
         (false, _) => vec![3, 3],
     };
     let array = ArrayD::from_shape_vec(IxDyn(&shape), values)
-        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(PyArrayDyn::from_owned_array(py, array).into_any())
 }
 

@@ -1,21 +1,125 @@
-//! Every failure of the core becomes a `ValueError` whose message names what was wrong.
+//! Every error of the binding names the argument it is about, in its message and in its
+//! `argument` attribute: `pyquadleg.ArgumentError` (a `ValueError`) for a wrong value,
+//! `pyquadleg.ArgumentTypeError` (a `TypeError`) for a wrong type, `MemoryError` for a
+//! batch too large to hold.
 
-use pyo3::PyErr;
-use pyo3::exceptions::PyValueError;
+use leg_dynamics::LegError;
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
 
-/// `ValueError("{argument} {message}")`.
-pub fn argument_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(format!("{argument} {message}"))
+static ARGUMENT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static ARGUMENT_TYPE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// An instance of the package's exception `class` (defined in Python, so that it has a
+/// docstring, pickles and type-checks like any other), `fallback` if the package cannot be
+/// imported (the native module loaded alone).
+fn named(
+    class: (&PyOnceLock<Py<PyType>>, &str),
+    fallback: fn(String) -> PyErr,
+    argument: &str,
+    text: String,
+) -> PyErr {
+    Python::attach(
+        |py| match class.0.import(py, "pyquadleg._errors", class.1) {
+            Ok(ty) => PyErr::from_type(ty.clone(), (argument.to_owned(), text)),
+            Err(_) => fallback(text),
+        },
+    )
 }
 
-/// `ValueError` with the core's message (which names the field or key itself).
+/// `ArgumentError("{argument} {message}")`: the value of `argument` is wrong.
+pub fn argument_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
+    named(
+        (&ARGUMENT_ERROR, "ArgumentError"),
+        PyValueError::new_err,
+        argument,
+        format!("{argument} {message}"),
+    )
+}
+
+/// `ArgumentError(text)` about `argument`, `text` naming it as it will.
+pub fn argument_error_text(argument: &str, text: String) -> PyErr {
+    named(
+        (&ARGUMENT_ERROR, "ArgumentError"),
+        PyValueError::new_err,
+        argument,
+        text,
+    )
+}
+
+/// `ArgumentTypeError("{argument} {message}")`: `argument` is of the wrong type.
+pub fn type_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
+    named(
+        (&ARGUMENT_TYPE_ERROR, "ArgumentTypeError"),
+        PyTypeError::new_err,
+        argument,
+        format!("{argument} {message}"),
+    )
+}
+
+/// `MemoryError("{argument} {message}")`: what `argument` asks for cannot be allocated.
+pub fn memory_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
+    PyMemoryError::new_err(format!("{argument} {message}"))
+}
+
+/// `ValueError` with the core's message, for a failure no argument is to blame for.
 pub fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// `text` as a `T` (a model, a controller kind …), or a `ValueError` naming the argument,
-/// the valid names and what was given.
-pub fn parse<T: std::str::FromStr>(argument: &str, text: &str) -> pyo3::PyResult<T>
+/// The field (as in `LegParams` and its keywords) a core error is about, or `None` for an
+/// error this binding does not know.
+fn leg_error_field(e: &LegError) -> Option<&'static str> {
+    Some(match *e {
+        LegError::NonPositiveLength { name, .. }
+        | LegError::NonPositiveMass { name, .. }
+        | LegError::ComBeyondLink { name, .. }
+        | LegError::NegativeInertia { name, .. }
+        | LegError::InertiaTriangle { name, .. }
+        | LegError::NegativeCoefficient { name, .. }
+        | LegError::InvalidGain { name, .. } => name,
+        LegError::NonFiniteGravity { .. } => "gravity",
+        LegError::NonPositiveSmoothing { .. } => "friction_smoothing",
+        LegError::NonPositiveTorqueLimit { .. } => "torque_limit",
+        // A NaN limit is that side's; limits out of order are both sides', named by the lower.
+        LegError::InvalidJointLimits { upper, lower, .. } if upper.is_nan() && !lower.is_nan() => {
+            "joint_upper"
+        }
+        LegError::InvalidJointLimits { .. } => "joint_lower",
+        _ => return None,
+    })
+}
+
+/// An `ArgumentError` for a core error: its `argument` is the field the error is about
+/// (`inertia2`, `joint_lower`, `kp` …), or `otherwise` if the core does not say; its message
+/// the core's, led by that name when the core's does not already begin with it.
+pub fn leg_error(e: &LegError, otherwise: &str) -> PyErr {
+    let argument = leg_error_field(e).unwrap_or(otherwise);
+    let text = e.to_string();
+    let text = if text.starts_with(argument) {
+        text
+    } else if let LegError::InvalidJointLimits {
+        joint,
+        lower,
+        upper,
+    } = *e
+    {
+        if lower.is_nan() || upper.is_nan() {
+            format!("{argument}[{joint}]: {text}")
+        } else {
+            format!("joint_lower[{joint}] and joint_upper[{joint}]: {text}")
+        }
+    } else {
+        format!("{argument}: {text}")
+    };
+    argument_error_text(argument, text)
+}
+
+/// `text` as a `T` (a model, a controller kind …), or an `ArgumentError` naming the
+/// argument, the valid names and what was given.
+pub fn parse<T: std::str::FromStr>(argument: &str, text: &str) -> PyResult<T>
 where
     T::Err: std::fmt::Display,
 {

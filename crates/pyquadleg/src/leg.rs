@@ -6,8 +6,9 @@ use leg_dynamics::nalgebra::Vector3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::arrays::{ArrayArg, Rows, array_out, matrix_row, row_count, vector_row};
-use crate::errors::{parse, value_error};
+use crate::args::instance;
+use crate::arrays::{Array, Rows, array, array_out, matrix_row, row_count, vector_row};
+use crate::errors::{leg_error, parse};
 use crate::params::LegParams;
 
 /// A leg: the closed-form model of `LegParams` (docs/model.md §5–§11).
@@ -18,28 +19,32 @@ pub struct Leg {
 }
 
 impl Leg {
-    /// Checks the named arguments, then evaluates `f` row by row with the GIL released,
-    /// writing its `W` outputs per row into one buffer; returns it and whether it is a batch.
+    /// Checks the named arguments (types, shapes, finiteness), then evaluates `f` row by row
+    /// with the GIL released, writing its `W` outputs per row into one buffer; returns it and
+    /// whether it is a batch.
     fn rows<const W: usize>(
         &self,
         py: Python<'_>,
-        args: &[(&str, &ArrayArg<'_>)],
+        args: &[(&str, &Bound<'_, PyAny>)],
         f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
     ) -> PyResult<(Vec<f64>, bool)> {
-        let parsed: Vec<(&str, Rows<'_>)> = args
+        let arrays: Vec<(&str, Array<'_>)> = args
+            .iter()
+            .map(|(name, a)| Ok((*name, array(name, a)?)))
+            .collect::<PyResult<_>>()?;
+        let parsed: Vec<(&str, Rows<'_>)> = arrays
             .iter()
             .map(|(name, a)| Ok((*name, Rows::from_array(name, a)?)))
             .collect::<PyResult<_>>()?;
         let refs: Vec<(&str, &Rows<'_>)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
         let (n, batch) = row_count(&refs)?;
         let leg = &self.inner;
-        let inputs: Vec<&Rows<'_>> = parsed.iter().map(|(_, r)| r).collect();
         let eval = |i: usize, out: &mut [f64]| {
             let mut row = [Vector3::zeros(); 4];
-            for (slot, r) in row.iter_mut().zip(&inputs) {
+            for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
                 *slot = r.get(i);
             }
-            out.copy_from_slice(&f(leg, &row[..inputs.len()]));
+            out.copy_from_slice(&f(leg, &row[..parsed.len()]));
         };
         let mut out = vec![0.0; n * W];
         // Below this many rows, threads cost more than they save.
@@ -76,10 +81,10 @@ impl Leg {
     fn dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: &ArrayArg<'py>,
-        qd: &ArrayArg<'py>,
-        third: (&str, &ArrayArg<'py>),
-        f_ext: Option<&ArrayArg<'py>>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        third: (&str, &Bound<'py, PyAny>),
+        f_ext: Option<&Bound<'py, PyAny>>,
         model: &str,
         call: DynamicsFn,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -96,9 +101,10 @@ impl Leg {
 #[pymethods]
 impl Leg {
     #[new]
-    fn new(params: LegParams) -> PyResult<Self> {
+    fn new(params: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let params = instance::<LegParams>("params", "LegParams", params)?.get();
         Ok(Self {
-            inner: leg_dynamics::Leg::new(params.inner).map_err(value_error)?,
+            inner: leg_dynamics::Leg::new(params.inner).map_err(|e| leg_error(&e, "params"))?,
         })
     }
 
@@ -122,25 +128,27 @@ impl Leg {
     fn forward_kinematics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
             vector_row(leg.forward_kinematics(&r[0]))
         })?;
         array_out(py, v, 3, batch)
     }
 
     /// Foot Jacobian ∂foot/∂q (m/rad): (3, 3) or (N, 3, 3).
-    fn jacobian<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| matrix_row(leg.jacobian(&r[0])))?;
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", q)], |leg, r| matrix_row(leg.jacobian(&r[0])))?;
         array_out(py, m, 9, batch)
     }
 
     /// Mass matrix D (kg m²): (3, 3) or (N, 3, 3).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: ArrayArg<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let (m, batch) = self.rows(py, &[("q", &q)], |leg, r| {
-            matrix_row(leg.mass_matrix(&r[0]))
-        })?;
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (m, batch) = self.rows(py, &[("q", q)], |leg, r| matrix_row(leg.mass_matrix(&r[0])))?;
         array_out(py, m, 9, batch)
     }
 
@@ -148,10 +156,10 @@ impl Leg {
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
-        qd: ArrayArg<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (m, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+        let (m, batch) = self.rows(py, &[("q", q), ("qd", qd)], |leg, r| {
             matrix_row(leg.coriolis_matrix(&r[0], &r[1]))
         })?;
         array_out(py, m, 9, batch)
@@ -161,9 +169,9 @@ impl Leg {
     fn gravity_torque<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
+        q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (v, batch) = self.rows(py, &[("q", &q)], |leg, r| {
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
             vector_row(leg.gravity_torque(&r[0]))
         })?;
         array_out(py, v, 3, batch)
@@ -175,19 +183,19 @@ impl Leg {
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
-        qd: ArrayArg<'py>,
-        tau: ArrayArg<'py>,
-        f_ext: Option<ArrayArg<'py>>,
-        model: &str,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+        #[pyo3(from_py_with = crate::args::model)] model: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let third = ("tau", &tau);
+        let third = ("tau", tau);
         self.dynamics(
             py,
-            &q,
-            &qd,
+            q,
+            qd,
             third,
-            f_ext.as_ref(),
+            f_ext,
             model,
             leg_dynamics::Leg::forward_dynamics,
         )
@@ -199,19 +207,19 @@ impl Leg {
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
-        qd: ArrayArg<'py>,
-        qdd: ArrayArg<'py>,
-        f_ext: Option<ArrayArg<'py>>,
-        model: &str,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+        #[pyo3(from_py_with = crate::args::model)] model: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let third = ("qdd", &qdd);
+        let third = ("qdd", qdd);
         self.dynamics(
             py,
-            &q,
-            &qd,
+            q,
+            qd,
             third,
-            f_ext.as_ref(),
+            f_ext,
             model,
             leg_dynamics::Leg::inverse_dynamics,
         )
@@ -221,10 +229,10 @@ impl Leg {
     fn energy<'py>(
         &self,
         py: Python<'py>,
-        q: ArrayArg<'py>,
-        qd: ArrayArg<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (e, batch) = self.rows(py, &[("q", &q), ("qd", &qd)], |leg, r| {
+        let (e, batch) = self.rows(py, &[("q", q), ("qd", qd)], |leg, r| {
             let (kinetic, potential) = leg.energy(&r[0], &r[1]);
             [kinetic, potential]
         })?;

@@ -1,9 +1,11 @@
 //! Python bindings of quadleg: a thin layer over leg-dynamics and leg-sim.
 //!
 //! Each module mirrors the core: convert and check the arguments, call the core, return
-//! numpy arrays or Python objects. No validation or dispatch of its own: bad values are
-//! rejected by the core, whose typed errors become `ValueError`s naming the argument.
+//! numpy arrays or Python objects. No validation or dispatch of its own beyond types, shapes
+//! and memory: bad values are rejected by the core, whose typed errors become
+//! `pyquadleg.ArgumentError`s (a `ValueError`) naming the argument.
 
+mod args;
 mod arrays;
 mod errors;
 mod leg;

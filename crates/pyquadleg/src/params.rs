@@ -2,13 +2,68 @@
 //! through the core's serde schema, so the field list exists once, in leg-dynamics.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
-use pythonize::{Depythonizer, pythonize};
+use pyo3::types::{PyDict, PyList, PyMapping, PyTuple};
+use pythonize::{Depythonizer, PythonizeError, pythonize};
+use serde_path_to_error::Segment;
 
-use crate::errors::value_error;
+use crate::args::{described, not_real};
+use crate::errors::{argument_error, argument_error_text, leg_error, value_error};
+
+/// An `ArgumentError` naming the field if a value of `fields` (or an entry of one) is a
+/// complex number or a numpy scalar that is not real, which reading it as a float would
+/// convert with a loss or a meaning it does not have (a complex's imaginary part dropped
+/// with only a warning).
+fn refuse_non_real(fields: &Bound<'_, PyAny>) -> PyResult<()> {
+    let Ok(fields) = fields.cast::<PyMapping>() else {
+        return Ok(()); // the reader names what is wrong with it
+    };
+    for item in fields.items()?.iter() {
+        let (key, value): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract()?;
+        let field = key.str()?.to_string();
+        let entries: Vec<(String, Bound<'_, PyAny>)> =
+            if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+                value
+                    .try_iter()?
+                    .enumerate()
+                    .map(|(i, v)| Ok((format!("{field}[{i}]"), v?)))
+                    .collect::<PyResult<_>>()?
+            } else {
+                vec![(field.clone(), value)]
+            };
+        if let Some((path, v)) = entries.iter().find(|(_, v)| not_real(v)) {
+            return Err(argument_error_text(
+                &field,
+                format!("{path}: must be a real number, got {}", described(v)),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A field that cannot be read (unknown, of the wrong type or length) as an
+/// `ArgumentError` naming it: `argument` is the field, the message leads with its path
+/// (`inertia1[1]`) and gives Python's reason.
+fn field_error(py: Python<'_>, e: serde_path_to_error::Error<PythonizeError>) -> PyErr {
+    let path = e.path().to_string();
+    let field = match e.path().iter().next() {
+        Some(Segment::Map { key }) => Some(key.clone()),
+        _ => None,
+    };
+    let why = PyErr::from(e.into_inner()).value(py).to_string();
+    match field {
+        Some(field) => argument_error_text(&field, format!("{path}: {why}")),
+        None if path == "." => argument_error(
+            "fields",
+            format!("must be a mapping of field names to values: {why}"),
+        ),
+        None => argument_error_text("fields", format!("fields: {why}")),
+    }
+}
 
 /// Physical parameters of one leg (docs/model.md §4), SI units; every keyword is optional
-/// and defaults to the paper's leg. Invalid values raise ValueError naming the parameter.
+/// and defaults to the paper's leg. Invalid values, and values of the wrong type, raise
+/// `pyquadleg.ArgumentError` (a ValueError) whose `argument` is the field and whose message
+/// begins with it. Integers and booleans convert to floats; complex numbers do not.
 #[pyclass(module = "pyquadleg._pyquadleg", frozen, eq, from_py_object)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegParams {
@@ -19,10 +74,11 @@ impl LegParams {
     /// The leg a mapping of field names to values describes (missing fields are the paper's),
     /// validated.
     pub fn from_mapping(fields: &Bound<'_, PyAny>) -> PyResult<Self> {
+        refuse_non_real(fields)?;
         let inner: leg_dynamics::LegParams<f64> =
             serde_path_to_error::deserialize(&mut Depythonizer::from_object(fields))
-                .map_err(value_error)?;
-        inner.validate().map_err(value_error)?;
+                .map_err(|e| field_error(fields.py(), e))?;
+        inner.validate().map_err(|e| leg_error(&e, "fields"))?;
         Ok(Self { inner })
     }
 

@@ -8,8 +8,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{ArrayArg, Rows, row_count, rows_out, vector};
-use crate::errors::{argument_error, parse, value_error};
+use crate::args::{float, instance};
+use crate::arrays::{Rows, array, row_count, rows_out, vector};
+use crate::errors::{argument_error, leg_error, parse};
 use crate::leg::Leg;
 
 /// The Python argument a loop error is about.
@@ -28,15 +29,22 @@ fn loop_error(e: LoopError) -> PyErr {
 /// The reference: held `q_des` (3,), or per-tick samples of `q_des`, `qd_des`, `qdd_des`
 /// ((3,) or (M, 3) each, M = ticks + 1), with what is not given derived by leg-sim.
 fn reference(
-    q_des: &ArrayArg<'_>,
-    qd_des: Option<&ArrayArg<'_>>,
-    qdd_des: Option<&ArrayArg<'_>>,
+    q_des: &Bound<'_, PyAny>,
+    qd_des: Option<&Bound<'_, PyAny>>,
+    qdd_des: Option<&Bound<'_, PyAny>>,
     ticks: usize,
     rate: f64,
 ) -> PyResult<Reference> {
-    let q = Rows::from_array("q_des", q_des)?;
-    let qd = qd_des.map(|a| Rows::from_array("qd_des", a)).transpose()?;
-    let qdd = qdd_des
+    let q_array = array("q_des", q_des)?;
+    let qd_array = qd_des.map(|a| array("qd_des", a)).transpose()?;
+    let qdd_array = qdd_des.map(|a| array("qdd_des", a)).transpose()?;
+    let q = Rows::from_array("q_des", &q_array)?;
+    let qd = qd_array
+        .as_ref()
+        .map(|a| Rows::from_array("qd_des", a))
+        .transpose()?;
+    let qdd = qdd_array
+        .as_ref()
         .map(|a| Rows::from_array("qdd_des", a))
         .transpose()?;
     if !q.batch && qd.is_none() && qdd.is_none() {
@@ -77,48 +85,42 @@ fn reference(
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
     py: Python<'py>,
-    leg: &Leg,
-    q0: ArrayArg<'py>,
-    q_des: ArrayArg<'py>,
-    duration: f64,
-    kp: ArrayArg<'py>,
-    kd: ArrayArg<'py>,
-    qd_des: Option<ArrayArg<'py>>,
-    qdd_des: Option<ArrayArg<'py>>,
-    qd0: Option<ArrayArg<'py>>,
-    model: &str,
-    controller: &str,
-    internal_model: &str,
-    rate: f64,
-    substeps: i64,
+    leg: &Bound<'py, PyAny>,
+    q0: &Bound<'py, PyAny>,
+    q_des: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    kp: &Bound<'py, PyAny>,
+    kd: &Bound<'py, PyAny>,
+    qd_des: Option<&Bound<'py, PyAny>>,
+    qdd_des: Option<&Bound<'py, PyAny>>,
+    qd0: Option<&Bound<'py, PyAny>>,
+    #[pyo3(from_py_with = crate::args::model)] model: &str,
+    #[pyo3(from_py_with = crate::args::controller)] controller: &str,
+    #[pyo3(from_py_with = crate::args::internal_model)] internal_model: &str,
+    #[pyo3(from_py_with = crate::args::rate)] rate: f64,
+    #[pyo3(from_py_with = crate::args::substeps)] substeps: u32,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
+    let duration = float("duration", duration)?;
     let plant_model: Model = parse("model", model)?;
     let kind: ControllerKind = parse("controller", controller)?;
     let internal: Model = parse("internal_model", internal_model)?;
-    let substeps = u32::try_from(substeps).map_err(|_| {
-        argument_error(
-            "substeps",
-            format!("must be from 1 to 2^32 - 1, got {substeps}"),
-        )
-    })?;
     let config = LoopConfig::new(rate, Integrator::Rk4 { substeps }).map_err(loop_error)?;
     let ticks = config.ticks(duration).map_err(loop_error)?;
     let gains = leg_sim::control::Gains {
-        kp: vector("kp", &kp)?.into(),
-        kd: vector("kd", &kd)?.into(),
+        kp: vector("kp", kp)?.into(),
+        kd: vector("kd", kd)?.into(),
     };
     let law = kind
-        .build(&leg.inner, internal, &gains)
-        .map_err(value_error)?; // names kp[j] or kd[j]
+        .build(leg, internal, &gains)
+        .map_err(|e| leg_error(&e, "kp"))?; // names kp[j] or kd[j]
     let start = State {
-        q: vector("q0", &q0)?,
-        qd: qd0
-            .as_ref()
-            .map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
+        q: vector("q0", q0)?,
+        qd: qd0.map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
     };
-    let reference = reference(&q_des, qd_des.as_ref(), qdd_des.as_ref(), ticks, rate)?;
+    let reference = reference(q_des, qd_des, qdd_des, ticks, rate)?;
     let run = py.detach(|| {
-        let plant = Plant::unloaded(&leg.inner, plant_model);
+        let plant = Plant::unloaded(leg, plant_model);
         leg_sim::simulate(&plant, &law, |_, t| reference.at(t), start, ticks, config)
     });
     match run.stopped {

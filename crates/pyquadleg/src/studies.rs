@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 
+use crate::args::integer;
 use crate::arrays::rows_out;
 use crate::errors::{argument_error, value_error};
 
@@ -18,7 +19,10 @@ use crate::errors::{argument_error, value_error};
 /// forward dynamics, `timing.json`; else None).
 #[pyfunction]
 #[pyo3(signature = (*, measure=false))]
-pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDict>> {
+pub fn paper_study_raw(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::args::measure)] measure: bool,
+) -> PyResult<Bound<'_, PyDict>> {
     let leg = leg_dynamics::Leg::paper_default();
     let (study, timing) = py.detach(|| {
         let study = paper::paper_study(
@@ -63,27 +67,15 @@ pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDi
 /// document as a dict.
 #[pyfunction]
 #[pyo3(signature = (samples, seed, *, normal=false))]
-pub fn monte_carlo_raw(
-    py: Python<'_>,
-    samples: i64,
-    seed: i64,
-    normal: bool,
-) -> PyResult<Bound<'_, PyAny>> {
-    let samples = usize::try_from(samples)
-        .ok()
-        .filter(|n| *n >= 1)
-        .ok_or_else(|| {
-            argument_error(
-                "samples",
-                format!("must be a positive integer, got {samples}"),
-            )
-        })?;
-    let seed = u64::try_from(seed).map_err(|_| {
-        argument_error(
-            "seed",
-            format!("must be a non-negative integer, got {seed}"),
-        )
-    })?;
+pub fn monte_carlo_raw<'py>(
+    py: Python<'py>,
+    samples: &Bound<'py, PyAny>,
+    seed: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = crate::args::normal)] normal: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let samples: usize = integer("samples", samples, 1, usize::MAX)?;
+    // The CLI's range: any u64.
+    let seed: u64 = integer("seed", seed, 0, u64::MAX)?;
     let spread = if normal {
         montecarlo::Spread::Normal
     } else {

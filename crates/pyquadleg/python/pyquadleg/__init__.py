@@ -6,18 +6,24 @@
     (3, 3)
 
 Every method takes one state of shape (3,) or a batch of shape (N, 3) (float64, radians, SI)
-and returns (3,), (3, 3), (N, 3) or (N, 3, 3) arrays. Wrong shapes, NaN or infinite inputs,
-invalid parameters and unknown model names raise ValueError naming the argument.
+and returns (3,), (3, 3), (N, 3) or (N, 3, 3) arrays; integers and booleans convert to
+float64, complex, datetime, string, structured and object arrays do not.
+
+Every error names the argument it is about at the start of its message and in its
+``argument`` attribute: :class:`ArgumentError` (a ValueError) for a wrong value (shapes, NaN or
+infinite inputs, invalid parameters, unknown model names, integers out of range),
+:class:`ArgumentTypeError` (a TypeError) for a wrong type.
 """
 
 import operator
 
+from ._errors import ArgumentError, ArgumentTypeError
 from ._pyquadleg import Leg, LegParams
 from .simulation import SimulationResult, simulate
 from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
                     paper_study, paper_study_runs)
 
-__all__ = ["Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
+__all__ = ["ArgumentError", "ArgumentTypeError", "Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
            "forward_dynamics_timing", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
 
 

@@ -52,7 +52,12 @@ def simulate(
     (M, 3) with M = round(duration · rate) + 1. What is not given is derived from the samples
     by finite differences, so feed-forward and computed torque get the reference's velocity
     and acceleration. Gains are N m/rad and N m s/rad, but for "computed_torque" they act on
-    accelerations: 1/s² and 1/s. Bad input raises ValueError naming the argument."""
+    accelerations: 1/s² and 1/s.
+
+    Bad input raises :class:`~pyquadleg.ArgumentError` (a ValueError) or
+    :class:`~pyquadleg.ArgumentTypeError` (a TypeError) whose message begins with the
+    argument's name. The run itself is in leg-sim and cannot yet be interrupted with Ctrl-C
+    (leg-sim has no cancellation hook): its length is bounded by leg-sim's limit on ticks."""
     run = simulate_raw(
         leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
         controller=controller, internal_model=internal_model, rate=rate, substeps=substeps)

@@ -52,7 +52,12 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, A
     """leg-sim's ``montecarlo``: the paper's study on ``samples`` legs drawn within Table 1's
     ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as the ``montecarlo.json``
     dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
-    gives the same numbers, bit for bit."""
+    gives the same numbers, bit for bit.
+
+    ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1. A
+    bad argument raises :class:`~pyquadleg.ArgumentError` or
+    :class:`~pyquadleg.ArgumentTypeError` naming it. The run cannot yet be interrupted with
+    Ctrl-C (leg-sim has no cancellation hook)."""
     result: Dict[str, Any] = monte_carlo_raw(samples, seed, normal=normal)
     return result
 

@@ -1,0 +1,218 @@
+"""Every bad argument of every public function is an error that names it in its message: a
+wrong type (``ArgumentTypeError``, a TypeError), a wrong value (``ArgumentError``, a
+ValueError); never a crash, a silent conversion or an error that says only in
+``__notes__`` which argument it is about."""
+
+import pickle
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import pyquadleg as ql
+
+LEG = ql.Leg(ql.LegParams.paper_default())
+Z = np.zeros(3)
+
+
+def raised(call):
+    """The exception `call` raises (and a failure if it returns)."""
+    with pytest.raises((ValueError, TypeError, MemoryError)) as info:
+        call()
+    return info.value
+
+
+def assert_names(error, argument):
+    """`error` names `argument` at the start of its message, and in `.argument` if it has it."""
+    assert str(error).startswith(argument), (argument, repr(error))
+    if isinstance(error, (ql.ArgumentError, ql.ArgumentTypeError)):
+        assert error.argument == argument, (argument, repr(error))
+
+
+class _no_warning:
+    """No warning (numpy's ComplexWarning, once the only sign of a dropped imaginary part)."""
+
+    def __enter__(self):
+        import warnings
+        self._catch = warnings.catch_warnings()
+        self._catch.__enter__()
+        warnings.simplefilter("error")
+
+    def __exit__(self, *exc):
+        return self._catch.__exit__(*exc)
+
+
+# One example of each class of failure, with the message it now gives.
+@pytest.mark.parametrize("call, kind, argument, message", [
+    (lambda: LEG.forward_kinematics(None), ql.ArgumentTypeError, "q",
+     "q must be an array of real numbers, of shape (3,) or (N, 3), got None"),
+    (lambda: LEG.forward_dynamics(Z, Z, Z, model=None), ql.ArgumentTypeError, "model", "model must be a string, got None"),
+    (lambda: ql.simulate(LEG, Z, Z, None, Z, Z), ql.ArgumentTypeError, "duration",
+     "duration must be a real number, got None"),
+    (lambda: ql.simulate(LEG, Z, Z, 0.1, Z, Z, substeps=2**70), ql.ArgumentError, "substeps",
+     "substeps must be an integer from 1 to 4294967295, got 1180591620717411303424 (int)"),
+    (lambda: ql.monte_carlo(1, 2**70), ql.ArgumentError, "seed",
+     "seed must be an integer from 0 to 18446744073709551615, got 1180591620717411303424 (int)"),
+    (lambda: ql.monte_carlo(1.5, 1), ql.ArgumentTypeError, "samples", "samples must be an integer, got 1.5 (float)"),
+    (lambda: LEG.forward_kinematics([[1, 2, 3], [1, 2]]), ql.ArgumentError, "q",
+     "q is not an array of numbers: setting an array element with a sequence"),
+    (lambda: LEG.forward_kinematics(np.zeros((4, 2))), ql.ArgumentError, "q",
+     "q must have shape (3,) or (N, 3), got (4, 2)"),
+    (lambda: LEG.forward_kinematics(np.array([[0, 0, 0], [0, np.nan, 0]])), ql.ArgumentError, "q",
+     "q contains NaN or infinite values (row 1)"),
+    (lambda: ql.LegParams(inertia1=[1, 2]), ql.ArgumentError, "inertia1", "inertia1: invalid length 2, expected an array of 3 numbers"),
+    (lambda: ql.LegParams(inertia1=[1, None, 2]), ql.ArgumentError, "inertia1",
+     "inertia1[1]: must be real number, not NoneType"),
+    (lambda: ql.LegParams(a2=None), ql.ArgumentError, "a2", "a2: must be real number, not NoneType"),
+    (lambda: ql.LegParams(joint_lower=[np.nan, 0, 0]), ql.ArgumentError, "joint_lower",
+     "joint_lower[0]: joint 0 limits must satisfy lower < upper, got [NaN, "),
+    (lambda: ql.LegParams(joint_upper=[1.0, np.nan, 1.0]), ql.ArgumentError, "joint_upper",
+     "joint_upper[1]: joint 1 limits"),
+    (lambda: ql.LegParams(joint_lower=[2.0, 0, 0], joint_upper=[1.0, 1, 1]), ql.ArgumentError, "joint_lower",
+     "joint_lower[0] and joint_upper[0]: joint 0 limits"),
+    (lambda: ql.Leg(None), ql.ArgumentTypeError, "params", "params must be a pyquadleg.LegParams, got None"),
+    (lambda: ql.simulate(LEG, Z, Z, 0.1, [30, 30, 10], [0.7, -1, 0.1]), ql.ArgumentError, "kd", "kd[1] must be"),
+])
+def test_each_kind_of_failure_names_its_argument_in_the_message(call, kind, argument, message):
+    error = raised(call)
+    assert type(error) is kind
+    assert str(error).startswith(message), str(error)
+    assert_names(error, argument)
+
+
+@pytest.mark.parametrize("bad, what", [
+    (np.array([1 + 1j, 0, 0]), "complex"), (np.zeros(3, "datetime64[s]"), "datetime64"),
+    (np.zeros(3, "timedelta64[ms]"), "timedelta64"), (np.zeros(3, [("a", "f8")]), "('a', '<f8')"),
+    (np.array([1.0, None, 2.0], dtype=object), "object"), (np.array(["1", "2", "3"]), "<U1"),
+    (np.array([b"1", b"2", b"3"]), "|S1"), ("abc", "<U3"), ([1, 2**70, 3], "object"),
+])
+def test_arrays_of_what_is_not_a_real_number_are_refused(bad, what):
+    for call, argument in [(lambda a: LEG.forward_kinematics(a), "q"), (lambda a: LEG.energy(Z, a), "qd"),
+                           (lambda a: ql.simulate(LEG, Z, Z, 0.01, a, Z), "kp")]:
+        with _no_warning():
+            error = raised(lambda: call(bad))
+        assert isinstance(error, ql.ArgumentTypeError) and what in str(error), repr(error)
+        assert_names(error, argument)
+
+
+@pytest.mark.parametrize("bad", [1j, np.complex128(1 + 0j), np.datetime64(1, "s"), "0.1", np.str_("0.1")])
+def test_scalars_that_are_not_real_numbers_are_refused(bad):
+    with _no_warning():
+        error = raised(lambda: ql.simulate(LEG, Z, Z, bad, Z, Z))
+    assert isinstance(error, ql.ArgumentTypeError)
+    assert_names(error, "duration")
+    assert_names(raised(lambda: ql.LegParams(a2=bad)), "a2")
+
+
+def test_booleans_and_integers_convert_to_float64():
+    q = np.array([1.0, 0.0, 1.0])
+    expected = LEG.forward_kinematics(q)
+    for same in ([1, 0, 1], [True, False, True], q.astype(np.int32), q.astype(np.uint8), q.astype(bool),
+                 q.astype(np.float32), q.astype(np.float16), q.astype(">f8")):
+        assert np.array_equal(LEG.forward_kinematics(same), expected)
+    run = ql.simulate(LEG, [0, 0, 1], [0, 0, 1], 0.01, [30, 30, 10], [1, 1, 0], rate=np.int64(1000),
+                      substeps=np.uint8(10))
+    assert run.q.shape == (11, 3)
+    assert ql.LegParams(m1=1).m1 == 1.0
+
+
+def test_seeds_take_the_whole_range_of_the_cli():
+    assert ql.monte_carlo(1, 2**64 - 1)["seed"] == 2**64 - 1
+    assert ql.monte_carlo(1, np.uint64(2**64 - 1)) == ql.monte_carlo(1, 2**64 - 1)
+    for seed in (2**64, -1, -2**70):
+        error = raised(lambda: ql.monte_carlo(1, seed))
+        assert isinstance(error, ql.ArgumentError) and "0 to 18446744073709551615" in str(error)
+        assert_names(error, "seed")
+
+
+def test_argument_errors_pickle_with_their_argument():
+    error = raised(lambda: ql.LegParams(inertia1=[1, 2]))
+    twin = pickle.loads(pickle.dumps(error))
+    assert type(twin) is ql.ArgumentError and twin.argument == "inertia1" and str(twin) == str(error)
+    assert isinstance(twin, ValueError)
+
+
+# Junk of each kind, every item wrong for every argument of that kind.
+JUNK_ARRAY = [None, "abc", b"xy", 1j, 2**70, 1.0, [1, 2], [[1, 2, 3], [1, 2]], [1, None, 3], {}, object(),
+              np.zeros((2, 2)), np.zeros(()), np.zeros((2, 3, 3)), np.full(3, np.nan), [np.inf, 0, 0],
+              np.zeros(3, complex), np.zeros(3, "datetime64[s]"), np.zeros(3, "timedelta64[s]"),
+              np.zeros(3, [("a", "f8")]), np.array([1, None, 2], dtype=object), np.array(["1", "2", "3"])]
+JUNK_FLOAT = [None, "abc", 1j, np.complex128(1j), np.nan, np.inf, -1.0, 10**400, [1, 2], np.zeros(3), {}, object()]
+JUNK_INT = [None, "abc", 1.5, 1j, 2**70, -2**70, -1, [1], np.float64(2.0), {}, object()]
+JUNK_TEXT = [None, 1, "", "nope", b"full", ["full"], 1j, object()]
+JUNK_FLAG = [None, "yes", 1.5, 2, [True], object()]
+JUNK_FIELD = [None, "abc", 1j, np.nan, np.inf, -1.0, 10**400, [1, 2, 3], {}, object()]
+JUNK_VECTOR_FIELD = [None, "abc", 1.0, [1, 2], [1, 2, 3, 4], [1, [2], 3], [np.nan, 0, 0], [1j, 0, 0], {}, object()]
+
+SCALAR_FIELDS = ["d1", "a2", "a3", "r2", "r3", "m1", "m2", "m3", "friction_smoothing"]
+VECTOR_FIELDS = ["inertia1", "inertia2", "inertia3", "gravity", "armature", "viscous", "coulomb", "torque_limit",
+                 "joint_lower", "joint_upper"]
+
+# Every public function: (call taking keyword arguments, the valid arguments, their kinds).
+GOOD_SIM = dict(leg=LEG, q0=[0.0, 0.0, 1.5], q_des=[0.1, 0.0, 1.5], duration=0.01, kp=[30, 30, 10],
+                kd=[0.7, 0.7, 0.12])
+FUNCTIONS = {
+    **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {a: Z for a in args}, {a: JUNK_ARRAY for a in args})
+       for name, args in [("forward_kinematics", "q"), ("jacobian", "q"), ("mass_matrix", "q"),
+                          ("coriolis_matrix", ("q", "qd")), ("gravity_torque", "q"),
+                          ("energy", ("q", "qd"))]
+       for args in [(args,) if isinstance(args, str) else args]},
+    **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {"q": Z, "qd": Z, third: Z, "f_ext": Z, "model": "full"},
+              {"q": JUNK_ARRAY, "qd": JUNK_ARRAY, third: JUNK_ARRAY, "f_ext": [a for a in JUNK_ARRAY if a is not None],
+               "model": JUNK_TEXT})
+       for name, third in [("forward_dynamics", "tau"), ("inverse_dynamics", "qdd")]},
+    "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "model": "full", "controller": "pd",
+                               "internal_model": "full", "rate": 1000.0, "substeps": 2},
+                 {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()], "q0": JUNK_ARRAY,
+                  "q_des": JUNK_ARRAY + [np.zeros((7, 3))], "duration": JUNK_FLOAT + [1e12],
+                  "kp": JUNK_ARRAY + [[30, -1, 10]], "kd": JUNK_ARRAY,
+                  "qd0": [a for a in JUNK_ARRAY if a is not None],
+                  "qd_des": [a for a in JUNK_ARRAY if a is not None],
+                  "qdd_des": [a for a in JUNK_ARRAY if a is not None],
+                  "model": JUNK_TEXT, "controller": JUNK_TEXT, "internal_model": JUNK_TEXT,
+                  "rate": JUNK_FLOAT + [0.0],
+                  "substeps": JUNK_INT + [0]}),
+    "monte_carlo": (ql.monte_carlo, {"samples": 1, "seed": 1, "normal": False},
+                    {"samples": JUNK_INT + [0], "seed": JUNK_INT + [2**64], "normal": JUNK_FLAG}),
+    "paper_study_runs": (ql.paper_study_runs, {"measure": False}, {"measure": JUNK_FLAG}),
+    "Leg": (ql.Leg, {"params": ql.LegParams.paper_default()}, {"params": [None, 1, "p", LEG, {}, object()]}),
+    **{f"LegParams{how}": (call, {}, {**{f: JUNK_FIELD for f in SCALAR_FIELDS}, **{f: JUNK_VECTOR_FIELD for f in VECTOR_FIELDS}})
+       for how, call in [("", ql.LegParams), (".from_dict", lambda **kw: ql.LegParams.from_dict(kw)),
+                         (".replace", lambda **kw: ql.LegParams.paper_default().replace(**kw))]},
+}
+
+
+def test_every_function_and_argument_given_each_junk_raises_naming_it():
+    cases = 0
+    for name, (call, good, junk) in FUNCTIONS.items():
+        for argument, values in junk.items():
+            for value in values:
+                arguments = {**good, argument: value}
+                with _no_warning(), pytest.raises((ValueError, TypeError, MemoryError)) as info:
+                    call(**arguments)
+                assert_names(info.value, argument)
+                if name.startswith("LegParams"):
+                    # The parameters' convention: every bad field is a ValueError.
+                    assert isinstance(info.value, ql.ArgumentError), (name, argument, value, info.value)
+                cases += 1
+    assert cases > 1000
+
+
+@settings(max_examples=400, deadline=None)
+@given(data=st.data())
+def test_junk_in_any_arguments_raises_naming_one_of_them(data):
+    name = data.draw(st.sampled_from(sorted(FUNCTIONS)))
+    call, good, junk = FUNCTIONS[name]
+    spoilt = data.draw(st.lists(st.sampled_from(sorted(junk)), min_size=1, max_size=3, unique=True))
+    arguments = dict(good)
+    for argument in spoilt:
+        arguments[argument] = data.draw(st.sampled_from(junk[argument]))
+    with _no_warning():
+        with pytest.raises((ValueError, TypeError, MemoryError)) as info:
+            call(**arguments)
+    error = info.value
+    named = [a for a in spoilt if str(error).startswith(a)]
+    assert named, (name, spoilt, repr(error))
+    if isinstance(error, (ql.ArgumentError, ql.ArgumentTypeError)):
+        assert error.argument in spoilt, (spoilt, repr(error))
