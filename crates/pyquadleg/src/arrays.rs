@@ -209,6 +209,25 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
     Ok(rows.get(0))
 }
 
+/// An empty buffer with room for `rows × per_row` values of a result, reserved fallibly: a
+/// `MemoryError` naming `argument` (what asked for that many rows) if it cannot be had,
+/// instead of an abort. Nothing is written yet, so the memory is touched only as the
+/// result is.
+pub fn reserve(argument: &str, rows: usize, per_row: usize) -> PyResult<Vec<f64>> {
+    let fail = || {
+        memory_error(
+            argument,
+            format!(
+                "asks for {rows} rows, whose result of {rows} × {per_row} float64 values cannot be allocated"
+            ),
+        )
+    };
+    let len = rows.checked_mul(per_row).ok_or_else(fail)?;
+    let mut out = Vec::new();
+    out.try_reserve_exact(len).map_err(|_| fail())?;
+    Ok(out)
+}
+
 /// `values` (`per_row` of them per row: 3 or 9) as an array of shape `(3,)`/`(3, 3)` for one
 /// state or `(N, 3)`/`(N, 3, 3)` for a batch; the buffer becomes the array's, without a copy.
 pub fn array_out<'py>(
@@ -229,14 +248,17 @@ pub fn array_out<'py>(
     Ok(PyArrayDyn::from_owned_array(py, array).into_any())
 }
 
-/// Vectors as an `(M, 3)` array.
-pub fn rows_out<'py>(py: Python<'py>, rows: &[Vector3<f64>]) -> PyResult<Bound<'py, PyAny>> {
-    array_out(
-        py,
-        rows.iter().flat_map(|v| vector_row(*v)).collect(),
-        3,
-        true,
-    )
+/// Vectors as an `(M, 3)` array, copied into a buffer reserved fallibly (a `MemoryError`
+/// naming `argument`, what made the run that long); `rows` is freed once copied.
+pub fn rows_out<'py>(
+    py: Python<'py>,
+    argument: &str,
+    rows: Vec<Vector3<f64>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut flat = reserve(argument, rows.len(), 3)?;
+    flat.extend(rows.iter().flat_map(|v| vector_row(*v)));
+    drop(rows);
+    array_out(py, flat, 3, true)
 }
 
 /// A vector as a row.

@@ -3,11 +3,14 @@
 
 use leg_dynamics::Model;
 use leg_dynamics::nalgebra::Vector3;
-use numpy::PyArray1;
+use numpy::IntoPyArray;
+use numpy::ndarray::Array2;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PySlice;
 
 use crate::args::instance;
-use crate::arrays::{Array, Rows, array, array_out, matrix_row, row_count, vector_row};
+use crate::arrays::{Array, Rows, array, array_out, matrix_row, reserve, row_count, vector_row};
 use crate::errors::{leg_error, parse};
 use crate::params::LegParams;
 
@@ -18,10 +21,20 @@ pub struct Leg {
     pub inner: leg_dynamics::Leg<f64>,
 }
 
+/// Rows per chunk of a batch: the work between two polls for signals (Ctrl-C), a few
+/// milliseconds of the dearest function, so that an interrupt stops a batch in well under
+/// 0.2 s.
+const CHUNK_ROWS: usize = 1 << 14;
+
+/// Below this many rows, threads cost more than they save.
+const PARALLEL_ROWS: usize = 4096;
+
 impl Leg {
-    /// Checks the named arguments (types, shapes, finiteness), then evaluates `f` row by row
-    /// with the GIL released, writing its `W` outputs per row into one buffer; returns it and
-    /// whether it is a batch.
+    /// Checks the named arguments' types and shapes, reserves the result (a `MemoryError`
+    /// if it cannot be had, before any work), then, chunk by chunk, checks the rows are
+    /// finite and evaluates `f` on each with the GIL released, writing its `W` outputs per
+    /// row into the result, and polls for signals between chunks (a `KeyboardInterrupt`
+    /// from Ctrl-C stops the batch there). Returns the result and whether it is a batch.
     fn rows<const W: usize>(
         &self,
         py: Python<'_>,
@@ -34,10 +47,18 @@ impl Leg {
             .collect::<PyResult<_>>()?;
         let parsed: Vec<(&str, Rows<'_>)> = arrays
             .iter()
-            .map(|(name, a)| Ok((*name, Rows::from_array(name, a)?)))
+            .map(|(name, a)| Ok((*name, Rows::shaped(name, a)?)))
             .collect::<PyResult<_>>()?;
         let refs: Vec<(&str, &Rows<'_>)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
         let (n, batch) = row_count(&refs)?;
+        for (name, r) in parsed.iter().filter(|(_, r)| !r.batch) {
+            r.check_finite(name, 0..1)?;
+        }
+        let batch_argument = parsed
+            .iter()
+            .find(|(_, r)| r.batch)
+            .map_or(parsed[0].0, |(name, _)| name);
+        let mut out = reserve(batch_argument, n, W)?;
         let leg = &self.inner;
         let eval = |i: usize, out: &mut [f64]| {
             let mut row = [Vector3::zeros(); 4];
@@ -46,21 +67,35 @@ impl Leg {
             }
             out.copy_from_slice(&f(leg, &row[..parsed.len()]));
         };
-        let mut out = vec![0.0; n * W];
-        // Below this many rows, threads cost more than they save.
-        const PARALLEL_ROWS: usize = 4096;
-        py.detach(|| {
-            if n >= PARALLEL_ROWS {
-                use rayon::prelude::*;
-                out.par_chunks_mut(W)
-                    .enumerate()
-                    .for_each(|(i, chunk)| eval(i, chunk));
-            } else {
-                out.chunks_mut(W)
-                    .enumerate()
-                    .for_each(|(i, chunk)| eval(i, chunk));
-            }
-        });
+        for start in (0..n).step_by(CHUNK_ROWS) {
+            let rows = start..n.min(start + CHUNK_ROWS);
+            out.resize(rows.end * W, 0.0);
+            let chunk = &mut out[start * W..];
+            py.detach(|| {
+                // The first argument with a NaN or infinite value in these rows.
+                let bad = parsed
+                    .iter()
+                    .find(|(_, r)| r.first_non_finite(rows.clone()).is_some());
+                if bad.is_some() {
+                    return bad;
+                }
+                if n >= PARALLEL_ROWS {
+                    use rayon::prelude::*;
+                    chunk
+                        .par_chunks_mut(W)
+                        .enumerate()
+                        .for_each(|(i, o)| eval(start + i, o));
+                } else {
+                    chunk
+                        .chunks_mut(W)
+                        .enumerate()
+                        .for_each(|(i, o)| eval(start + i, o));
+                }
+                None
+            })
+            .map_or(Ok(()), |(name, r)| r.check_finite(name, rows.clone()))?;
+            py.check_signals()?;
+        }
         Ok((out, batch))
     }
 }
@@ -225,7 +260,8 @@ impl Leg {
         )
     }
 
-    /// (kinetic, potential) energy (J): two floats, or two (N,) arrays.
+    /// (kinetic, potential) energy (J): two floats, or two (N,) arrays (the columns of one
+    /// (N, 2) array).
     fn energy<'py>(
         &self,
         py: Python<'py>,
@@ -237,8 +273,14 @@ impl Leg {
             [kinetic, potential]
         })?;
         if batch {
-            let kinetic = PyArray1::from_vec(py, e.iter().step_by(2).copied().collect());
-            let potential = PyArray1::from_vec(py, e.iter().skip(1).step_by(2).copied().collect());
+            // Both columns of one (N, 2) result, so that nothing is allocated after the work.
+            let n = e.len() / 2;
+            let both = Array2::from_shape_vec((n, 2), e)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?
+                .into_pyarray(py);
+            let all = PySlice::full(py);
+            let kinetic = both.get_item((&all, 0))?;
+            let potential = both.get_item((&all, 1))?;
             Ok((kinetic, potential).into_pyobject(py)?.into_any())
         } else {
             let (k, v) = (

@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 
 use crate::args::{float, instance};
 use crate::arrays::{Rows, array, row_count, rows_out, vector};
-use crate::errors::{argument_error, leg_error, parse};
+use crate::errors::{argument_error, leg_error, memory_error, parse};
 use crate::leg::Leg;
 
 /// The Python argument a loop error is about.
@@ -67,12 +67,23 @@ fn reference(
             ),
         ));
     }
-    let samples = |r: &Rows<'_>| (0..=ticks).map(|k| r.get(k)).collect::<Vec<_>>();
+    // Reserved fallibly: a `MemoryError` rather than an abort.
+    let samples = |name: &str, r: &Rows<'_>| {
+        let mut out = Vec::new();
+        out.try_reserve_exact(ticks + 1).map_err(|_| {
+            memory_error(
+                name,
+                format!("has {} rows, more than can be copied", ticks + 1),
+            )
+        })?;
+        out.extend((0..=ticks).map(|k| r.get(k)));
+        Ok::<_, PyErr>(out)
+    };
     Reference::sampled(
         rate,
-        samples(&q),
-        qd.as_ref().map(samples),
-        qdd.as_ref().map(samples),
+        samples("q_des", &q)?,
+        qd.as_ref().map(|r| samples("qd_des", r)).transpose()?,
+        qdd.as_ref().map(|r| samples("qdd_des", r)).transpose()?,
     )
     .map_err(|e| argument_error("q_des", format!("is not a valid reference: {e}")))
 }
@@ -132,9 +143,9 @@ pub fn simulate_raw<'py>(
     }
     let out = PyDict::new(py);
     out.set_item("t", PyArray1::from_vec(py, run.t))?;
-    out.set_item("q", rows_out(py, &run.q)?)?;
-    out.set_item("qd", rows_out(py, &run.qd)?)?;
-    out.set_item("tau", rows_out(py, &run.tau)?)?;
-    out.set_item("q_des", rows_out(py, &run.q_des)?)?;
+    out.set_item("q", rows_out(py, "duration", run.q)?)?;
+    out.set_item("qd", rows_out(py, "duration", run.qd)?)?;
+    out.set_item("tau", rows_out(py, "duration", run.tau)?)?;
+    out.set_item("q_des", rows_out(py, "duration", run.q_des)?)?;
     Ok(out)
 }

@@ -12,6 +12,9 @@ use crate::args::integer;
 use crate::arrays::rows_out;
 use crate::errors::{argument_error, value_error};
 
+/// What a run of the paper's study is called in an error (it has no argument to blame).
+const STUDY: &str = "the paper's study";
+
 /// The paper's study (leg-sim's `reproduce`): a dict with `summary` (the `summary.json`
 /// document), `runs` (per step a dict of `manoeuvre`, `step`, `t` (M,) in s and `q_full`,
 /// `q_simplified`, `q_des` (M, 3) in rad, `tau_full`, `tau_simplified` (M, 3) in N m),
@@ -45,17 +48,17 @@ pub fn paper_study_raw(
     out.set_item("timing", pythonize(py, &timing).map_err(value_error)?)?;
     let runs = study
         .steps
-        .iter()
+        .into_iter()
         .map(|s| {
             let run = PyDict::new(py);
             run.set_item("manoeuvre", s.metrics.manoeuvre)?;
             run.set_item("step", s.metrics.step)?;
-            run.set_item("t", PyArray1::from_slice(py, &s.full.t))?;
-            run.set_item("q_full", rows_out(py, &s.full.q)?)?;
-            run.set_item("q_simplified", rows_out(py, &s.simplified.q)?)?;
-            run.set_item("q_des", rows_out(py, &s.full.q_des)?)?;
-            run.set_item("tau_full", rows_out(py, &s.full.tau)?)?;
-            run.set_item("tau_simplified", rows_out(py, &s.simplified.tau)?)?;
+            run.set_item("t", PyArray1::from_vec(py, s.full.t))?;
+            run.set_item("q_full", rows_out(py, STUDY, s.full.q)?)?;
+            run.set_item("q_simplified", rows_out(py, STUDY, s.simplified.q)?)?;
+            run.set_item("q_des", rows_out(py, STUDY, s.full.q_des)?)?;
+            run.set_item("tau_full", rows_out(py, STUDY, s.full.tau)?)?;
+            run.set_item("tau_simplified", rows_out(py, STUDY, s.simplified.tau)?)?;
             Ok(run)
         })
         .collect::<PyResult<Vec<_>>>()?;

@@ -1,9 +1,14 @@
 """Every bad argument of every public function is an error that names it in its message: a
 wrong type (``ArgumentTypeError``, a TypeError), a wrong value (``ArgumentError``, a
-ValueError); never a crash, a silent conversion or an error that says only in
-``__notes__`` which argument it is about."""
+ValueError), a batch too large (MemoryError); never a crash, a silent conversion or an
+error that says only in ``__notes__`` which argument it is about."""
 
 import pickle
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -131,6 +136,71 @@ def test_argument_errors_pickle_with_their_argument():
     twin = pickle.loads(pickle.dumps(error))
     assert type(twin) is ql.ArgumentError and twin.argument == "inertia1" and str(twin) == str(error)
     assert isinstance(twin, ValueError)
+
+
+def run_python(code, **kwargs):
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
+                          timeout=120, **kwargs)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_AS as Linux has it")
+def test_a_batch_too_large_to_hold_is_a_memory_error_not_an_abort():
+    # 10⁹ rows of a zero-strided view: the input takes no memory, the result would take
+    # 24 GB (72 GB for matrices). Under a 4 GiB limit each call must raise, before working.
+    result = run_python("""
+        import resource, time
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+        import numpy as np, pyquadleg as ql
+        leg = ql.Leg(ql.LegParams.paper_default())
+        huge = np.broadcast_to(np.zeros(3), (10**9, 3))
+        for call in (lambda: leg.forward_kinematics(huge), lambda: leg.mass_matrix(huge),
+                     lambda: leg.energy(huge, np.zeros(3)), lambda: leg.forward_dynamics(np.zeros(3), huge, huge),
+                     lambda: leg.forward_kinematics(np.broadcast_to(np.zeros(3, np.int8), (10**9, 3)))):
+            start = time.perf_counter()
+            try:
+                call()
+                print("no error")
+            except MemoryError as e:
+                assert time.perf_counter() - start < 1.0, "the limit must be found before the work"
+                print(str(e).split()[0])
+        print(leg.forward_kinematics(np.zeros(3)).shape)
+    """)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["q", "q", "q", "qd", "q", "(3,)"], result.stdout
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
+def test_ctrl_c_stops_a_long_batch_within_a_fifth_of_a_second():
+    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent("""
+        import signal, time
+        import numpy as np, pyquadleg as ql
+        leg = ql.Leg(ql.LegParams.paper_default())
+        q = np.broadcast_to(np.zeros(3), (2 * 10**7, 3))
+        def interrupted(*_):
+            global at
+            at = time.time()
+            raise KeyboardInterrupt
+        signal.signal(signal.SIGINT, interrupted)
+        print("start", flush=True)
+        start = time.time()
+        try:
+            leg.forward_dynamics(q, q, q)
+            print("finished", time.time() - start)
+        except KeyboardInterrupt:
+            print("interrupted", at, time.time(), flush=True)
+    """)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "start"
+        time.sleep(0.3)
+        sent = time.time()
+        child.send_signal(signal.SIGINT)
+        out = child.communicate(timeout=60)[0].split()
+    finally:
+        child.kill()
+    assert out[0] == "interrupted", out
+    handled, returned = float(out[1]) - sent, float(out[2]) - sent
+    assert handled < 0.2, handled
+    assert returned < 1.0, returned  # freeing the partial result takes a moment
 
 
 # Junk of each kind, every item wrong for every argument of that kind.

@@ -12,7 +12,8 @@ float64, complex, datetime, string, structured and object arrays do not.
 Every error names the argument it is about at the start of its message and in its
 ``argument`` attribute: :class:`ArgumentError` (a ValueError) for a wrong value (shapes, NaN or
 infinite inputs, invalid parameters, unknown model names, integers out of range),
-:class:`ArgumentTypeError` (a TypeError) for a wrong type.
+:class:`ArgumentTypeError` (a TypeError) for a wrong type, and MemoryError for a batch whose
+result cannot be allocated. Long batches can be interrupted with Ctrl-C.
 """
 
 import operator
