@@ -1,6 +1,7 @@
 //! `LegParams` from Python: keywords, attributes, `repr`, equality and pickling all go
 //! through the core's serde schema, so the field list exists once, in leg-dynamics.
 
+use leg_dynamics::LegError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyMapping, PyTuple};
 use pythonize::{Depythonizer, PythonizeError, pythonize};
@@ -40,6 +41,31 @@ fn refuse_non_real(fields: &Bound<'_, PyAny>) -> PyResult<()> {
     Ok(())
 }
 
+/// For an error about two fields together, an `ArgumentError` blaming the one the caller
+/// set if only one of them was (`LegParams(a2=0.03)` names a2, not the paper's r2 that no
+/// longer fits; `joint_upper=[-4, …]` names joint_upper); `None` to name the core's field.
+fn between_fields(e: &LegError, given: &Bound<'_, PyAny>) -> Option<PyErr> {
+    let set = |f: &str| given.contains(f).unwrap_or(false);
+    let (field, index) = match *e {
+        LegError::ComBeyondLink { name, .. } => {
+            let link = if name == "r2" { "a2" } else { "a3" };
+            (set(link) && !set(name)).then_some((link, None))?
+        }
+        LegError::InvalidJointLimits {
+            joint,
+            lower,
+            upper,
+        } if !lower.is_nan() && !upper.is_nan() => match (set("joint_lower"), set("joint_upper")) {
+            (true, false) => ("joint_lower", Some(joint)),
+            (false, true) => ("joint_upper", Some(joint)),
+            _ => return None,
+        },
+        _ => return None,
+    };
+    let path = index.map_or_else(|| field.to_owned(), |i| format!("{field}[{i}]"));
+    Some(argument_error_text(field, format!("{path}: {e}")))
+}
+
 /// A field that cannot be read (unknown, of the wrong type or length) as an
 /// `ArgumentError` naming it: `argument` is the field, the message leads with its path
 /// (`inertia1[1]`) and gives Python's reason.
@@ -72,13 +98,16 @@ pub struct LegParams {
 
 impl LegParams {
     /// The leg a mapping of field names to values describes (missing fields are the paper's),
-    /// validated.
-    pub fn from_mapping(fields: &Bound<'_, PyAny>) -> PyResult<Self> {
+    /// validated; `given` holds the fields the caller set (all of `fields`, or a
+    /// `replace`'s changes), which an error between two fields is blamed on.
+    pub fn from_mapping(fields: &Bound<'_, PyAny>, given: &Bound<'_, PyAny>) -> PyResult<Self> {
         refuse_non_real(fields)?;
         let inner: leg_dynamics::LegParams<f64> =
             serde_path_to_error::deserialize(&mut Depythonizer::from_object(fields))
                 .map_err(|e| field_error(fields.py(), e))?;
-        inner.validate().map_err(|e| leg_error(&e, "fields"))?;
+        inner
+            .validate()
+            .map_err(|e| between_fields(&e, given).unwrap_or_else(|| leg_error(&e, "fields")))?;
         Ok(Self { inner })
     }
 
@@ -95,8 +124,11 @@ impl LegParams {
     #[pyo3(signature = (**fields))]
     fn new(py: Python<'_>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         match fields {
-            Some(fields) => Self::from_mapping(fields.as_any()),
-            None => Self::from_mapping(PyDict::new(py).as_any()),
+            Some(fields) => Self::from_mapping(fields.as_any(), fields.as_any()),
+            None => {
+                let none = PyDict::new(py);
+                Self::from_mapping(none.as_any(), none.as_any())
+            }
         }
     }
 
@@ -112,7 +144,7 @@ impl LegParams {
     /// missing fields take the paper's values.
     #[staticmethod]
     fn from_dict(fields: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Self::from_mapping(fields)
+        Self::from_mapping(fields, fields)
     }
 
     /// Every field by name: floats and 3-tuples of floats (SI units).
@@ -124,10 +156,9 @@ impl LegParams {
     #[pyo3(signature = (**changes))]
     fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let fields = self.fields(py)?;
-        if let Some(changes) = changes {
-            fields.update(changes.as_mapping())?;
-        }
-        Self::from_mapping(fields.as_any())
+        let changes = changes.cloned().unwrap_or_else(|| PyDict::new(py));
+        fields.update(changes.as_mapping())?;
+        Self::from_mapping(fields.as_any(), changes.as_any())
     }
 
     /// One field's value; the class's attributes are built on it.
