@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 import pyquadleg as ql
 
@@ -294,3 +295,34 @@ def test_junk_in_any_arguments_raises_naming_one_of_them(data):
     assert named, (name, spoilt, repr(error))
     if isinstance(error, (ql.ArgumentError, ql.ArgumentTypeError)):
         assert error.argument in spoilt, (spoilt, repr(error))
+
+
+# Anything at all: what each argument of a Leg method or a parameter field may be given.
+ANY_ARRAY = hnp.arrays(dtype=st.one_of(hnp.scalar_dtypes(), hnp.array_dtypes(allow_subarrays=True)),
+                       shape=hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=4))
+ANYTHING = st.one_of(
+    st.none(), st.booleans(), st.integers(-2**80, 2**80), st.floats(), st.complex_numbers(), st.text(max_size=5),
+    st.binary(max_size=5), st.lists(st.one_of(st.floats(), st.integers(-2**70, 2**70), st.none(), st.text(max_size=2)),
+                                    max_size=4),
+    st.lists(st.lists(st.floats(-10, 10), min_size=2, max_size=4), max_size=3), ANY_ARRAY,
+    ANY_ARRAY.map(lambda a: a[()] if a.ndim == 0 else a),  # numpy scalars too
+)
+
+
+@settings(max_examples=600, deadline=None)
+@given(name=st.sampled_from([n for n in FUNCTIONS if n.startswith(("LegParams", "forward", "inverse", "jacobian", "mass",
+                                                                   "coriolis", "gravity", "energy"))]),
+       data=st.data(), value=ANYTHING)
+def test_any_value_for_any_argument_is_a_result_of_real_numbers_or_an_error_naming_it(name, data, value):
+    call, good, junk = FUNCTIONS[name]
+    argument = data.draw(st.sampled_from(sorted(junk)))
+    with _no_warning():
+        try:
+            result = call(**{**good, argument: value})
+        except (ValueError, TypeError, MemoryError) as error:
+            assert_names(error, argument)
+            return
+    # Accepted: then it was real numbers (or, for a parameter, what the core validated).
+    if not name.startswith("LegParams") and not (argument == "f_ext" and value is None):
+        assert np.asarray(value).dtype.kind in "biuf", (argument, value)
+        assert all(np.isfinite(r).all() for r in (result if isinstance(result, tuple) else (result,)))
