@@ -326,3 +326,23 @@ def test_any_value_for_any_argument_is_a_result_of_real_numbers_or_an_error_nami
     if not name.startswith("LegParams") and not (argument == "f_ext" and value is None):
         assert np.asarray(value).dtype.kind in "biuf", (argument, value)
         assert all(np.isfinite(r).all() for r in (result if isinstance(result, tuple) else (result,)))
+
+
+def test_batches_span_chunks_and_strides_unchanged():
+    # More rows than one chunk between polls for signals (2^14), in parallel, read in place
+    # through negative, zero and Fortran strides: every row is what it is alone.
+    rng = np.random.default_rng(3)
+    n = 40_000
+    q, qd, tau = rng.uniform(-3, 3, (3, n, 3))
+    fd = LEG.forward_dynamics(q, qd, tau)
+    for i in (0, 16_383, 16_384, 32_768, n - 1):
+        assert np.array_equal(fd[i], LEG.forward_dynamics(q[i], qd[i], tau[i]))
+    assert np.array_equal(LEG.forward_dynamics(q[::-1], qd[::-1], tau[::-1]), fd[::-1])
+    assert np.array_equal(LEG.forward_dynamics(np.asfortranarray(q), qd, tau), fd)
+    assert np.array_equal(LEG.mass_matrix(np.broadcast_to(q[5], (n, 3))), np.broadcast_to(LEG.mass_matrix(q[5]), (n, 3, 3)))
+    kinetic, potential = LEG.energy(q, qd)
+    assert kinetic.shape == potential.shape == (n,) and (kinetic[7], potential[7]) == LEG.energy(q[7], qd[7])
+    # A NaN in a later chunk is found and its row named.
+    qd[30_000, 1] = np.nan
+    error = raised(lambda: LEG.forward_dynamics(q, qd, tau))
+    assert str(error) == "qd contains NaN or infinite values (row 30000)"
