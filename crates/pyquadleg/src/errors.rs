@@ -79,7 +79,8 @@ fn leg_error_field(e: &LegError) -> Option<&'static str> {
         | LegError::NegativeInertia { name, .. }
         | LegError::InertiaTriangle { name, .. }
         | LegError::NegativeCoefficient { name, .. }
-        | LegError::InvalidGain { name, .. } => name,
+        | LegError::InvalidGain { name, .. }
+        | LegError::DynamicsOutOfRange { name, .. } => name,
         LegError::NonFiniteGravity { .. } => "gravity",
         LegError::NonPositiveSmoothing { .. } => "friction_smoothing",
         LegError::NonPositiveTorqueLimit { .. } => "torque_limit",
@@ -92,13 +93,32 @@ fn leg_error_field(e: &LegError) -> Option<&'static str> {
     })
 }
 
-/// An `ArgumentError` for a core error: its `argument` is the field the error is about
-/// (`inertia2`, `joint_lower`, `kp` …), or `otherwise` if the core does not say; its message
-/// the core's, led by that name when the core's does not already begin with it.
+/// An `ArgumentError` for a core error about a field: its `argument` is the field
+/// (`inertia2`, `joint_lower`, `kp` …), or `otherwise` if the core names none (a mass
+/// matrix ill-conditioned by several fields, which its message lists); its message the
+/// core's, led by that name when the core's does not already begin with it.
 pub fn leg_error(e: &LegError, otherwise: &str) -> PyErr {
     let argument = leg_error_field(e).unwrap_or(otherwise);
+    argument_error_text(argument, field_message(e, argument))
+}
+
+/// An `ArgumentError` for a core error about the argument `argument`, a whole `LegParams`:
+/// `argument` is that argument and the message names the field after it (`params: a2
+/// makes the …`).
+pub fn params_error(e: &LegError, argument: &str) -> PyErr {
+    let field = leg_error_field(e).unwrap_or(argument);
+    let message = field_message(e, field);
+    if field == argument {
+        argument_error_text(argument, message)
+    } else {
+        argument_error_text(argument, format!("{argument}: {message}"))
+    }
+}
+
+/// The core's message for `e`, led by `field` when it does not already begin with it.
+fn field_message(e: &LegError, field: &str) -> String {
     let text = e.to_string();
-    let text = if text.starts_with(argument) {
+    if text.starts_with(field) {
         text
     } else if let LegError::InvalidJointLimits {
         joint,
@@ -107,14 +127,13 @@ pub fn leg_error(e: &LegError, otherwise: &str) -> PyErr {
     } = *e
     {
         if lower.is_nan() || upper.is_nan() {
-            format!("{argument}[{joint}]: {text}")
+            format!("{field}[{joint}]: {text}")
         } else {
             format!("joint_lower[{joint}] and joint_upper[{joint}]: {text}")
         }
     } else {
-        format!("{argument}: {text}")
-    };
-    argument_error_text(argument, text)
+        format!("{field}: {text}")
+    }
 }
 
 /// `text` as a `T` (a model, a controller kind …), or an `ArgumentError` naming the

@@ -11,7 +11,7 @@ use pyo3::types::PySlice;
 
 use crate::args::instance;
 use crate::arrays::{Array, Rows, array, array_out, matrix_row, reserve, row_count, vector_row};
-use crate::errors::{leg_error, parse};
+use crate::errors::{params_error, parse};
 use crate::params::LegParams;
 
 /// A leg: the closed-form model of `LegParams` (docs/model.md §5–§11).
@@ -139,7 +139,7 @@ impl Leg {
     fn new(params: &Bound<'_, PyAny>) -> PyResult<Self> {
         let params = instance::<LegParams>("params", "LegParams", params)?.get();
         Ok(Self {
-            inner: leg_dynamics::Leg::new(params.inner).map_err(|e| leg_error(&e, "params"))?,
+            inner: leg_dynamics::Leg::new(params.inner).map_err(|e| params_error(&e, "params"))?,
         })
     }
 

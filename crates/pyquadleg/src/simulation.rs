@@ -136,7 +136,10 @@ pub fn simulate_raw<'py>(
     });
     match run.stopped {
         Some(stop @ leg_sim::simulate::Stop::Memory { .. }) => {
-            return Err(pyo3::exceptions::PyMemoryError::new_err(stop.to_string()));
+            return Err(memory_error(
+                "duration",
+                format!("makes a run too long: {stop}"),
+            ));
         }
         Some(stop) => return Err(pyo3::exceptions::PyRuntimeError::new_err(stop.to_string())),
         None => {}

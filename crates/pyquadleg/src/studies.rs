@@ -76,7 +76,8 @@ pub fn monte_carlo_raw<'py>(
     seed: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = crate::args::normal)] normal: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let samples: usize = integer("samples", samples, 1, usize::MAX)?;
+    // leg-sim's limit, the CLI's too: each sample runs the whole study.
+    let samples: usize = integer("samples", samples, 1, montecarlo::MAX_SAMPLES)?;
     // The CLI's range: any u64.
     let seed: u64 = integer("seed", seed, 0, u64::MAX)?;
     let spread = if normal {

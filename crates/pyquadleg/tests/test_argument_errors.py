@@ -86,6 +86,9 @@ class _no_warning:
     (lambda: ql.LegParams(r2=0.5), ql.ArgumentError, "r2", "r2 = 0.5 m puts the centre of mass beyond its link"),
     (lambda: ql.LegParams(a2=0.03, r2=0.04), ql.ArgumentError, "r2", "r2 = 0.04 m puts"),
     (lambda: ql.Leg(None), ql.ArgumentTypeError, "params", "params must be a pyquadleg.LegParams, got None"),
+    (lambda: ql.Leg(ql.LegParams(a2=1e200)), ql.ArgumentError, "params", "params: a2 makes the mass matrix"),
+    (lambda: ql.monte_carlo(100_001, 1), ql.ArgumentError, "samples",
+     "samples must be an integer from 1 to 100000, got 100001 (int)"),
     (lambda: ql.simulate(LEG, Z, Z, 0.1, [30, 30, 10], [0.7, -1, 0.1]), ql.ArgumentError, "kd", "kd[1] must be"),
 ])
 def test_each_kind_of_failure_names_its_argument_in_the_message(call, kind, argument, message):
@@ -253,7 +256,7 @@ FUNCTIONS = {
                   "rate": JUNK_FLOAT + [0.0],
                   "substeps": JUNK_INT + [0]}),
     "monte_carlo": (ql.monte_carlo, {"samples": 1, "seed": 1, "normal": False},
-                    {"samples": JUNK_INT + [0], "seed": JUNK_INT + [2**64], "normal": JUNK_FLAG}),
+                    {"samples": JUNK_INT + [0, 100_001], "seed": JUNK_INT + [2**64], "normal": JUNK_FLAG}),
     "paper_study_runs": (ql.paper_study_runs, {"measure": False}, {"measure": JUNK_FLAG}),
     "Leg": (ql.Leg, {"params": ql.LegParams.paper_default()}, {"params": [None, 1, "p", LEG, {}, object()]}),
     **{f"LegParams{how}": (call, {}, {**{f: JUNK_FIELD for f in SCALAR_FIELDS}, **{f: JUNK_VECTOR_FIELD for f in VECTOR_FIELDS}})
