@@ -8,8 +8,12 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 
+use crate::args::integer;
 use crate::arrays::rows_out;
 use crate::errors::{argument_error, value_error};
+
+/// What a run of the paper's study is called in an error (it has no argument to blame).
+const STUDY: &str = "the paper's study";
 
 /// The paper's study (leg-sim's `reproduce`): a dict with `summary` (the `summary.json`
 /// document), `runs` (per step a dict of `manoeuvre`, `step`, `t` (M,) in s and `q_full`,
@@ -18,7 +22,10 @@ use crate::errors::{argument_error, value_error};
 /// forward dynamics, `timing.json`; else None).
 #[pyfunction]
 #[pyo3(signature = (*, measure=false))]
-pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDict>> {
+pub fn paper_study_raw(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::args::measure)] measure: bool,
+) -> PyResult<Bound<'_, PyDict>> {
     let leg = leg_dynamics::Leg::paper_default();
     let (study, timing) = py.detach(|| {
         let study = paper::paper_study(
@@ -41,17 +48,17 @@ pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDi
     out.set_item("timing", pythonize(py, &timing).map_err(value_error)?)?;
     let runs = study
         .steps
-        .iter()
+        .into_iter()
         .map(|s| {
             let run = PyDict::new(py);
             run.set_item("manoeuvre", s.metrics.manoeuvre)?;
             run.set_item("step", s.metrics.step)?;
-            run.set_item("t", PyArray1::from_slice(py, &s.full.t))?;
-            run.set_item("q_full", rows_out(py, &s.full.q)?)?;
-            run.set_item("q_simplified", rows_out(py, &s.simplified.q)?)?;
-            run.set_item("q_des", rows_out(py, &s.full.q_des)?)?;
-            run.set_item("tau_full", rows_out(py, &s.full.tau)?)?;
-            run.set_item("tau_simplified", rows_out(py, &s.simplified.tau)?)?;
+            run.set_item("t", PyArray1::from_vec(py, s.full.t))?;
+            run.set_item("q_full", rows_out(py, STUDY, s.full.q)?)?;
+            run.set_item("q_simplified", rows_out(py, STUDY, s.simplified.q)?)?;
+            run.set_item("q_des", rows_out(py, STUDY, s.full.q_des)?)?;
+            run.set_item("tau_full", rows_out(py, STUDY, s.full.tau)?)?;
+            run.set_item("tau_simplified", rows_out(py, STUDY, s.simplified.tau)?)?;
             Ok(run)
         })
         .collect::<PyResult<Vec<_>>>()?;
@@ -63,27 +70,16 @@ pub fn paper_study_raw(py: Python<'_>, measure: bool) -> PyResult<Bound<'_, PyDi
 /// document as a dict.
 #[pyfunction]
 #[pyo3(signature = (samples, seed, *, normal=false))]
-pub fn monte_carlo_raw(
-    py: Python<'_>,
-    samples: i64,
-    seed: i64,
-    normal: bool,
-) -> PyResult<Bound<'_, PyAny>> {
-    let samples = usize::try_from(samples)
-        .ok()
-        .filter(|n| *n >= 1)
-        .ok_or_else(|| {
-            argument_error(
-                "samples",
-                format!("must be a positive integer, got {samples}"),
-            )
-        })?;
-    let seed = u64::try_from(seed).map_err(|_| {
-        argument_error(
-            "seed",
-            format!("must be a non-negative integer, got {seed}"),
-        )
-    })?;
+pub fn monte_carlo_raw<'py>(
+    py: Python<'py>,
+    samples: &Bound<'py, PyAny>,
+    seed: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = crate::args::normal)] normal: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    // leg-sim's limit, the CLI's too: each sample runs the whole study.
+    let samples: usize = integer("samples", samples, 1, montecarlo::MAX_SAMPLES)?;
+    // The CLI's range: any u64.
+    let seed: u64 = integer("seed", seed, 0, u64::MAX)?;
     let spread = if normal {
         montecarlo::Spread::Normal
     } else {
