@@ -138,8 +138,7 @@ pub(crate) fn check_dynamics<T: Real>(
         });
     }
     let kappa = max_condition::<T>();
-    let conditioned =
-        |lower: T| lower >= lit(MIN_INERTIA) && bounds.lambda_max <= lower * kappa;
+    let conditioned = |lower: T| lower >= lit(MIN_INERTIA) && bounds.lambda_max <= lower * kappa;
     for (block, lower, fields) in [
         (
             "yaw",

@@ -3,7 +3,9 @@
 //! orders of magnitude (eigenvalues by nalgebra's symmetric eigensolver, not the closed
 //! forms), and the legs that cannot move are refused, naming what breaks them.
 
-use leg_dynamics::bounds::{MAX_CORIOLIS, MAX_GRAVITY_TORQUE, MAX_INERTIA, MIN_INERTIA, max_condition};
+use leg_dynamics::bounds::{
+    MAX_CORIOLIS, MAX_GRAVITY_TORQUE, MAX_INERTIA, MIN_INERTIA, max_condition,
+};
 use leg_dynamics::nalgebra::{SymmetricEigen, Vector3};
 use leg_dynamics::{Leg, LegError, LegParams, Model, bar_inertia};
 use proptest::prelude::*;
