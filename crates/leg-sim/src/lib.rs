@@ -34,5 +34,7 @@ pub use control::{AnyController, ControllerKind};
 pub use integrate::{Integrator, Plant, State};
 pub use reference::Reference;
 pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};
-pub use simulate::{LoopConfig, LoopError, MAX_TICKS, Stop, Trajectory, simulate, simulate_lanes};
+pub use simulate::{
+    LoopConfig, LoopError, MAX_TICKS, Stop, Trajectory, simulate, simulate_lanes, simulate_until,
+};
 pub use study::paper::{PAPER_MANOEUVRES, Study, paper_study};

@@ -1,6 +1,8 @@
 //! The closed loop: a controller ticking at a fixed rate, zero-order hold, the plant
 //! integrated between ticks.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use leg_dynamics::control::{Controller, JointReference, JointState};
 use leg_dynamics::nalgebra::Vector3;
 
@@ -216,6 +218,12 @@ pub enum Stop {
         /// `"a joint speed beyond 1e4 rad/s"`.
         what: &'static str,
     },
+    /// The caller's cancel flag was set ([`simulate_until`]); the samples end before
+    /// `tick`.
+    Cancelled {
+        /// The first tick not run.
+        tick: usize,
+    },
     /// The trajectory's memory (`ticks + 1` samples) could not be reserved; no sample was
     /// taken.
     Memory {
@@ -231,6 +239,7 @@ impl core::fmt::Display for Stop {
                 f,
                 "the simulation diverged at t = {t} s (tick {tick}): {what}; the model or the controller cannot hold this motion (a smaller step, a lower gain or a slower reference may)"
             ),
+            Self::Cancelled { tick } => write!(f, "cancelled before tick {tick}"),
             Self::Memory { samples } => {
                 write!(f, "not enough memory for a trajectory of {samples} samples")
             }
@@ -276,13 +285,36 @@ pub fn simulate<C: Controller<f64>>(
     ticks: usize,
     config: LoopConfig,
 ) -> Trajectory {
-    let [run] = simulate_lanes(
+    simulate_until(
+        plant,
+        controller,
+        reference,
+        initial,
+        ticks,
+        config,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`simulate`], stopping with [`Stop::Cancelled`] at the first tick after `cancel` is set
+/// (by another thread: a user's interrupt, a deadline).
+pub fn simulate_until<C: Controller<f64>>(
+    plant: &Plant<'_>,
+    controller: &C,
+    reference: impl Fn(usize, f64) -> JointReference<f64>,
+    initial: State,
+    ticks: usize,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Trajectory {
+    let [run] = lanes_until(
         [*plant],
         controller,
         |k, t| [reference(k, t)],
         [initial],
         ticks,
         config,
+        cancel,
     );
     run
 }
@@ -297,6 +329,26 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
     initial: [State; N],
     ticks: usize,
     config: LoopConfig,
+) -> [Trajectory; N] {
+    lanes_until(
+        plants,
+        controller,
+        reference,
+        initial,
+        ticks,
+        config,
+        &AtomicBool::new(false),
+    )
+}
+
+fn lanes_until<C: Controller<f64>, const N: usize>(
+    plants: [Plant<'_>; N],
+    controller: &C,
+    reference: impl Fn(usize, f64) -> [JointReference<f64>; N],
+    initial: [State; N],
+    ticks: usize,
+    config: LoopConfig,
+    cancel: &AtomicBool,
 ) -> [Trajectory; N] {
     let period = config.period();
     let lanes = PlantLanes::new(plants);
@@ -324,6 +376,12 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
     }
     let mut states = initial;
     for k in 0..=ticks {
+        if cancel.load(Ordering::Relaxed) {
+            for run in out.iter_mut().filter(|run| run.stopped.is_none()) {
+                run.stopped = Some(Stop::Cancelled { tick: k });
+            }
+            break;
+        }
         let t = k as f64 * period;
         let references = reference(k, t);
         let mut taus = [Vector3::zeros(); N];

@@ -247,3 +247,51 @@ fn scenario_errors_are_typed() {
         "{err:?}"
     );
 }
+
+#[test]
+fn a_cancelled_run_stops_at_a_tick() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let s = Scenario::from_toml(
+        &scenario(&[("duration", "duration = 500.0")], ""),
+        Path::new("."),
+    )
+    .unwrap();
+    let plant = leg_sim::Plant::unloaded(&s.leg, s.plant_model);
+    let start = s.initial.unwrap();
+    let cancel = AtomicBool::new(true);
+    let run = leg_sim::simulate_until(
+        &plant,
+        &s.controller,
+        |_, t| s.reference.at(t),
+        start,
+        s.ticks,
+        s.config,
+        &cancel,
+    );
+    assert_eq!(run.stopped, Some(Stop::Cancelled { tick: 0 }));
+    assert!(run.t.is_empty());
+    // Set from another thread while the run goes: it stops early, its samples all finite.
+    let cancel = AtomicBool::new(false);
+    let run = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| {
+            leg_sim::simulate_until(
+                &plant,
+                &s.controller,
+                |_, t| s.reference.at(t),
+                start,
+                s.ticks,
+                s.config,
+                &cancel,
+            )
+        });
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        cancel.store(true, Ordering::Relaxed);
+        worker.join().unwrap()
+    });
+    match run.stopped {
+        Some(Stop::Cancelled { tick }) => {
+            assert!(tick > 0 && tick < s.ticks && run.t.len() == tick)
+        }
+        other => panic!("{other:?}"),
+    }
+}

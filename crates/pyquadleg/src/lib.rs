@@ -8,6 +8,7 @@
 mod args;
 mod arrays;
 mod errors;
+mod interrupt;
 mod leg;
 mod params;
 mod simulation;

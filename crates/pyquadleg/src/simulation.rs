@@ -130,10 +130,19 @@ pub fn simulate_raw<'py>(
         qd: qd0.map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
     };
     let reference = reference(q_des, qd_des, qdd_des, ticks, rate)?;
-    let run = py.detach(|| {
+    // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
+    let run = crate::interrupt::run_interruptibly(py, |cancel| {
         let plant = Plant::unloaded(leg, plant_model);
-        leg_sim::simulate(&plant, &law, |_, t| reference.at(t), start, ticks, config)
-    });
+        leg_sim::simulate_until(
+            &plant,
+            &law,
+            |_, t| reference.at(t),
+            start,
+            ticks,
+            config,
+            cancel,
+        )
+    })?;
     match run.stopped {
         Some(stop @ leg_sim::simulate::Stop::Memory { .. }) => {
             return Err(memory_error(

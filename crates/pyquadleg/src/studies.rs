@@ -85,20 +85,20 @@ pub fn monte_carlo_raw<'py>(
     } else {
         montecarlo::Spread::Uniform
     };
-    let mc = py
-        .detach(|| {
-            montecarlo::run(
-                samples,
-                seed,
-                spread,
-                &leg_dynamics::control::PdGains::paper_default(),
-                LoopConfig::default(),
-                montecarlo::progress_bar(samples),
-            )
-        })
-        .map_err(|(i, e)| {
-            argument_error("seed", format!("drew an invalid leg at sample {i}: {e}"))
-        })?;
+    // On worker threads, so that Ctrl-C (polled every 20 ms) skips the samples not started.
+    let mc = crate::interrupt::run_interruptibly(py, |cancel| {
+        montecarlo::run_until(
+            samples,
+            seed,
+            spread,
+            &leg_dynamics::control::PdGains::paper_default(),
+            LoopConfig::default(),
+            montecarlo::progress_bar(samples),
+            cancel,
+        )
+    })?
+    .map_err(|(i, e)| argument_error("seed", format!("drew an invalid leg at sample {i}: {e}")))?
+    .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("monte_carlo cancelled"))?;
     pythonize(py, &mc.summary()).map_err(value_error)
 }
 

@@ -215,6 +215,43 @@ def test_ctrl_c_stops_a_long_batch_within_a_fifth_of_a_second():
     assert returned < 1.0, returned  # freeing the partial result takes a moment
 
 
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
+@pytest.mark.parametrize("call", [
+    "ql.simulate(leg, [0.0, 0.0, 1.5], [0.1, 0.0, 1.5], duration=900.0, kp=[30, 30, 10], kd=[0.7, 0.7, 0.12], substeps=100)",
+    "ql.monte_carlo(20000, 1)",
+])
+def test_ctrl_c_stops_a_long_simulation_or_study(call):
+    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
+        import signal, time
+        import pyquadleg as ql
+        leg = ql.Leg(ql.LegParams.paper_default())
+        def interrupted(*_):
+            global at
+            at = time.time()
+            raise KeyboardInterrupt
+        signal.signal(signal.SIGINT, interrupted)
+        print("start", flush=True)
+        try:
+            {call}
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted", at, time.time(), flush=True)
+    """)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        assert child.stdout.readline().strip() == "start"
+        time.sleep(0.5)
+        sent = time.time()
+        child.send_signal(signal.SIGINT)
+        out = child.communicate(timeout=60)[0].split()
+    finally:
+        child.kill()
+    assert out[0] == "interrupted", out
+    handled, returned = float(out[1]) - sent, float(out[2]) - sent
+    assert handled < 0.2, handled
+    # The running tick, or the running samples' studies (15 ms each), finish first.
+    assert returned < 2.0, returned
+
+
 # Junk of each kind, every item wrong for every argument of that kind.
 JUNK_ARRAY = [None, "abc", b"xy", 1j, 2**70, 1.0, [1, 2], [[1, 2, 3], [1, 2]], [1, None, 3], {}, object(),
               np.zeros((2, 2)), np.zeros(()), np.zeros((2, 3, 3)), np.full(3, np.nan), [np.inf, 0, 0],

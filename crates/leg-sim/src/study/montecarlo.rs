@@ -1,6 +1,8 @@
 //! Monte Carlo over Table 1's ± 10 % tolerances: how the paper's results spread over the legs
 //! that could be built to its drawing.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use leg_dynamics::control::PdGains;
 use leg_dynamics::{Leg, LegError, LegParams, bar_inertia};
@@ -111,21 +113,50 @@ pub fn run(
     config: LoopConfig,
     progress: ProgressBar,
 ) -> Result<MonteCarlo, (usize, LegError)> {
-    let results: Vec<Result<Vec<StepMetrics>, (usize, LegError)>> = (0..samples)
+    let never = AtomicBool::new(false);
+    let run = run_until(samples, seed, spread, gains, config, progress, &never)?;
+    Ok(run.unwrap_or(MonteCarlo {
+        seed,
+        spread,
+        samples: Vec::new(),
+    }))
+}
+
+/// [`run`], giving `None` if `cancel` is set (by another thread) before the last sample:
+/// the samples not yet started are skipped, each running one finishes its study.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_until(
+    samples: usize,
+    seed: u64,
+    spread: Spread,
+    gains: &PdGains<f64>,
+    config: LoopConfig,
+    progress: ProgressBar,
+    cancel: &AtomicBool,
+) -> Result<Option<MonteCarlo>, (usize, LegError)> {
+    // A sample's metrics, `None` if skipped after a cancel, or its invalid leg.
+    type Sample = Result<Option<Vec<StepMetrics>>, (usize, LegError)>;
+    let results: Vec<Sample> = (0..samples)
         .into_par_iter()
         .progress_with(progress)
         .map(|i| {
+            if cancel.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             let params = sample_params(seed, i as u64, spread).map_err(|e| (i, e))?;
             let leg = Leg::new(params).map_err(|e| (i, e))?;
             let steps = study_steps(&leg, gains, config);
-            Ok(steps.iter().map(|s| s.metrics).collect())
+            Ok(Some(steps.iter().map(|s| s.metrics).collect()))
         })
         .collect();
-    Ok(MonteCarlo {
+    let samples: Option<Vec<_>> = results.into_iter().collect::<Result<_, _>>()?;
+    Ok(samples.map(|samples| MonteCarlo {
         seed,
         spread,
-        samples: results.into_iter().collect::<Result<_, _>>()?,
-    })
+        samples,
+    }))
 }
 
 /// A progress bar for `samples` samples, drawn on standard error when it is a terminal.
