@@ -288,11 +288,11 @@ const TWO_OVER_PI: [u32; 8] = [
 ///
 /// With `|x| = m·2^(e−23)` (m the 24-bit significand, 13 ≤ e ≤ 127), `|x|·2/π mod 4` needs
 /// the bits of 2/π from `b_(e−24)` on: the earlier ones contribute multiples of 4. A
-/// 96-bit window of them times `m` holds that product with 94 fraction bits; its bits 32–95
-/// give the quadrant (2 bits) and the fraction in Q62. The dropped tail is below 2⁻⁶²
-/// of a quadrant. The fraction, rounded to Q32 and multiplied by π/2 in Q30, gives `r`
-/// in Q30 (an error below 2⁻²⁹ rad, ε/64), which one conversion to `f32` rounds to
-/// within half an ulp: `r` is as accurate as the kernel's own reduction below 8192.
+/// 64-bit window of them times `m`, modulo 2⁶⁴, gives the quadrant (2 bits) and the fraction
+/// in Q62; the bits of 2/π beyond the window add under 2⁻³⁸ of a quadrant. The fraction,
+/// rounded to Q32 and multiplied by π/2 in Q30, gives `r` in Q30 (an error below 2⁻²⁹ rad,
+/// ε/64), which one conversion to `f32` rounds to within half an ulp: `r` is as accurate as
+/// the kernel's own reduction below 8192.
 #[inline(always)]
 fn reduce_f32_large(x: f32) -> (u32, f32) {
     const PIO2_Q30: i64 = 0x6487_ED51; // ⌊π/2 · 2³⁰⌋
@@ -302,17 +302,16 @@ fn reduce_f32_large(x: f32) -> (u32, f32) {
     // Position of b_(e−24) in the table: (e_unbiased − 24) + 31 = e_biased − 120.
     let start = e.saturating_sub(120);
     let (word, shift) = ((start >> 5).min(4), start & 31);
-    // `word + 3 ≤ 7`: every read is in the table (`get` keeps the code free of a panic path).
+    // `word + 2 ≤ 6`: every read is in the table (`get` keeps the code free of a panic path).
     let bits_at = |j: usize| u64::from(TWO_OVER_PI.get(word + j).copied().unwrap_or(0));
     let window = |i: usize| {
         let pair = (bits_at(i) << 32) | bits_at(i + 1);
         (pair >> (32 - shift)) as u32 as u64
     };
-    let (w2, w1, w0) = (window(0), window(1), window(2));
-    // Bits 32..96 of m·(w2:w1:w0): 2 bits of quadrant, 62 of fraction.
-    let q = ((m * w2) << 32)
-        .wrapping_add(m * w1)
-        .wrapping_add((m * w0) >> 32);
+    let (w1, w0) = (window(0), window(1));
+    // m·(w1:w0) mod 2⁶⁴: 2 bits of quadrant, 62 of fraction (the window's next word would
+    // add under 2⁻³⁸ of a quadrant, far below the Q32 fraction kept).
+    let q = ((m * w1) << 32).wrapping_add(m * w0);
     // Round to the nearest quadrant; the fraction is then in [−1/2, 1/2).
     let t = q.wrapping_add(1 << 61);
     let n = (t >> 62) as u32;
