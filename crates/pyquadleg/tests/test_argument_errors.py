@@ -181,50 +181,14 @@ def test_a_batch_too_large_to_hold_is_a_memory_error_not_an_abort():
     assert result.stdout.split() == ["q", "q", "q", "qd", "q", "(3,)"], result.stdout
 
 
-@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
-def test_ctrl_c_stops_a_long_batch_within_a_fifth_of_a_second():
-    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent("""
+def interrupt(call, after=0.3):
+    """Runs `call` in a child Python, sends it SIGINT `after` s into the call, and gives the
+    seconds from the signal to its handler and to the call's return."""
+    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
         import signal, time
         import numpy as np, pyquadleg as ql
         leg = ql.Leg(ql.LegParams.paper_default())
         q = np.broadcast_to(np.zeros(3), (2 * 10**7, 3))
-        def interrupted(*_):
-            global at
-            at = time.time()
-            raise KeyboardInterrupt
-        signal.signal(signal.SIGINT, interrupted)
-        print("start", flush=True)
-        start = time.time()
-        try:
-            leg.forward_dynamics(q, q, q)
-            print("finished", time.time() - start)
-        except KeyboardInterrupt:
-            print("interrupted", at, time.time(), flush=True)
-    """)], stdout=subprocess.PIPE, text=True)
-    try:
-        assert child.stdout.readline().strip() == "start"
-        time.sleep(0.3)
-        sent = time.time()
-        child.send_signal(signal.SIGINT)
-        out = child.communicate(timeout=60)[0].split()
-    finally:
-        child.kill()
-    assert out[0] == "interrupted", out
-    handled, returned = float(out[1]) - sent, float(out[2]) - sent
-    assert handled < 0.2, handled
-    assert returned < 1.0, returned  # freeing the partial result takes a moment
-
-
-@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
-@pytest.mark.parametrize("call", [
-    "ql.simulate(leg, [0.0, 0.0, 1.5], [0.1, 0.0, 1.5], duration=900.0, kp=[30, 30, 10], kd=[0.7, 0.7, 0.12], substeps=100)",
-    "ql.monte_carlo(20000, 1)",
-])
-def test_ctrl_c_stops_a_long_simulation_or_study(call):
-    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(f"""
-        import signal, time
-        import pyquadleg as ql
-        leg = ql.Leg(ql.LegParams.paper_default())
         def interrupted(*_):
             global at
             at = time.time()
@@ -239,14 +203,30 @@ def test_ctrl_c_stops_a_long_simulation_or_study(call):
     """)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     try:
         assert child.stdout.readline().strip() == "start"
-        time.sleep(0.5)
+        time.sleep(after)
         sent = time.time()
         child.send_signal(signal.SIGINT)
         out = child.communicate(timeout=60)[0].split()
     finally:
         child.kill()
     assert out[0] == "interrupted", out
-    handled, returned = float(out[1]) - sent, float(out[2]) - sent
+    return float(out[1]) - sent, float(out[2]) - sent
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
+def test_ctrl_c_stops_a_long_batch_within_a_fifth_of_a_second():
+    handled, returned = interrupt("leg.forward_dynamics(q, q, q)")
+    assert handled < 0.2, handled
+    assert returned < 1.0, returned  # freeing the partial result takes a moment
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
+@pytest.mark.parametrize("call", [
+    "ql.simulate(leg, [0.0, 0.0, 1.5], [0.1, 0.0, 1.5], duration=900.0, kp=[30, 30, 10], kd=[0.7, 0.7, 0.12], substeps=100)",
+    "ql.monte_carlo(20000, 1)",
+])
+def test_ctrl_c_stops_a_long_simulation_or_study(call):
+    handled, returned = interrupt(call, after=0.5)
     assert handled < 0.2, handled
     # The running tick, or the running samples' studies (15 ms each), finish first.
     assert returned < 2.0, returned
