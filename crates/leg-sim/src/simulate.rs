@@ -264,6 +264,15 @@ fn outside_envelope(state: &State) -> Option<&'static str> {
 }
 
 impl Trajectory {
+    /// Reserves room for `samples` samples in every column, fallibly.
+    fn reserve(&mut self, samples: usize) -> Result<(), std::collections::TryReserveError> {
+        self.t.try_reserve_exact(samples)?;
+        self.q.try_reserve_exact(samples)?;
+        self.qd.try_reserve_exact(samples)?;
+        self.tau.try_reserve_exact(samples)?;
+        self.q_des.try_reserve_exact(samples)
+    }
+
     /// The state at the last sample.
     pub fn final_state(&self) -> Option<State> {
         Some(State {
@@ -353,23 +362,9 @@ fn lanes_until<C: Controller<f64>, const N: usize>(
     let period = config.period();
     let lanes = PlantLanes::new(plants);
     let samples = ticks.saturating_add(1);
-    let mut out = [(); N].map(|()| {
-        let mut trajectory = Trajectory::default();
-        let reserved = trajectory.t.try_reserve_exact(samples).is_ok()
-            && trajectory.q.try_reserve_exact(samples).is_ok()
-            && trajectory.qd.try_reserve_exact(samples).is_ok()
-            && trajectory.tau.try_reserve_exact(samples).is_ok()
-            && trajectory.q_des.try_reserve_exact(samples).is_ok();
-        if !reserved {
-            trajectory = Trajectory {
-                stopped: Some(Stop::Memory { samples }),
-                ..Trajectory::default()
-            };
-        }
-        trajectory
-    });
-    if out.iter().any(|run| run.stopped.is_some()) {
-        return out.map(|_| Trajectory {
+    let mut out = [(); N].map(|()| Trajectory::default());
+    if !out.iter_mut().all(|run| run.reserve(samples).is_ok()) {
+        return [(); N].map(|()| Trajectory {
             stopped: Some(Stop::Memory { samples }),
             ..Trajectory::default()
         });

@@ -83,24 +83,29 @@ impl<T: Real> Guard<T> {
         if (sum_bits | margin_bits) != 0 {
             return self.run_exact(law, state, reference, sum_bits == 0);
         }
-        let torque = law.torque(state, reference);
-        if !self.torque_clear(&torque) {
-            return self.finish(torque, state, false);
+        self.conclude(law.torque(state, reference), state, false)
+    }
+
+    /// The output for the law's `torque`, after the probe after the law: the torque as it
+    /// is if its sum is finite and each `τ_max − |τ|` has a clear sign bit (it needs no
+    /// saturation), else [`Guard::finish`]'s.
+    #[inline(always)]
+    fn conclude(
+        &self,
+        torque: Vector3<T>,
+        state: &JointState<T>,
+        reference_clamped: bool,
+    ) -> ControlOutput<T> {
+        let margin = self.limits.torque - torque.abs();
+        if (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) != 0 {
+            return self.finish(torque, state, reference_clamped);
         }
         ControlOutput {
             torque,
             fault: None,
             saturated: false,
-            reference_clamped: false,
+            reference_clamped,
         }
-    }
-
-    /// The probe after the law: the torque's sum is finite and each `τ_max − |τ|` has a
-    /// clear sign bit (then it needs no saturation).
-    #[inline(always)]
-    fn torque_clear(&self, torque: &Vector3<T>) -> bool {
-        let margin = self.limits.torque - torque.abs();
-        (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) == 0
     }
 
     /// The step when the probe before the law was not clear: [`Guard::admit`], then the
@@ -117,16 +122,7 @@ impl<T: Real> Guard<T> {
     ) -> ControlOutput<T> {
         match self.admit(state, reference, sum_finite) {
             Ok((clamped, reference_clamped)) => {
-                let torque = law.torque(state, &clamped);
-                if !self.torque_clear(&torque) {
-                    return self.finish(torque, state, reference_clamped);
-                }
-                ControlOutput {
-                    torque,
-                    fault: None,
-                    saturated: false,
-                    reference_clamped,
-                }
+                self.conclude(law.torque(state, &clamped), state, reference_clamped)
             }
             Err(fallback) => fallback,
         }

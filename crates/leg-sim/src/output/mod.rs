@@ -57,6 +57,14 @@ pub fn create_dir(dir: &Path) -> Result<(), WriteError> {
     fs::create_dir_all(dir).map_err(|e| WriteError::new(dir, e))
 }
 
+/// The folder `path` is in (`.` for a bare name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
 /// Writes `path` through `write`, which is given a temporary file in the same folder; the
 /// file is renamed into place only if `write` succeeds, and removed otherwise.
 ///
@@ -66,10 +74,7 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut fs::File) -> Result<(), WriteError>,
 ) -> Result<(), WriteError> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    let folder = folder_of(path);
     let mut builder = tempfile::Builder::new();
     builder.prefix(".leg-sim-partial-");
     // A temporary file is private (0600); a result is an ordinary file (0666 less umask).
@@ -112,10 +117,7 @@ impl Staging {
     /// # Errors
     /// The I/O error, with the folder.
     pub fn new(dir: &Path) -> Result<Self, WriteError> {
-        let parent = match dir.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
+        let parent = folder_of(dir);
         create_dir(parent)?;
         if dir.exists() && !dir.is_dir() {
             return Err(WriteError::new(dir, "exists and is not a folder"));
