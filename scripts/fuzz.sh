@@ -23,8 +23,13 @@ for target in "${targets[@]}"; do
     [ "$target" = scenario ] && seeds=(scenarios)
     log="$(mktemp)"
     # -rss_limit_mb: a run that reserves what the library's bounds should refuse fails.
+    # -seed: the same inputs in the same order on every machine (FUZZ_SEED=0 for a random
+    # one), so that a short run is repeatable up to its time limit.
     if ! cargo +nightly fuzz run --release "$target" "$corpus" "${seeds[@]}" -- \
-        -max_total_time="$seconds" -rss_limit_mb=2048 -print_final_stats=1 >"$log" 2>&1; then
+        -max_total_time="$seconds" -rss_limit_mb=2048 -print_final_stats=1 \
+        -seed="${FUZZ_SEED:-1}" >"$log" 2>&1; then
+        # The panic's message first: the input's Debug print that follows can be long.
+        grep -A3 -m1 "panicked at" "$log" || true
         tail -40 "$log"
         echo "fuzz.sh: $target failed; its input is under fuzz/artifacts/$target/" >&2
         exit 1

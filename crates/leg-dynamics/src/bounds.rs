@@ -9,7 +9,10 @@
 //!    least [`MIN_INERTIA`] = 10⁻¹² kg m²;
 //! 3. `|C(q, q̇) q̇|_∞ ≤ K_C |q̇|²_∞` with `K_C ≤` [`MAX_CORIOLIS`] = 10⁶ N m s², so within
 //!    10¹⁰ N m (the magnitude MuJoCo treats as divergence) for joint speeds up to 100 rad/s;
-//! 4. every component of G(q) is at most [`MAX_GRAVITY_TORQUE`] = 10⁸ N m.
+//! 4. every component of G(q) is at most [`MAX_GRAVITY_TORQUE`] = 10⁸ N m;
+//! 5. joint friction `|τ_f,j| ≤ b_j |q̇_j| + f_c,j` stays within 2·10⁸ N m up to 100 rad/s:
+//!    viscous coefficients of at most [`MAX_VISCOUS`] = 10⁶ N m s/rad and Coulomb torques of
+//!    at most [`MAX_COULOMB_TORQUE`] = 10⁸ N m.
 //!
 //! The bounds are closed forms, from D's structure (yaw decoupled from a 2×2 pitch block
 //! that depends on q3 alone), with `ρ3 = a2 c2 + r3 c23` and `|ρ3| ≤ a2 + r3`:
@@ -48,6 +51,12 @@ pub const MAX_CORIOLIS: f64 = 1e6;
 
 /// The largest accepted bound on any component of G(q) (N m).
 pub const MAX_GRAVITY_TORQUE: f64 = 1e8;
+
+/// The largest accepted viscous friction coefficient of any joint (N m s/rad).
+pub const MAX_VISCOUS: f64 = 1e6;
+
+/// The largest accepted Coulomb friction torque of any joint (N m).
+pub const MAX_COULOMB_TORQUE: f64 = 1e8;
 
 /// The largest accepted bound on D's condition number for the scalar `T`: `1/(256 ε)`.
 pub fn max_condition<T: Real>() -> T {
@@ -123,7 +132,7 @@ impl<T: Real> Leg<T> {
     }
 }
 
-/// Checks the module's four properties for the validated `p` and its coefficients `k`.
+/// Checks the module's five properties for the validated `p` and its coefficients `k`.
 pub(crate) fn check_dynamics<T: Real>(
     p: &LegParams<T>,
     k: &Coefficients<T>,
@@ -185,6 +194,30 @@ pub(crate) fn check_dynamics<T: Real>(
             limit: MAX_GRAVITY_TORQUE,
             name: largest(&candidates).0,
         });
+    }
+    for (name, coefficients, limit, quantity) in [
+        (
+            "viscous",
+            p.viscous,
+            MAX_VISCOUS,
+            "viscous friction coefficient (N m s/rad)",
+        ),
+        (
+            "coulomb",
+            p.coulomb,
+            MAX_COULOMB_TORQUE,
+            "Coulomb friction torque (N m)",
+        ),
+    ] {
+        let worst = coefficients.x.max(coefficients.y).max(coefficients.z);
+        if !(worst <= lit(limit)) {
+            return Err(LegError::DynamicsOutOfRange {
+                quantity,
+                bound: worst.as_f64(),
+                limit,
+                name,
+            });
+        }
     }
     Ok(())
 }

@@ -4,7 +4,8 @@
 //! forms), and the legs that cannot move are refused, naming what breaks them.
 
 use leg_dynamics::bounds::{
-    MAX_CORIOLIS, MAX_GRAVITY_TORQUE, MAX_INERTIA, MIN_INERTIA, max_condition,
+    MAX_CORIOLIS, MAX_COULOMB_TORQUE, MAX_GRAVITY_TORQUE, MAX_INERTIA, MAX_VISCOUS, MIN_INERTIA,
+    max_condition,
 };
 use leg_dynamics::nalgebra::{SymmetricEigen, Vector3};
 use leg_dynamics::{Leg, LegError, LegParams, Model, bar_inertia};
@@ -216,4 +217,34 @@ proptest! {
             prop_assert!(Leg::new(params).is_ok(), "{params:?}: {:?}", Leg::new(params).err());
         }
     }
+}
+
+#[test]
+fn friction_that_overflows_the_dynamics_is_refused_naming_the_field() {
+    // 10³⁰⁷ N m s/rad at 100 rad/s is 10³⁰⁹ N m: forward dynamics would be infinite.
+    assert_eq!(
+        out_of_range_name(with(|p| p.viscous = Vector3::new(0.0, 1e307, 0.0))),
+        "viscous"
+    );
+    assert_eq!(
+        out_of_range_name(with(|p| p.coulomb = Vector3::new(0.0, 0.0, f64::MAX))),
+        "coulomb"
+    );
+    // The largest accepted coefficients keep forward dynamics finite in f32 at the
+    // envelope's edge (100 rad/s, 10¹⁰ N m).
+    let mut p = LegParams::<f32>::paper_default();
+    p.viscous = Vector3::repeat(MAX_VISCOUS as f32);
+    p.coulomb = Vector3::repeat(MAX_COULOMB_TORQUE as f32);
+    let leg = Leg::new(p).unwrap();
+    let (q, qd, u) = (
+        Vector3::new(0.3f32, -0.4, 1.2),
+        Vector3::new(100.0f32, -100.0, 100.0),
+        Vector3::repeat(1e10f32),
+    );
+    for model in Model::ALL {
+        let qdd = leg.forward_dynamics(&q, &qd, &u, None, model);
+        assert!(qdd.iter().all(|x| x.is_finite()), "{model}: {qdd:?}");
+    }
+    assert!(with(|p| p.viscous = Vector3::repeat(MAX_VISCOUS * 1.01)).is_err());
+    assert!(with(|p| p.coulomb = Vector3::repeat(MAX_COULOMB_TORQUE * 1.01)).is_err());
 }
