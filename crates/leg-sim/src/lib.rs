@@ -9,6 +9,8 @@
 //! 1. **Simulation**: [`integrate`] (the plant between ticks), [`simulate`](mod@simulate) (the loop, its
 //!    timing and its run length), [`settle`](mod@settle) (the leg brought to rest), [`reference`](mod@reference) (what
 //!    the joints are asked to follow).
+//!    [`forces`] (the ground forces that hold the quadruped: a conic program per pose)
+//!    stands beside them, on leg-dynamics alone.
 //! 2. **Control selection**: [`control`] (a law from its kind, internal model and gains).
 //! 3. **Scenarios**: [`scenario`] (TOML files into a checked, runnable [`scenario::Scenario`],
 //!    errors naming their key path).
@@ -21,6 +23,7 @@
 #![deny(missing_docs)]
 
 pub mod control;
+pub mod forces;
 pub mod integrate;
 pub mod output;
 pub mod reference;

@@ -1,0 +1,542 @@
+//! Force distribution over the stance feet (`docs/model.md` §17): the ground forces that
+//! hold the robot in equilibrium within every foot's torque, normal-force and friction
+//! limits, with the least `Σ ‖F‖²`, solved by the conic solver Clarabel; and the load
+//! margin, the largest factor by which the external wrench could grow.
+//!
+//! The problem is stated in the world frame W (z toward the ground, the ground's normal
+//! `n = (0, 0, 1)` pointing into it). For stance foot i, `F_i` is the ground's force on the
+//! foot (N, W), `r_i` the foot's position relative to the robot's centre of mass (m, W), and
+//! its joints hold `u_i = b_i − M_i F_i` (N m): `b_i = G_i(q_i)` is the leg's gravity torque
+//! and `M_i = J_iᵀ R_HW,i` its foot Jacobian turned into W. Constraints:
+//!
+//! - equilibrium, `Σ F_i + f_ext = 0` and `Σ r_i × F_i + m_ext = 0` (6 rows);
+//! - torque, `−τ_max ≤ u_i ≤ τ_max` per joint (infinite limits are left out);
+//! - normal force `f_n,i = −n·F_i` in `[f_min, f_max]`;
+//! - friction, `‖F_i − (n·F_i) n‖ ≤ μ f_n,i`: the exact cone (a second-order cone), or an
+//!   inscribed pyramid of `N` faces, `t_k·F_i ≤ μ cos(π/N) f_n,i` for the `N` horizontal
+//!   directions `t_k` at angles `2πk/N` (a QP; each face touches the cone from inside, so a
+//!   pyramid-feasible force is cone-feasible).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use leg_dynamics::nalgebra::{Matrix3, Vector3};
+
+/// One stance foot of a force-distribution problem (module docs for the symbols).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StanceFoot {
+    /// Which foot (a leg's name: `"FR"`, …), for reports.
+    pub name: &'static str,
+    /// `r_i`: the foot's position relative to the robot's centre of mass (m, W).
+    pub position: Vector3<f64>,
+    /// `b_i`: the joint torques with no foot force, the leg's gravity torque (N m).
+    pub torque_bias: Vector3<f64>,
+    /// `M_i`: joint torques per unit foot force, `u_i = b_i − M_i F_i` (m, 3×3).
+    pub torque_map: Matrix3<f64>,
+    /// `τ_max` per joint (N m, `+∞` for none).
+    pub torque_limit: Vector3<f64>,
+}
+
+/// The ground contact of every stance foot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Coulomb friction coefficient μ (≥ 0).
+    pub mu: f64,
+    /// Least normal force `f_min` (N, ≥ 0): a foot that presses less may slip off.
+    pub normal_min: f64,
+    /// Largest normal force `f_max` (N, > f_min, `+∞` for none).
+    pub normal_max: f64,
+}
+
+/// How the friction cone is represented.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConeModel {
+    /// The exact (second-order) cone.
+    Exact,
+    /// The inscribed pyramid with this many faces (≥ 3).
+    Pyramid(usize),
+}
+
+/// A force-distribution problem: the stance feet, their contact and the external wrench.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceProblem {
+    /// The stance feet (at least one).
+    pub feet: Vec<StanceFoot>,
+    /// Their contact with the ground.
+    pub contact: Contact,
+    /// External force on the robot at its centre of mass, its weight included (N, W).
+    pub force: Vector3<f64>,
+    /// External moment about the centre of mass (N m, W).
+    pub moment: Vector3<f64>,
+}
+
+/// A constraint of the problem, as named in reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Constraint {
+    /// Joint `joint`'s torque at `+τ_max` (`upper`) or `−τ_max`.
+    Torque {
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// At the upper limit.
+        upper: bool,
+    },
+    /// The normal force at `f_min`.
+    NormalMin,
+    /// The normal force at `f_max`.
+    NormalMax,
+    /// The tangential force on the friction cone (or a pyramid face).
+    Friction,
+}
+
+/// A constraint of one foot at its limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Binding {
+    /// Index of the foot in [`ForceProblem::feet`].
+    pub foot: usize,
+    /// Its name.
+    pub name: &'static str,
+    /// The constraint.
+    pub constraint: Constraint,
+}
+
+/// The solution of [`distribute`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Distribution {
+    /// A distribution satisfying every constraint exists.
+    pub feasible: bool,
+    /// Per foot, the ground's force `F_i` (N, W); zeros when infeasible.
+    pub forces: Vec<Vector3<f64>>,
+    /// Per foot, the joint torques `u_i = b_i − M_i F_i` (N m); zeros when infeasible.
+    pub torques: Vec<Vector3<f64>>,
+    /// `Σ ‖F_i‖²` (N²); NaN when infeasible.
+    pub objective: f64,
+    /// The constraints at their limits: at the solution, or when infeasible at the largest
+    /// feasible scale of the external wrench ([`load_margin`]), the ones that stop it.
+    pub binding: Vec<Binding>,
+    /// Interior-point iterations of the solve.
+    pub iterations: u32,
+}
+
+/// The result of [`load_margin`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadMargin {
+    /// The largest `λ ≥ 0` for which the wrench `λ (f_ext, m_ext)` can be held (`+∞` if no
+    /// constraint bounds it); `None` if no scale can be held (say, the centre of mass is
+    /// outside the stance feet's support polygon, or a normal-force floor cannot be met).
+    pub factor: Option<f64>,
+    /// The constraints at their limits at that scale.
+    pub binding: Vec<Binding>,
+}
+
+/// Why a problem could not be posed or solved.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ForceError {
+    /// No stance foot.
+    NoStanceFeet,
+    /// A number of the problem is NaN or infinite where it must be finite.
+    NotFinite {
+        /// What, e.g. `"feet[2].position"`.
+        what: String,
+    },
+    /// A contact or cone parameter out of range.
+    InvalidContact {
+        /// The field (`"mu"`, `"normal_min"`, `"normal_max"`, `"faces"`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The solver stopped without an answer (iteration limit, numerical trouble).
+    Solver {
+        /// Its status.
+        status: String,
+    },
+}
+
+impl std::fmt::Display for ForceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NoStanceFeet => write!(f, "a force distribution needs at least one stance foot"),
+            Self::NotFinite { what } => write!(f, "{what} must be finite"),
+            Self::InvalidContact { name, value } => write!(
+                f,
+                "{name} is out of range, got {value} (mu ≥ 0, 0 ≤ normal_min < normal_max, faces ≥ 3)"
+            ),
+            Self::Solver { status } => write!(f, "the conic solver stopped with status {status}"),
+        }
+    }
+}
+
+impl std::error::Error for ForceError {}
+
+/// The relative slack below which a constraint counts as binding.
+const BINDING_TOLERANCE: f64 = 1e-6;
+
+/// The stance forces of least `Σ ‖F_i‖²` that hold `problem`'s wrench within every
+/// constraint (module docs), or `feasible = false` with the constraints that stop the
+/// wrench at its largest feasible scale.
+///
+/// # Errors
+/// [`ForceError`] for a problem that is not finite or a contact out of range, and when the
+/// solver stops without an answer.
+pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distribution, ForceError> {
+    check(problem, cone)?;
+    let k = problem.feet.len();
+    let mut program = Program::new(problem, cone, Objective::LeastForces);
+    let solution = program.solve()?;
+    match solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let forces = (0..k).map(|i| force_of(&solution.x, i)).collect::<Vec<_>>();
+            let torques = problem
+                .feet
+                .iter()
+                .zip(&forces)
+                .map(|(foot, f)| foot.torque_bias - foot.torque_map * f)
+                .collect();
+            let objective = forces.iter().map(|f| f.norm_squared()).sum();
+            let binding = binding(problem, &forces);
+            Ok(Distribution {
+                feasible: true,
+                forces,
+                torques,
+                objective,
+                binding,
+                iterations: solution.iterations,
+            })
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            let margin = load_margin(problem, cone)?;
+            Ok(Distribution {
+                feasible: false,
+                forces: vec![Vector3::zeros(); k],
+                torques: vec![Vector3::zeros(); k],
+                objective: f64::NAN,
+                binding: margin.binding,
+                iterations: solution.iterations,
+            })
+        }
+        status => Err(ForceError::Solver {
+            status: format!("{status:?}"),
+        }),
+    }
+}
+
+/// The largest factor `λ` by which `problem`'s external wrench could grow and still be
+/// held (a second-order cone program maximising `λ` subject to `Σ F_i + λ f_ext = 0`,
+/// `Σ r_i × F_i + λ m_ext = 0` and every constraint), with the constraints binding there.
+///
+/// # Errors
+/// As [`distribute`].
+pub fn load_margin(problem: &ForceProblem, cone: ConeModel) -> Result<LoadMargin, ForceError> {
+    check(problem, cone)?;
+    let k = problem.feet.len();
+    let mut program = Program::new(problem, cone, Objective::LargestLoad);
+    let solution = program.solve()?;
+    match solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let forces = (0..k).map(|i| force_of(&solution.x, i)).collect::<Vec<_>>();
+            Ok(LoadMargin {
+                factor: solution.x.get(3 * k).copied(),
+                binding: binding(problem, &forces),
+            })
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Ok(LoadMargin {
+            factor: None,
+            binding: Vec::new(),
+        }),
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Ok(LoadMargin {
+            factor: Some(f64::INFINITY),
+            binding: Vec::new(),
+        }),
+        status => Err(ForceError::Solver {
+            status: format!("{status:?}"),
+        }),
+    }
+}
+
+fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
+    if problem.feet.is_empty() {
+        return Err(ForceError::NoStanceFeet);
+    }
+    let finite = |what: String, ok: bool| {
+        if ok {
+            Ok(())
+        } else {
+            Err(ForceError::NotFinite { what })
+        }
+    };
+    for (i, foot) in problem.feet.iter().enumerate() {
+        finite(
+            format!("feet[{i}].position"),
+            all_finite(foot.position.iter()),
+        )?;
+        finite(
+            format!("feet[{i}].torque_bias"),
+            all_finite(foot.torque_bias.iter()),
+        )?;
+        finite(
+            format!("feet[{i}].torque_map"),
+            all_finite(foot.torque_map.iter()),
+        )?;
+        if !foot.torque_limit.iter().all(|t| *t > 0.0) {
+            return Err(ForceError::NotFinite {
+                what: format!("feet[{i}].torque_limit (positive, or +inf)"),
+            });
+        }
+    }
+    finite("force".into(), all_finite(problem.force.iter()))?;
+    finite("moment".into(), all_finite(problem.moment.iter()))?;
+    let c = problem.contact;
+    if !(c.mu >= 0.0 && c.mu.is_finite()) {
+        return Err(ForceError::InvalidContact {
+            name: "mu",
+            value: c.mu,
+        });
+    }
+    if !(c.normal_min >= 0.0 && c.normal_min.is_finite()) {
+        return Err(ForceError::InvalidContact {
+            name: "normal_min",
+            value: c.normal_min,
+        });
+    }
+    if !(c.normal_max > c.normal_min) {
+        return Err(ForceError::InvalidContact {
+            name: "normal_max",
+            value: c.normal_max,
+        });
+    }
+    if let ConeModel::Pyramid(faces) = cone
+        && faces < 3
+    {
+        return Err(ForceError::InvalidContact {
+            name: "faces",
+            value: faces as f64,
+        });
+    }
+    Ok(())
+}
+
+fn all_finite<'a>(mut values: impl Iterator<Item = &'a f64>) -> bool {
+    values.all(|x| x.is_finite())
+}
+
+fn force_of(x: &[f64], foot: usize) -> Vector3<f64> {
+    Vector3::from_iterator(x.iter().skip(3 * foot).take(3).copied())
+}
+
+/// The constraints of `problem` at their limits for the forces `forces`.
+fn binding(problem: &ForceProblem, forces: &[Vector3<f64>]) -> Vec<Binding> {
+    let c = problem.contact;
+    let mut found = Vec::new();
+    for (i, (foot, f)) in problem.feet.iter().zip(forces).enumerate() {
+        let mut add = |constraint| {
+            found.push(Binding {
+                foot: i,
+                name: foot.name,
+                constraint,
+            });
+        };
+        let u = foot.torque_bias - foot.torque_map * f;
+        for joint in 0..3 {
+            let limit = foot.torque_limit[joint];
+            if limit.is_finite() && limit - u[joint].abs() <= BINDING_TOLERANCE * limit {
+                add(Constraint::Torque {
+                    joint,
+                    upper: u[joint] > 0.0,
+                });
+            }
+        }
+        let normal = -f.z;
+        let scale = 1.0 + normal.abs();
+        if normal - c.normal_min <= BINDING_TOLERANCE * scale {
+            add(Constraint::NormalMin);
+        }
+        if c.normal_max.is_finite() && c.normal_max - normal <= BINDING_TOLERANCE * scale {
+            add(Constraint::NormalMax);
+        }
+        if c.mu * normal - f.xy().norm() <= BINDING_TOLERANCE * scale {
+            add(Constraint::Friction);
+        }
+    }
+    found
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Objective {
+    /// Minimise `Σ ‖F‖²` with the wrench as given.
+    LeastForces,
+    /// Maximise the wrench's scale λ (one more variable).
+    LargestLoad,
+}
+
+/// The conic program in Clarabel's form: minimise `½ xᵀ P x + cᵀ x` subject to
+/// `A x + s = b`, `s` in the product of the zero cone (equilibrium), the non-negative
+/// orthant (torques, normal bounds, pyramid faces) and, for the exact cone, one
+/// second-order cone per foot.
+struct Program {
+    variables: usize,
+    objective: Objective,
+    rows: Vec<(usize, usize, f64)>,
+    b: Vec<f64>,
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+impl Program {
+    fn new(problem: &ForceProblem, cone: ConeModel, objective: Objective) -> Self {
+        let k = problem.feet.len();
+        let variables = 3 * k + usize::from(objective == Objective::LargestLoad);
+        let mut program = Self {
+            variables,
+            objective,
+            rows: Vec::new(),
+            b: Vec::new(),
+            cones: Vec::new(),
+        };
+        program.equilibrium(problem);
+        program.inequalities(problem, cone);
+        if objective == Objective::LargestLoad {
+            // λ ≥ 0: a load that pulls the robot off the ground is not a margin.
+            program.row(&[(3 * k, -1.0)], 0.0);
+            if let Some(SupportedConeT::NonnegativeConeT(rows)) = program.cones.last_mut() {
+                *rows += 1;
+            }
+        }
+        if cone == ConeModel::Exact {
+            program.friction_cones(problem);
+        }
+        program
+    }
+
+    /// Appends a row `a·x + s = b` (its entries as `(variable, coefficient)`).
+    fn row(&mut self, entries: &[(usize, f64)], b: f64) {
+        let r = self.b.len();
+        for &(j, v) in entries {
+            if v != 0.0 {
+                self.rows.push((r, j, v));
+            }
+        }
+        self.b.push(b);
+    }
+
+    /// `Σ F + λ f = 0`, `Σ r × F + λ m = 0`: rows of the zero cone.
+    fn equilibrium(&mut self, problem: &ForceProblem) {
+        let k = problem.feet.len();
+        let scaled = self.objective == Objective::LargestLoad;
+        let wrench = [problem.force, problem.moment];
+        for (block, w) in wrench.iter().enumerate() {
+            for axis in 0..3 {
+                let mut entries = Vec::with_capacity(3 * k + 1);
+                for (i, foot) in problem.feet.iter().enumerate() {
+                    // Row `axis` of I (forces) or of [r]× (moments).
+                    let coefficients = if block == 0 {
+                        Vector3::ith(axis, 1.0)
+                    } else {
+                        foot.position.cross_matrix().row(axis).transpose()
+                    };
+                    entries.extend((0..3).map(|j| (3 * i + j, coefficients[j])));
+                }
+                if scaled {
+                    entries.push((3 * k, w[axis]));
+                    self.row(&entries, 0.0);
+                } else {
+                    self.row(&entries, -w[axis]);
+                }
+            }
+        }
+        self.cones.push(SupportedConeT::ZeroConeT(6));
+    }
+
+    /// Torque limits, normal-force bounds and pyramid faces: rows of the orthant.
+    fn inequalities(&mut self, problem: &ForceProblem, cone: ConeModel) {
+        let start = self.b.len();
+        let c = problem.contact;
+        for (i, foot) in problem.feet.iter().enumerate() {
+            let at = |j: usize| 3 * i + j;
+            for joint in 0..3 {
+                let limit = foot.torque_limit[joint];
+                if !limit.is_finite() {
+                    continue;
+                }
+                let m = foot.torque_map.row(joint);
+                let bias = foot.torque_bias[joint];
+                // u = b − M F ≤ τ  ⇔  −M F ≤ τ − b;  u ≥ −τ  ⇔  M F ≤ τ + b.
+                self.row(
+                    &[(at(0), -m[0]), (at(1), -m[1]), (at(2), -m[2])],
+                    limit - bias,
+                );
+                self.row(&[(at(0), m[0]), (at(1), m[1]), (at(2), m[2])], limit + bias);
+            }
+            // f_n = −F_z ≥ f_min  ⇔  F_z ≤ −f_min;  f_n ≤ f_max  ⇔  −F_z ≤ f_max.
+            self.row(&[(at(2), 1.0)], -c.normal_min);
+            if c.normal_max.is_finite() {
+                self.row(&[(at(2), -1.0)], c.normal_max);
+            }
+            if let ConeModel::Pyramid(faces) = cone {
+                let mu = c.mu * (core::f64::consts::PI / faces as f64).cos();
+                for face in 0..faces {
+                    let angle = 2.0 * core::f64::consts::PI * face as f64 / faces as f64;
+                    // t·F_t ≤ μ' f_n = −μ' F_z.
+                    self.row(
+                        &[(at(0), angle.cos()), (at(1), angle.sin()), (at(2), mu)],
+                        0.0,
+                    );
+                }
+            }
+        }
+        self.cones
+            .push(SupportedConeT::NonnegativeConeT(self.b.len() - start));
+    }
+
+    /// `(μ f_n, F_x, F_y)` in the second-order cone, per foot.
+    fn friction_cones(&mut self, problem: &ForceProblem) {
+        let mu = problem.contact.mu;
+        for i in 0..problem.feet.len() {
+            // s = b − A x: s0 = −μ F_z, s1 = F_x, s2 = F_y.
+            self.row(&[(3 * i + 2, mu)], 0.0);
+            self.row(&[(3 * i, -1.0)], 0.0);
+            self.row(&[(3 * i + 1, -1.0)], 0.0);
+            self.cones.push(SupportedConeT::SecondOrderConeT(3));
+        }
+    }
+
+    fn solve(&mut self) -> Result<clarabel::solver::DefaultSolution<f64>, ForceError> {
+        let n = self.variables;
+        let m = self.b.len();
+        let (p, c) = match self.objective {
+            // ½ xᵀ (2 I) x = Σ ‖F‖².
+            Objective::LeastForces => (
+                CscMatrix::new_from_triplets(
+                    n,
+                    n,
+                    (0..n).collect(),
+                    (0..n).collect(),
+                    vec![2.0; n],
+                ),
+                vec![0.0; n],
+            ),
+            Objective::LargestLoad => {
+                let mut c = vec![0.0; n];
+                c[n - 1] = -1.0;
+                (CscMatrix::zeros((n, n)), c)
+            }
+        };
+        let (rows, (cols, values)): (Vec<usize>, (Vec<usize>, Vec<f64>)) =
+            self.rows.iter().map(|&(r, j, v)| (r, (j, v))).unzip();
+        let a = CscMatrix::new_from_triplets(m, n, rows, cols, values);
+        let settings = DefaultSettings {
+            verbose: false,
+            tol_feas: 1e-10,
+            tol_gap_abs: 1e-10,
+            tol_gap_rel: 1e-10,
+            max_iter: 100,
+            ..DefaultSettings::default()
+        };
+        let mut solver =
+            DefaultSolver::new(&p, &c, &a, &self.b, &self.cones, settings).map_err(|e| {
+                ForceError::Solver {
+                    status: format!("{e:?}"),
+                }
+            })?;
+        solver.solve();
+        Ok(solver.solution)
+    }
+}

@@ -1,0 +1,273 @@
+//! Force distribution against closed-form answers: the symmetric stance, the least-norm
+//! solution of the equilibrium equations (nalgebra's pseudo-inverse), the friction limit of
+//! the exact cone and of the inscribed pyramid, the normal-force and torque limits, and the
+//! load margin they give.
+
+use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use leg_sim::forces::{
+    ConeModel, Constraint, Contact, ForceError, ForceProblem, StanceFoot, distribute, load_margin,
+};
+
+const WEIGHT: f64 = 13.0 * 9.81;
+const NAMES: [&str; 4] = ["FR", "FL", "HR", "HL"];
+
+fn foot(i: usize, position: Vector3<f64>) -> StanceFoot {
+    StanceFoot {
+        name: NAMES[i % 4],
+        position,
+        torque_bias: Vector3::zeros(),
+        torque_map: Matrix3::identity(),
+        torque_limit: Vector3::repeat(f64::INFINITY),
+    }
+}
+
+fn contact(mu: f64, normal_max: f64) -> Contact {
+    Contact {
+        mu,
+        normal_min: 1.0,
+        normal_max,
+    }
+}
+
+/// Four feet at the corners of a square, at depth `depth` below the centre of mass.
+fn square(depth: f64) -> Vec<StanceFoot> {
+    [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| foot(i, Vector3::new(0.2 * x, 0.2 * y, depth)))
+        .collect()
+}
+
+fn problem(feet: Vec<StanceFoot>, contact: Contact, force: Vector3<f64>) -> ForceProblem {
+    ForceProblem {
+        feet,
+        contact,
+        force,
+        moment: Vector3::zeros(),
+    }
+}
+
+/// `|Σ F + f|` and `|Σ r × F + m|`.
+fn residual(p: &ForceProblem, forces: &[Vector3<f64>]) -> (f64, f64) {
+    let f: Vector3<f64> = forces.iter().sum::<Vector3<f64>>() + p.force;
+    let m: Vector3<f64> = p
+        .feet
+        .iter()
+        .zip(forces)
+        .map(|(foot, f)| foot.position.cross(f))
+        .sum::<Vector3<f64>>()
+        + p.moment;
+    (f.norm(), m.norm())
+}
+
+fn both() -> [ConeModel; 2] {
+    [ConeModel::Exact, ConeModel::Pyramid(4)]
+}
+
+#[test]
+fn a_symmetric_stance_shares_the_weight_equally() {
+    let p = problem(
+        square(0.11),
+        contact(0.5, 100.0),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    for cone in both() {
+        let d = distribute(&p, cone).unwrap();
+        assert!(d.feasible);
+        for f in &d.forces {
+            assert!(
+                (f - Vector3::new(0.0, 0.0, -WEIGHT / 4.0)).norm() < 1e-6,
+                "{f}"
+            );
+        }
+        let (rf, rm) = residual(&p, &d.forces);
+        assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
+        let expected = 4.0 * (WEIGHT / 4.0).powi(2);
+        assert!((d.objective - expected).abs() <= 1e-6 * expected);
+        assert!(d.binding.is_empty(), "{:?}", d.binding);
+    }
+}
+
+#[test]
+fn with_no_limit_active_the_solution_is_the_least_norm_one_of_equilibrium() {
+    // Three feet around the centre of mass, a load with a moment: F = −E⁺ w, E = [I I I; [r1]× [r2]× [r3]×].
+    let feet = vec![
+        foot(0, Vector3::new(0.25, 0.05, 0.12)),
+        foot(2, Vector3::new(-0.1, 0.2, 0.10)),
+        foot(3, Vector3::new(-0.12, -0.19, 0.11)),
+    ];
+    let mut e = DMatrix::zeros(6, 9);
+    for (i, f) in feet.iter().enumerate() {
+        e.fixed_view_mut::<3, 3>(0, 3 * i)
+            .copy_from(&Matrix3::identity());
+        e.fixed_view_mut::<3, 3>(3, 3 * i)
+            .copy_from(&f.position.cross_matrix());
+    }
+    let p = ForceProblem {
+        feet,
+        contact: contact(2.0, f64::INFINITY),
+        force: Vector3::new(3.0, -2.0, WEIGHT),
+        moment: Vector3::new(0.5, -0.8, 0.3),
+    };
+    let w = DVector::from_iterator(6, p.force.iter().chain(p.moment.iter()).copied());
+    let expected = -e.pseudo_inverse(1e-12).unwrap() * w;
+    let d = distribute(&p, ConeModel::Exact).unwrap();
+    assert!(d.feasible && d.binding.is_empty(), "{d:?} vs {expected}");
+    for (i, f) in d.forces.iter().enumerate() {
+        let want = expected.fixed_rows::<3>(3 * i);
+        assert!((f - want).norm() <= 1e-6 * want.norm(), "{f} vs {want}");
+    }
+    let (rf, rm) = residual(&p, &d.forces);
+    assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
+}
+
+#[test]
+fn friction_limits_a_side_load_at_mu_for_the_cone_and_mu_cos_pi_over_n_for_the_pyramid() {
+    // Feet level with the centre of mass: equal forces balance the moments, so the side load
+    // F can be held iff F ≤ μ' W summed over the feet.
+    let mu = 0.5;
+    for (cone, limit) in [
+        (ConeModel::Exact, mu),
+        (
+            ConeModel::Pyramid(4),
+            mu * (core::f64::consts::PI / 4.0).cos(),
+        ),
+        (
+            ConeModel::Pyramid(8),
+            mu * (core::f64::consts::PI / 8.0).cos(),
+        ),
+    ] {
+        for (factor, feasible) in [(0.99, true), (1.01, false)] {
+            let side = factor * limit * WEIGHT;
+            let p = problem(
+                square(0.0),
+                contact(mu, 100.0),
+                Vector3::new(side, 0.0, WEIGHT),
+            );
+            let d = distribute(&p, cone).unwrap();
+            assert_eq!(d.feasible, feasible, "{cone:?} at {factor}");
+            if feasible {
+                for f in &d.forces {
+                    assert!(f.xy().norm() <= mu * -f.z + 1e-9, "{cone:?}: {f}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn too_heavy_a_load_is_infeasible_and_names_the_normal_force_limit() {
+    let f_max = 20.0;
+    let p = problem(
+        square(0.11),
+        contact(0.5, f_max),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    for cone in both() {
+        let d = distribute(&p, cone).unwrap();
+        assert!(!d.feasible);
+        assert!(d.objective.is_nan());
+        let mut feet: Vec<_> = d
+            .binding
+            .iter()
+            .filter(|b| b.constraint == Constraint::NormalMax)
+            .map(|b| b.name)
+            .collect();
+        feet.sort_unstable();
+        assert_eq!(feet, ["FL", "FR", "HL", "HR"], "{:?}", d.binding);
+        let margin = load_margin(&p, cone).unwrap().factor.unwrap();
+        let expected = 4.0 * f_max / WEIGHT;
+        assert!((margin - expected).abs() <= 1e-6 * expected, "{margin}");
+    }
+    // At exactly the limit the forces are held, with every normal force binding.
+    let p = problem(
+        square(0.11),
+        contact(0.5, WEIGHT / 4.0 * (1.0 + 1e-9)),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    let d = distribute(&p, ConeModel::Exact).unwrap();
+    assert!(d.feasible);
+    assert_eq!(
+        d.binding
+            .iter()
+            .filter(|b| b.constraint == Constraint::NormalMax)
+            .count(),
+        4
+    );
+}
+
+#[test]
+fn a_joint_torque_limit_binds_and_its_joint_is_named() {
+    // One foot under the centre of mass, u = b − M F with a shear-free M: joint 1 carries
+    // the weight's share 0.05 m × F_z.
+    let mut f = foot(0, Vector3::new(0.0, 0.0, 0.11));
+    f.torque_map = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0);
+    f.torque_bias = Vector3::new(0.0, 0.4, 0.0);
+    let load = 50.0;
+    // u2 = 0.4 − 0.05 F_z = 0.4 + 0.05 · 50 = 2.9 N m.
+    let needed = 0.4 + 0.05 * load;
+    for (limit, feasible) in [(needed * 1.001, true), (needed * 0.999, false)] {
+        f.torque_limit = Vector3::new(10.0, limit, 10.0);
+        let p = problem(
+            vec![f.clone()],
+            contact(0.5, 100.0),
+            Vector3::new(0.0, 0.0, load),
+        );
+        let d = distribute(&p, ConeModel::Exact).unwrap();
+        assert_eq!(d.feasible, feasible);
+        if feasible {
+            assert!((d.torques[0].y - needed).abs() < 1e-6, "{}", d.torques[0]);
+        } else {
+            assert!(
+                d.binding.iter().any(|b| b.constraint
+                    == Constraint::Torque {
+                        joint: 1,
+                        upper: true
+                    }),
+                "{:?}",
+                d.binding
+            );
+            let margin = load_margin(&p, ConeModel::Exact).unwrap().factor.unwrap();
+            let expected = (limit - 0.4) / (0.05 * load);
+            assert!((margin - expected).abs() < 1e-6 * expected, "{margin}");
+        }
+    }
+}
+
+#[test]
+fn bad_problems_are_errors_that_name_what_is_wrong() {
+    let good = problem(
+        square(0.11),
+        contact(0.5, 100.0),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    let mut p = good.clone();
+    p.feet.clear();
+    assert_eq!(
+        distribute(&p, ConeModel::Exact),
+        Err(ForceError::NoStanceFeet)
+    );
+    let mut p = good.clone();
+    p.feet[2].position.y = f64::NAN;
+    let err = distribute(&p, ConeModel::Exact).unwrap_err();
+    assert!(err.to_string().contains("feet[2].position"), "{err}");
+    let mut p = good.clone();
+    p.contact.mu = -0.1;
+    assert!(matches!(
+        distribute(&p, ConeModel::Exact),
+        Err(ForceError::InvalidContact { name: "mu", .. })
+    ));
+    let mut p = good.clone();
+    p.contact.normal_max = 0.5;
+    assert!(matches!(
+        distribute(&p, ConeModel::Exact),
+        Err(ForceError::InvalidContact {
+            name: "normal_max",
+            ..
+        })
+    ));
+    assert!(matches!(
+        distribute(&good, ConeModel::Pyramid(2)),
+        Err(ForceError::InvalidContact { name: "faces", .. })
+    ));
+}
