@@ -22,6 +22,9 @@
 //!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
 //!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
 //!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
+//! - Foot capability (§16): the largest foot speed and acceleration reachable in every
+//!   direction, [`Configuration::velocity_capability`] and
+//!   [`Configuration::acceleration_capability`].
 //! - [`bounds`]: what `Leg::new` proves of the dynamics at every configuration.
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
@@ -65,6 +68,7 @@ compile_error!("leg-dynamics needs a float library: enable the `std` or the `lib
 extern crate std;
 
 pub mod bounds;
+mod capability;
 mod configuration;
 pub mod control;
 mod coriolis;
