@@ -2,7 +2,8 @@
 
 use core::fmt;
 
-/// Why a set of leg parameters or controller gains was rejected.
+/// Why a set of leg or quadruped parameters or controller gains was rejected, or why
+/// inverse kinematics has no solution.
 ///
 /// Every variant carries the name of the offending field (as in [`crate::LegParams`] and the
 /// Python keywords: `"m2"`, `"inertia3"`, …), the joint or component index where it applies,
@@ -100,6 +101,60 @@ pub enum LegError {
         min: f64,
         /// Longest reachable distance `a2 + a3` (m).
         max: f64,
+    },
+    /// Inverse kinematics reaches the foot only with a joint beyond its limits
+    /// (`joint_lower ≤ q ≤ joint_upper` of [`crate::LegParams`]).
+    BeyondJointLimit {
+        /// Joint index, 0 to 2 (`q1` to `q3`).
+        joint: usize,
+        /// The angle the joint would need (rad), in `(−π, π]`.
+        value: f64,
+        /// Its lower limit (rad).
+        lower: f64,
+        /// Its upper limit (rad).
+        upper: f64,
+    },
+    /// Inverse kinematics of a quadruped's stance failed for one leg
+    /// ([`crate::Quadruped::stance_ik`]): that leg's [`LegError::BeyondJointLimit`] or
+    /// [`LegError::Unreachable`], with the leg's name.
+    StanceIk {
+        /// The leg: `"FR"`, `"FL"`, `"HR"` or `"HL"` ([`crate::LegId::name`]).
+        leg: &'static str,
+        /// `Some(joint index, 0 to 2)` for a joint beyond its limits, `None` for a foot out
+        /// of reach (or not finite).
+        joint: Option<usize>,
+        /// The angle that joint would need (rad), or the foot's distance from the hip
+        /// pitch joint (m).
+        value: f64,
+        /// The joint's lower limit (rad), or the shortest reach `|a2 − a3|` (m).
+        lower: f64,
+        /// The joint's upper limit (rad), or the longest reach `a2 + a3` (m).
+        upper: f64,
+    },
+    /// A field of [`crate::QuadrupedParams`] outside its range.
+    InvalidQuadrupedParameter {
+        /// Field name, e.g. `"mu"`, `"mounting_yaw"`, `"nominal_stance"`.
+        name: &'static str,
+        /// Leg (in [`crate::LegId::ALL`] order), joint or component index, for a field that
+        /// has several.
+        index: Option<usize>,
+        /// The offending value.
+        value: f64,
+        /// What the value must be.
+        must_be: &'static str,
+        /// The least value allowed (`-inf`: none).
+        lower: f64,
+        /// The largest value allowed (`inf`: none).
+        upper: f64,
+    },
+    /// A body pose ([`crate::BodyPose`]) with a NaN or infinite component.
+    NonFinitePose {
+        /// `"position"` (m, in W) or `"rpy"` (rad).
+        name: &'static str,
+        /// Component index, 0 to 2.
+        axis: usize,
+        /// The offending value.
+        value: f64,
     },
     /// A controller gain is negative or not finite (`kp` must be positive).
     InvalidGain {
@@ -235,6 +290,57 @@ impl fmt::Display for LegError {
                 f,
                 "{name} makes the {quantity} reach {bound} at some configuration, beyond the limit {limit}"
             ),
+            Self::BeyondJointLimit {
+                joint,
+                value,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "q{} (joint {joint}) would be {value} rad, beyond its limits [{lower}, {upper}] rad",
+                joint + 1
+            ),
+            Self::StanceIk {
+                leg,
+                joint: Some(joint),
+                value,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "leg {leg}: q{} (joint {joint}) would be {value} rad, beyond its limits [{lower}, {upper}] rad",
+                joint + 1
+            ),
+            Self::StanceIk {
+                leg,
+                joint: None,
+                value,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "leg {leg}: foot unreachable, {value} m from the hip pitch joint, outside [{lower}, {upper}] m"
+            ),
+            Self::InvalidQuadrupedParameter {
+                name,
+                index,
+                value,
+                must_be,
+                lower,
+                upper,
+            } => {
+                f.write_str(name)?;
+                if let Some(i) = index {
+                    write!(f, "[{i}]")?;
+                }
+                write!(
+                    f,
+                    " must be {must_be} (from {lower} to {upper}), got {value}"
+                )
+            }
+            Self::NonFinitePose { name, axis, value } => {
+                write!(f, "body {name}[{axis}] must be finite, got {value}")
+            }
             Self::InvalidBandwidth { value } => write!(
                 f,
                 "omega must be a positive angular frequency in rad/s whose square is finite and positive, got {value}"

@@ -94,23 +94,121 @@ impl<T: Real> Configuration<'_, T> {
 
 /// Which of the two knee solutions of inverse kinematics ([`Leg::inverse_kinematics`]) to
 /// take.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+///
+/// Its text form, in [`core::str::FromStr`] and [`core::fmt::Display`], is `"positive"` or
+/// `"negative"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum KneeBend {
-    /// `q3 ≥ 0`: the knee bends with positive `q3`, as at the paper's `q = (0, 0, 90°)`.
+    /// `q3 ≥ 0`: the knee bends with positive `q3`, as at the paper's `q = (0, 0, 90°)` and
+    /// within the quadruped preset's knee limits `[0°, 150°]`.
     #[default]
     Positive,
     /// `q3 ≤ 0`.
     Negative,
 }
 
+impl KneeBend {
+    /// Both branches, positive first.
+    pub const ALL: [Self; 2] = [Self::Positive, Self::Negative];
+
+    /// `"positive"` or `"negative"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Positive => "positive",
+            Self::Negative => "negative",
+        }
+    }
+}
+
+impl core::fmt::Display for KneeBend {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not `"positive"` or `"negative"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnknownKneeBend;
+
+impl core::fmt::Display for UnknownKneeBend {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("a knee bend is \"positive\" or \"negative\"")
+    }
+}
+
+impl core::error::Error for UnknownKneeBend {}
+
+impl core::str::FromStr for KneeBend {
+    type Err = UnknownKneeBend;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or(UnknownKneeBend)
+    }
+}
+
+/// How far (rad) beyond a joint limit an angle from inverse kinematics may fall and still be
+/// taken as on the limit: the rounding of forward kinematics and `atan2`, so that
+/// `IK(FK(q)) = q` for a `q` on a limit. `64 ε`: 1.4·10⁻¹⁴ rad in `f64`, 7.6·10⁻⁶ in `f32`.
+pub(crate) fn limit_slack<T: Real>() -> T {
+    lit::<T>(64.0) * T::default_epsilon()
+}
+
+/// `angle` (rad) as the representative, among `angle + 2πk`, that lies within
+/// `[lower, upper]`: first the one in `(−π, π]`, then the ones 2π above and below it; one
+/// within [`limit_slack`] of a limit is put on it. `Err` with the `(−π, π]` representative
+/// if none is within the limits.
+fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
+    let pi = T::pi();
+    let two_pi = T::two_pi();
+    let mut principal = angle;
+    if principal > pi || principal <= -pi {
+        principal -= two_pi * ((principal + pi) / two_pi).floor();
+        if principal <= -pi {
+            principal += two_pi;
+        }
+    }
+    let slack = limit_slack::<T>();
+    for candidate in [principal, principal + two_pi, principal - two_pi] {
+        if candidate >= lower - slack && candidate <= upper + slack {
+            return Ok(candidate.max(lower).min(upper));
+        }
+    }
+    Err(principal)
+}
+
 impl<T: Real> Leg<T> {
     /// Joint angles `q` (rad, 3) that put the foot at `foot` (m, in H), Eq. 19 inverted in
-    /// closed form (`docs/model.md` §5): `q1 = atan2(y, x)`; in the leg's plane, with `ρ = √(x² + y²)`, `ζ = z − d1`,
-    /// `c3 = (ρ² + ζ² − a2² − a3²) / (2 a2 a3)` and `q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3)`.
-    /// On the yaw axis (`ρ = 0`) `q1 = 0`.
+    /// closed form (`docs/model.md` §5), within the joint limits `joint_lower ≤ q ≤
+    /// joint_upper` of [`crate::LegParams`].
+    ///
+    /// In the leg's plane, with the signed horizontal reach `ρ = ±√(x² + y²)` and
+    /// `ζ = z − d1`: `c3 = (ρ² + ζ² − a2² − a3²) / (2 a2 a3)`, `s3 = ±√(1 − c3²)` (the sign
+    /// of `knee`), `q3 = atan2(s3, c3)` and `q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3)`.
+    ///
+    /// Yaw: the foot's direction `φ = atan2(y, x)` gives two solutions, `q1 = φ` with
+    /// `ρ ≥ 0` (the leg reaches toward the foot) and `q1 = φ ∓ π` with `ρ ≤ 0` (the leg
+    /// faces away and reaches back over itself). The one whose `q1` is nearest the mounting
+    /// direction `q1 = 0` (`+x_H`) is taken (`q1 = φ` on a tie, `|φ| = π/2`): for a foot behind
+    /// the hip (`x < 0`) that is the reaching-over one. If it is beyond a joint limit and the
+    /// other is not, the other is taken. On the yaw axis (`ρ = 0`) every `q1` reaches the
+    /// foot: `q1` is 0, or the joint-1 limit nearest 0.
+    ///
+    /// Every angle is returned as its representative in `(−π, π]`, or that ± 2π if only
+    /// that is within the limits. Within rounding (a few `ε`) of full extension or full
+    /// fold the knee is put there (`s3 = 0`), and an angle within 64 `ε` of a limit is put
+    /// on it, so that `IK(FK(q)) = q` for `q` on a limit or at full extension. For a foot
+    /// away from the yaw axis and from the knee's singularities, `FK(IK(p)) = p` and
+    /// `IK(FK(q)) = q` for every `q` within the limits with `|q1| < π/2` and `q3` of the
+    /// knee's sign.
     ///
     /// # Errors
-    /// [`crate::LegError::Unreachable`] if the point is out of reach or not finite.
+    /// [`crate::LegError::Unreachable`] if the point is out of reach (its distance from
+    /// joint 2 outside `[|a2 − a3|, a2 + a3]`) or not finite;
+    /// [`crate::LegError::BeyondJointLimit`] naming the first joint beyond its limits of
+    /// the preferred yaw solution if neither is within them.
     pub fn inverse_kinematics(
         &self,
         foot: &Vector3<T>,
@@ -120,31 +218,66 @@ impl<T: Real> Leg<T> {
         let rho = (foot.x * foot.x + foot.y * foot.y).sqrt();
         let zeta = foot.z - p.d1;
         let distance_sq = rho * rho + zeta * zeta;
-        let (min, max) = ((p.a2 - p.a3).abs(), p.a2 + p.a3);
-        let distance = distance_sq.sqrt();
-        if !(distance >= min && distance <= max) {
+        let (a2_sq, a3_sq) = (p.a2 * p.a2, p.a3 * p.a3);
+        let two_a2a3 = lit::<T>(2.0) * p.a2 * p.a3;
+        let c3 = (distance_sq - a2_sq - a3_sq) / two_a2a3;
+        // The rounding of c3: a few ε of the sum of squares it is made of.
+        let rounding = lit::<T>(8.0) * T::default_epsilon() * (distance_sq + a2_sq + a3_sq)
+            / two_a2a3;
+        if !(c3 >= -T::one() - rounding && c3 <= T::one() + rounding) {
             return Err(crate::LegError::Unreachable {
-                distance: distance.as_f64(),
-                min: min.as_f64(),
-                max: max.as_f64(),
+                distance: distance_sq.sqrt().as_f64(),
+                min: (p.a2 - p.a3).abs().as_f64(),
+                max: (p.a2 + p.a3).as_f64(),
             });
         }
-        let two: T = lit(2.0);
-        let c3 = ((distance_sq - p.a2 * p.a2 - p.a3 * p.a3) / (two * p.a2 * p.a3))
-            .clamp(-T::one(), T::one());
-        let s3_abs = (T::one() - c3 * c3).max(T::zero()).sqrt();
+        let (c3, s3_abs) = if c3 >= T::one() - rounding {
+            (T::one(), T::zero())
+        } else if c3 <= -T::one() + rounding {
+            (-T::one(), T::zero())
+        } else {
+            (c3, (T::one() - c3 * c3).sqrt())
+        };
         let s3 = match knee {
             KneeBend::Positive => s3_abs,
             KneeBend::Negative => -s3_abs,
         };
         let q3 = s3.atan2(c3);
-        let q2 = zeta.atan2(rho) - (p.a3 * s3).atan2(p.a2 + p.a3 * c3);
-        let q1 = if rho > T::zero() {
-            foot.y.atan2(foot.x)
-        } else {
-            T::zero()
+        let knee_angle = (p.a3 * s3).atan2(p.a2 + p.a3 * c3);
+        let (lower, upper) = (p.joint_lower, p.joint_upper);
+        // One yaw solution: q1 and the signed reach, checked against the limits.
+        let solve = |q1: T, rho: T| -> Result<Vector3<T>, crate::LegError> {
+            let q = Vector3::new(q1, zeta.atan2(rho) - knee_angle, q3);
+            let mut out = q;
+            for joint in 0..3 {
+                let (angle, lo, hi) = (q[joint], lower[joint], upper[joint]);
+                out[joint] = within_limits(angle, lo, hi).map_err(|value| {
+                    crate::LegError::BeyondJointLimit {
+                        joint,
+                        value: value.as_f64(),
+                        lower: lo.as_f64(),
+                        upper: hi.as_f64(),
+                    }
+                })?;
+            }
+            Ok(out)
         };
-        Ok(Vector3::new(q1, q2, q3))
+        if rho == T::zero() {
+            let q1 = T::zero().max(lower.x).min(upper.x);
+            return solve(q1, T::zero());
+        }
+        let direct = foot.y.atan2(foot.x);
+        let over = if direct > T::zero() {
+            direct - T::pi()
+        } else {
+            direct + T::pi()
+        };
+        let (first, second) = if over.abs() < direct.abs() {
+            ((over, -rho), (direct, rho))
+        } else {
+            ((direct, rho), (over, -rho))
+        };
+        solve(first.0, first.1).or_else(|e| solve(second.0, second.1).map_err(|_| e))
     }
 
     /// Foot position in H (m, 3) at `q` (rad), Eq. 19: `self.at(q).forward_kinematics()`;

@@ -181,6 +181,39 @@ impl<T: Real> Leg<T> {
         Self { params, k }
     }
 
+    /// The same leg under the gravity vector `gravity` (m/s², in H): a leg of the
+    /// quadruped under a tilted body ([`crate::Quadruped::leg_under`]).
+    ///
+    /// Only what depends on `g` is checked again: that it is finite, and the bound of G
+    /// (`|G|_∞ ≤ |g|₁ (m1 + m2 + m3)(d1 + a2 + a3)`, [`crate::bounds`]); D, C and friction
+    /// do not depend on `g`, so their checks in [`Leg::new`] still hold. A rotated `g` of the
+    /// same norm can have a larger `|g|₁` (up to √3 times), hence the check.
+    ///
+    /// # Errors
+    /// [`LegError::NonFiniteGravity`] or [`LegError::DynamicsOutOfRange`] for G.
+    pub fn with_gravity(&self, gravity: Vector3<T>) -> Result<Self, LegError> {
+        for (axis, &value) in gravity.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(LegError::NonFiniteGravity {
+                    axis,
+                    value: value.as_f64(),
+                });
+            }
+        }
+        let leg = self.with_gravity_unchecked(gravity);
+        crate::bounds::check_dynamics(&leg.params, &leg.k)?;
+        Ok(leg)
+    }
+
+    /// The same leg under `gravity`, which the caller has shown finite and within the
+    /// bounds of [`crate::bounds`].
+    pub(crate) fn with_gravity_unchecked(&self, gravity: Vector3<T>) -> Self {
+        Self::from_validated(LegParams {
+            gravity,
+            ..self.params
+        })
+    }
+
     /// The parameters this leg was built from.
     pub fn params(&self) -> &LegParams<T> {
         &self.params
