@@ -22,6 +22,8 @@
 //!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
 //!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
 //!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
+//! - [`Quadruped`] ([`QuadrupedParams`], [`LegId`], [`BodyPose`]): four legs on a square
+//!   platform, the body, hip and world frames, and the inverse kinematics of a stance.
 //! - [`bounds`]: what `Leg::new` proves of the dynamics at every configuration.
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
@@ -78,17 +80,19 @@ pub mod lanes;
 mod leg;
 mod mass_matrix;
 mod params;
+mod quadruped;
 mod scalar;
 mod trig;
 
 pub use bounds::DynamicsBounds;
 pub use configuration::Configuration;
 pub use error::LegError;
-pub use kinematics::KneeBend;
+pub use kinematics::{KneeBend, UnknownKneeBend};
 pub use lanes::{Lanes, LegLanes};
 pub use leg::{Leg, Model, UnknownModel};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
+pub use quadruped::{BodyPose, LegId, Quadruped, QuadrupedParams};
 pub use scalar::Real;
 
 pub use nalgebra;
