@@ -1,4 +1,4 @@
-//! Velocity and acceleration capability of the foot (`docs/model.md` §16): the largest foot
+//! Velocity and acceleration capability of the foot (`docs/model.md` §17): the largest foot
 //! speed, and acceleration from rest, that the leg can reach in *every* direction within its
 //! joint speed and torque limits.
 //!
@@ -28,10 +28,7 @@ fn adjugate_rows<T: Real>(j: &Matrix3<T>) -> ([Vector3<T>; 3], T) {
         j.column(2).into_owned(),
     );
     let first = c1.cross(&c2);
-    (
-        [first, c2.cross(&c0), c0.cross(&c1)],
-        c0.dot(&first),
-    )
+    ([first, c2.cross(&c0), c0.cross(&c1)], c0.dot(&first))
 }
 
 /// `minⱼ limitⱼ |det| / |rowⱼ|`, with `0` for a zero row (only at `det = 0`).

@@ -22,7 +22,7 @@
 //!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
 //!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
 //!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
-//! - Foot capability (§16): the largest foot speed and acceleration reachable in every
+//! - Foot capability (§17): the largest foot speed and acceleration reachable in every
 //!   direction, [`Configuration::velocity_capability`] and
 //!   [`Configuration::acceleration_capability`].
 //! - [`Quadruped`] ([`QuadrupedParams`], [`LegId`], [`BodyPose`]): four legs on a square
@@ -79,6 +79,7 @@ mod energy;
 mod error;
 mod friction;
 mod gravity;
+mod interference;
 mod kinematics;
 pub mod lanes;
 mod leg;
@@ -91,6 +92,7 @@ mod trig;
 pub use bounds::DynamicsBounds;
 pub use configuration::Configuration;
 pub use error::LegError;
+pub use interference::{ADJACENT_LEGS, Interference, MIN_FOOT_SEPARATION};
 pub use kinematics::{KneeBend, UnknownKneeBend};
 pub use lanes::{Lanes, LegLanes};
 pub use leg::{Leg, Model, UnknownModel};

@@ -435,7 +435,9 @@ impl<T: Real> Quadruped<T> {
     /// `g_H = R_BHᵀ R_WBᵀ g_W`, the leg's `g` parameter under that pose. Its norm is
     /// `|g_W|`; for a level body it is `g_W` (the mountings turn about z).
     pub fn gravity_in_hip(&self, leg: LegId, pose: &BodyPose<T>) -> Vector3<T> {
-        let in_body = pose.rotation().inverse_transform_vector(&self.params.gravity);
+        let in_body = pose
+            .rotation()
+            .inverse_transform_vector(&self.params.gravity);
         self.mounting_rotation(leg)
             .inverse_transform_vector(&in_body)
     }

@@ -26,9 +26,7 @@ fn worst_load(n: &Matrix3<f64>, offset: &Vector3<f64>, limit: &Vector3<f64>, s: 
         .flat_map(|u| [u, -u])
         .map(|u| {
             let need = offset + n * u * s;
-            (0..3)
-                .map(|j| need[j].abs() / limit[j])
-                .fold(0.0, f64::max)
+            (0..3).map(|j| need[j].abs() / limit[j]).fold(0.0, f64::max)
         })
         .fold(0.0, f64::max)
 }
@@ -76,8 +74,16 @@ fn a_singular_leg_has_no_capability_and_an_overloaded_one_a_negative_one() {
     let leg = Leg::<f64>::paper_default();
     let stretched = Vector3::new(0.3, 0.2, 0.0);
     // det J is zero but for rounding: the capabilities are too, in m/s and m/s².
-    assert!(leg.velocity_capability(&stretched, &Vector3::repeat(6.0)).abs() < 1e-12);
-    assert!(leg.acceleration_capability(&stretched, &Vector3::repeat(9.0)).abs() < 1e-9);
+    assert!(
+        leg.velocity_capability(&stretched, &Vector3::repeat(6.0))
+            .abs()
+            < 1e-12
+    );
+    assert!(
+        leg.acceleration_capability(&stretched, &Vector3::repeat(9.0))
+            .abs()
+            < 1e-9
+    );
     // Bent, the same leg reaches 0.1 m/s and more.
     assert!(leg.velocity_capability(&Vector3::new(0.3, 0.2, 1.0), &Vector3::repeat(6.0)) > 0.1);
     // Hip pitch holding the horizontal leg needs G2 = g (m2 r2 + m3 a2 + …) ≈ 1.3 N m.

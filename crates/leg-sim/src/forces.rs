@@ -1,4 +1,4 @@
-//! Force distribution over the stance feet (`docs/model.md` §17): the ground forces that
+//! Force distribution over the stance feet (`docs/model.md` §18): the ground forces that
 //! hold the robot in equilibrium within every foot's torque, normal-force and friction
 //! limits, with the least `Σ ‖F‖²`, solved by the conic solver Clarabel; and the load
 //! margin, the largest factor by which the external wrench could grow.

@@ -1,0 +1,110 @@
+//! Interference of a leg with the robot and the ground (`docs/model.md` §16): the tests that,
+//! with the joint limits, bound the kinematic workspace.
+//!
+//! - **Platform**: no point of link 2 or link 3 inside the platform, the box
+//!   `|x_B| ≤ L_B/2, |y_B| ≤ L_B/2, −t_B ≤ z_B ≤ 0` of the body frame. Each link is a segment
+//!   (joint 2 to the knee, the knee to the foot) clipped against the box's three slabs
+//!   (Liang–Barsky); touching the box's surface is not interference.
+//! - **Ground**: the knee above the ground plane `z_W = 0` (z toward the ground).
+//! - **Feet**: adjacent feet (FR–FL, FR–HR, FL–HL, HR–HL) at least
+//!   [`MIN_FOOT_SEPARATION`] apart.
+
+use nalgebra::Vector3;
+
+use crate::quadruped::{BodyPose, LegId, Quadruped};
+use crate::scalar::{Real, lit};
+
+/// The least distance between adjacent feet (m).
+pub const MIN_FOOT_SEPARATION: f64 = 0.02;
+
+/// The pairs of adjacent legs, around the platform.
+pub const ADJACENT_LEGS: [(LegId, LegId); 4] = [
+    (LegId::FR, LegId::FL),
+    (LegId::FR, LegId::HR),
+    (LegId::FL, LegId::HL),
+    (LegId::HR, LegId::HL),
+];
+
+/// How one leg at one configuration stands with the platform and the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interference<T> {
+    /// Link 2 or link 3 passes through the inside of the platform.
+    pub platform: bool,
+    /// Height of the knee above the ground (m, positive: above); `< 0` is interference.
+    pub knee_clearance: T,
+}
+
+impl<T: Real> Interference<T> {
+    /// Neither the platform nor the ground is hit.
+    pub fn is_clear(&self) -> bool {
+        !self.platform && self.knee_clearance >= T::zero()
+    }
+}
+
+impl<T: Real> Quadruped<T> {
+    /// Leg `leg` at joint angles `q` (rad) under the body pose `pose`: does link 2 or 3 enter
+    /// the platform, and how high is its knee above the ground (module docs)?
+    pub fn interference(&self, leg: LegId, pose: &BodyPose<T>, q: &Vector3<T>) -> Interference<T> {
+        let l = self.leg().params();
+        let (s1, c1) = q.x.sin_cos_of();
+        let (s2, c2) = q.y.sin_cos_of();
+        let joint2 = Vector3::new(T::zero(), T::zero(), l.d1);
+        let knee = joint2 + Vector3::new(c1 * c2, s1 * c2, s2) * l.a2;
+        let foot = self.leg().forward_kinematics(q);
+        let (hip, mounting) = (self.hip_position(leg), self.mounting_rotation(leg));
+        let in_body = |p: &Vector3<T>| hip + mounting * p;
+        let (joint2_b, knee_b, foot_b) = (in_body(&joint2), in_body(&knee), in_body(&foot));
+        let half = self.params().side * lit::<T>(0.5);
+        let lower = Vector3::new(-half, -half, -self.params().thickness);
+        let upper = Vector3::new(half, half, T::zero());
+        let platform = segment_enters_box(&joint2_b, &knee_b, &lower, &upper)
+            || segment_enters_box(&knee_b, &foot_b, &lower, &upper);
+        let knee_w = pose.position + pose.rotation() * knee_b;
+        Interference {
+            platform,
+            knee_clearance: -knee_w.z,
+        }
+    }
+
+    /// The least distance between adjacent feet (m) of the four feet `feet` (any one frame,
+    /// in [`LegId::ALL`] order), and the pair at that distance.
+    pub fn adjacent_feet_distance(&self, feet: &[Vector3<T>; 4]) -> (T, (LegId, LegId)) {
+        let distance = |(a, b): (LegId, LegId)| ((a.of(feet) - b.of(feet)).norm(), (a, b));
+        let [first, rest @ ..] = ADJACENT_LEGS;
+        rest.into_iter()
+            .map(distance)
+            .fold(
+                distance(first),
+                |least, next| {
+                    if next.0 < least.0 { next } else { least }
+                },
+            )
+    }
+}
+
+/// Whether the segment `p0 → p1` has a part of positive length strictly inside the box
+/// `[lower, upper]`: Liang–Barsky clipping against each axis's slab.
+fn segment_enters_box<T: Real>(
+    p0: &Vector3<T>,
+    p1: &Vector3<T>,
+    lower: &Vector3<T>,
+    upper: &Vector3<T>,
+) -> bool {
+    let (mut enter, mut leave) = (T::zero(), T::one());
+    let d = p1 - p0;
+    for (((&start, &step), &lo), &hi) in p0.iter().zip(d.iter()).zip(lower.iter()).zip(upper.iter())
+    {
+        if step == T::zero() {
+            // Parallel to the slab: inside it throughout, or never.
+            if !(start > lo && start < hi) {
+                return false;
+            }
+            continue;
+        }
+        let (a, b) = ((lo - start) / step, (hi - start) / step);
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        enter = enter.max(near);
+        leave = leave.min(far);
+    }
+    enter < leave
+}
