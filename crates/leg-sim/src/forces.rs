@@ -20,6 +20,7 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
+use leg_dynamics::{BodyPose, LegError, LegId, Quadruped};
 
 /// One stance foot of a force-distribution problem (module docs for the symbols).
 #[derive(Debug, Clone, PartialEq)]
@@ -539,4 +540,62 @@ impl Program {
         solver.solve();
         Ok(solver.solution)
     }
+}
+
+/// The legs of a quadruped's stance as a [`ForceProblem`]: body pose `pose`, joint angles
+/// `q` of the four legs (rad, [`LegId::ALL`] order), `stance[i]` whether leg i's foot is on
+/// the ground, and an extra force `load` (N, W) at the centre of mass beside the weight.
+///
+/// The robot's weight is its total mass (body and legs) times the quadruped's gravity in W,
+/// at the centre of mass of the body (at the platform's centre) and every link; each stance
+/// foot's `b_i` is its leg's gravity torque under the pose and `M_i = (R_WB R_BH,i J_i)ᵀ`.
+///
+/// # Errors
+/// [`LegError::NonFinitePose`] for a pose that is not finite.
+pub fn stance_problem(
+    quad: &Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    q: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+) -> Result<ForceProblem, LegError> {
+    let r_wb = pose.rotation();
+    let to_world = |leg: LegId, p_h: &Vector3<f64>| {
+        pose.position + r_wb * (quad.hip_position(leg) + quad.mounting_rotation(leg) * p_h)
+    };
+    let params = quad.params();
+    let leg_params = quad.leg().params();
+    let link_masses = [leg_params.m1, leg_params.m2, leg_params.m3];
+    let mut mass = params.body_mass;
+    let mut moment = pose.position * params.body_mass;
+    for (leg, q) in LegId::ALL.iter().zip(q) {
+        for (com, m) in quad.leg().at(q).com_positions().iter().zip(link_masses) {
+            mass += m;
+            moment += to_world(*leg, com) * m;
+        }
+    }
+    let centre = moment / mass;
+    let mut feet = Vec::with_capacity(4);
+    for ((&leg, q), _) in LegId::ALL.iter().zip(q).zip(stance).filter(|(_, on)| *on) {
+        let under = quad.leg_under(leg, pose)?;
+        let at = under.at(q);
+        let r_wh = r_wb * quad.mounting_rotation(leg);
+        feet.push(StanceFoot {
+            name: leg.name(),
+            position: to_world(leg, &at.forward_kinematics()) - centre,
+            torque_bias: at.gravity_torque(),
+            torque_map: (r_wh.matrix() * at.jacobian()).transpose(),
+            torque_limit: leg_params.torque_limit,
+        });
+    }
+    Ok(ForceProblem {
+        feet,
+        contact: Contact {
+            mu: params.mu,
+            normal_min: params.normal_min,
+            normal_max: params.normal_max,
+        },
+        force: params.gravity * mass + load,
+        moment: Vector3::zeros(),
+    })
 }

@@ -271,3 +271,64 @@ fn bad_problems_are_errors_that_name_what_is_wrong() {
         Err(ForceError::InvalidContact { name: "faces", .. })
     ));
 }
+
+/// The preset quadruped: stance IK of feet fixed at the nominal stance of the level body
+/// 0.11 m above the ground, seen from the body at `pose`.
+fn stance(pose: &leg_dynamics::BodyPose<f64>) -> (leg_dynamics::Quadruped<f64>, [Vector3<f64>; 4]) {
+    use leg_dynamics::{BodyPose, KneeBend, Quadruped};
+    let quad = Quadruped::preset().unwrap();
+    let feet = quad.nominal_feet(&BodyPose::level(Vector3::new(0.0, 0.0, -0.11)));
+    let q = quad.stance_ik(pose, &feet, KneeBend::Positive).unwrap();
+    (quad, q)
+}
+
+#[test]
+fn the_preset_standing_level_carries_its_13_kg_equally_on_four_vertical_feet() {
+    use leg_dynamics::BodyPose;
+    use leg_sim::forces::stance_problem;
+    let pose = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
+    let (quad, q) = stance(&pose);
+    let p = stance_problem(&quad, &pose, &q, [true; 4], Vector3::zeros()).unwrap();
+    assert!((p.force.z - WEIGHT).abs() < 1e-9, "{}", p.force);
+    let d = distribute(&p, ConeModel::Exact).unwrap();
+    assert!(d.feasible);
+    for (i, f) in d.forces.iter().enumerate() {
+        assert!(
+            (f - Vector3::new(0.0, 0.0, -WEIGHT / 4.0)).norm() < 1e-6,
+            "{f}"
+        );
+        // Level: the vertical force is the same in every hip frame.
+        let leg = quad.leg();
+        let expected = leg.gravity_torque(&q[i])
+            - leg.foot_force_torque(&q[i], &Vector3::new(0.0, 0.0, -WEIGHT / 4.0));
+        assert!((d.torques[i] - expected).norm() < 1e-6, "{}", d.torques[i]);
+    }
+}
+
+#[test]
+fn a_tripod_needs_the_body_over_its_support_triangle() {
+    use leg_dynamics::BodyPose;
+    use leg_sim::forces::stance_problem;
+    let tripod = [true, true, true, false];
+    // Centred, the centre of mass lies on the FL–HR diagonal: FR would carry nothing,
+    // below its 1 N floor.
+    let centred = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
+    let (quad, q) = stance(&centred);
+    let p = stance_problem(&quad, &centred, &q, tripod, Vector3::zeros()).unwrap();
+    assert!(!distribute(&p, ConeModel::Exact).unwrap().feasible);
+    // Shifted 3 cm toward FR, it stands, in equilibrium to 1e-9, within every limit.
+    let shifted = BodyPose::level(Vector3::new(0.03, 0.03, -0.11));
+    let (quad, q) = stance(&shifted);
+    let p = stance_problem(&quad, &shifted, &q, tripod, Vector3::zeros()).unwrap();
+    let d = distribute(&p, ConeModel::Exact).unwrap();
+    assert!(d.feasible);
+    let (rf, rm) = residual(&p, &d.forces);
+    assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
+    for (f, u) in d.forces.iter().zip(&d.torques) {
+        let normal = -f.z;
+        assert!(normal >= 1.0 - 1e-9 && normal <= 100.0 + 1e-9);
+        assert!(f.xy().norm() <= 0.5 * normal + 1e-9);
+        let limit = quad.leg().params().torque_limit;
+        assert!((0..3).all(|j| u[j].abs() <= limit[j] + 1e-9), "{u}");
+    }
+}
