@@ -12,13 +12,16 @@ use leg_sim::forces::{ConeModel, distribute, load_margin, stance_problem};
 
 fn forces(c: &mut Criterion) {
     let quad = Quadruped::<f64>::preset().expect("the preset is valid");
-    let pose = BodyPose::new(Vector3::new(0.01, -0.01, -0.11), Vector3::new(0.05, 0.0, 0.1));
+    let pose = BodyPose::new(
+        Vector3::new(0.01, -0.01, -0.11),
+        Vector3::new(0.05, 0.0, 0.1),
+    );
     let feet = quad.nominal_feet(&BodyPose::level(Vector3::new(0.0, 0.0, -0.11)));
     let q = quad
         .stance_ik(&pose, &feet, KneeBend::Positive)
         .expect("the pose is reachable");
-    let problem = stance_problem(&quad, &pose, &q, [true; 4], Vector3::zeros())
-        .expect("the pose is finite");
+    let problem =
+        stance_problem(&quad, &pose, &q, [true; 4], Vector3::zeros()).expect("the pose is finite");
     let mut group = c.benchmark_group("forces");
     group.bench_function("stance_problem", |b| {
         b.iter(|| stance_problem(&quad, black_box(&pose), &q, [true; 4], Vector3::zeros()))

@@ -5,7 +5,8 @@
 //!   `|x_B| ≤ L_B/2, |y_B| ≤ L_B/2, −t_B ≤ z_B ≤ 0` of the body frame. Each link is a segment
 //!   (joint 2 to the knee, the knee to the foot) clipped against the box's three slabs
 //!   (Liang–Barsky); touching the box's surface is not interference.
-//! - **Ground**: the knee above the ground plane `z_W = 0` (z toward the ground).
+//! - **Ground**: the knee above the ground plane `z_W = 0` (z toward the ground), and the
+//!   platform too ([`Quadruped::platform_clearance`]).
 //! - **Feet**: adjacent feet (FR–FL, FR–HR, FL–HL, HR–HL) at least
 //!   [`MIN_FOOT_SEPARATION`] apart.
 
@@ -64,6 +65,30 @@ impl<T: Real> Quadruped<T> {
             platform,
             knee_clearance: -knee_w.z,
         }
+    }
+
+    /// Height of the platform's lowest corner above the ground (m, positive: above) under
+    /// `pose`: `−max z_W` over the eight corners of the box of the module docs.
+    pub fn platform_clearance(&self, pose: &BodyPose<T>) -> T {
+        let half = self.params().side * lit::<T>(0.5);
+        let r = pose.rotation();
+        let depth_of = |(sx, sy, top): (f64, f64, bool)| {
+            let z = if top {
+                -self.params().thickness
+            } else {
+                T::zero()
+            };
+            (pose.position + r * Vector3::new(half * lit(sx), half * lit(sy), z)).z
+        };
+        let corners =
+            [1.0, -1.0].map(|sx| [1.0, -1.0].map(|sy| [true, false].map(|top| (sx, sy, top))));
+        let lowest = corners
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(depth_of)
+            .fold(depth_of((1.0, 1.0, false)), |a, b| a.max(b));
+        -lowest
     }
 
     /// The least distance between adjacent feet (m) of the four feet `feet` (any one frame,

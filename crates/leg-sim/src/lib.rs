@@ -32,6 +32,7 @@ pub mod settle;
 pub mod simulate;
 pub mod study;
 pub mod timing;
+pub mod workspace;
 
 pub use control::{AnyController, ControllerKind};
 pub use integrate::{Integrator, Plant, State};

@@ -1,0 +1,102 @@
+//! The static workspace (Eqs. 28–29, Fig. 4): the body positions of the kinematic workspace
+//! at which the stance feet can hold the robot, for all four feet and for each three, with
+//! the load margin (the largest factor by which the weight could grow).
+
+use indicatif::{ParallelProgressIterator, ProgressBar};
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{BodyPose, LegId, Quadruped};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::Grid;
+use super::kinematic::leg_stance;
+use crate::forces::{ConeModel, Constraint, load_margin, stance_problem};
+
+/// The stance sets of the static workspace: all four feet, then each tripod (the named leg
+/// lifted).
+pub const STANCES: [(&str, [bool; 4]); 5] = [
+    ("all", [true; 4]),
+    ("no FR", [false, true, true, true]),
+    ("no FL", [true, false, true, true]),
+    ("no HR", [true, true, false, true]),
+    ("no HL", [true, true, true, false]),
+];
+
+/// One body position of the static workspace.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StaticSample {
+    /// The body's position in W (m).
+    pub position: [f64; 3],
+    /// Inside the kinematic workspace.
+    pub reachable: bool,
+    /// Per stance set of [`STANCES`], the load margin: the largest factor on the robot's
+    /// weight that its feet can hold (≥ 1: inside the static workspace); `None` where no
+    /// load can be held or the pose is unreachable.
+    pub margins: Vec<Option<f64>>,
+    /// Per stance set, the constraints binding at that margin (`"FR torque q2"`, …).
+    pub binding: Vec<Vec<String>>,
+}
+
+/// The static workspace over `grid` (body positions, level, in W), feet fixed at `feet` (W).
+pub fn static_workspace(
+    quad: &Quadruped<f64>,
+    feet: &[Vector3<f64>; 4],
+    grid: &Grid,
+    cone: ConeModel,
+    progress: &ProgressBar,
+) -> Vec<StaticSample> {
+    (0..grid.len())
+        .into_par_iter()
+        .progress_with(progress.clone())
+        .map(|index| {
+            let point = grid.point(index);
+            let pose = BodyPose::level(point);
+            let position = [point.x, point.y, point.z];
+            let mut q = [Vector3::zeros(); 4];
+            for ((leg, foot_w), out) in LegId::ALL.iter().zip(feet).zip(q.iter_mut()) {
+                let foot_h = quad.foot_in_hip(*leg, &pose, foot_w);
+                match leg_stance(quad, *leg, &pose, &foot_h) {
+                    Ok(stance) => *out = stance.q,
+                    Err(_) => {
+                        return StaticSample {
+                            position,
+                            reachable: false,
+                            margins: vec![None; STANCES.len()],
+                            binding: vec![Vec::new(); STANCES.len()],
+                        };
+                    }
+                }
+            }
+            let (margins, binding) = STANCES
+                .iter()
+                .map(|(_, stance)| {
+                    stance_problem(quad, &pose, &q, *stance, Vector3::zeros())
+                        .ok()
+                        .and_then(|problem| load_margin(&problem, cone).ok())
+                        .map_or((None, Vec::new()), |m| {
+                            (m.factor, m.binding.iter().map(describe).collect())
+                        })
+                })
+                .unzip();
+            StaticSample {
+                position,
+                reachable: true,
+                margins,
+                binding,
+            }
+        })
+        .collect()
+}
+
+/// `"FR torque q2"`, `"HL friction"`, …
+pub fn describe(binding: &crate::forces::Binding) -> String {
+    let what = match binding.constraint {
+        Constraint::Torque { joint, upper } => {
+            format!("torque q{} {}", joint + 1, if upper { "+" } else { "-" })
+        }
+        Constraint::NormalMin => "normal force min".into(),
+        Constraint::NormalMax => "normal force max".into(),
+        Constraint::Friction => "friction".into(),
+    };
+    format!("{} {what}", binding.name)
+}

@@ -1,0 +1,261 @@
+//! The quadruped's workspaces and Table 1's requirements: volumes that converge as the grid
+//! is refined, frontiers bounded by the joint limit they name (checked by inverse kinematics
+//! without limits), the static workspace's margins against closed forms, and the actuator
+//! sizing against inverse dynamics with a foot force.
+
+use indicatif::ProgressBar;
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{BodyPose, KneeBend, LegId, Model, Quadruped, QuadrupedParams};
+use leg_sim::forces::ConeModel;
+use leg_sim::workspace::kinematic::{Workspace, leg_workspace, robot_workspace};
+use leg_sim::workspace::requirements::{self, BOX_HALF, LOAD_MASSES};
+use leg_sim::workspace::statics::{STANCES, static_workspace};
+use leg_sim::workspace::{Bound, Grid, nominal_pose};
+
+fn preset() -> Quadruped<f64> {
+    Quadruped::preset().unwrap()
+}
+
+/// Body positions enclosing the preset's kinematic workspace.
+fn body_grid(n: usize) -> Grid {
+    Grid::new([-0.15, -0.15, -0.26], [0.15, 0.15, 0.02], [n, n, n]).unwrap()
+}
+
+fn robot(n: usize) -> Workspace {
+    let quad = preset();
+    let feet = quad.nominal_feet(&nominal_pose(&quad));
+    robot_workspace(&quad, &feet, &body_grid(n), &[0.0], &ProgressBar::hidden())
+}
+
+/// `|a − b| / b`.
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b
+}
+
+#[test]
+fn the_robot_workspace_volume_converges_as_the_grid_is_refined() {
+    let volumes: Vec<f64> = [21, 41, 61].iter().map(|&n| robot(n).volume(0)).collect();
+    println!("robot workspace volumes (m^3) for 21, 41, 61 points per axis: {volumes:?}");
+    assert!(
+        !robot(41).touches_boundary(0),
+        "the grid must enclose the workspace"
+    );
+    // A lattice count's error is of the order of the frontier's area times the step.
+    assert!(relative(volumes[1], volumes[2]) < 0.05, "{volumes:?}");
+    assert!(relative(volumes[0], volumes[2]) < 0.1, "{volumes:?}");
+    // The nominal pose is inside.
+    let nominal = nominal_pose(&preset()).position;
+    let quad = preset();
+    let feet = quad.nominal_feet(&nominal_pose(&quad));
+    let one = Grid::around(nominal, [0.0; 3], [1, 1, 1]).unwrap();
+    let at_nominal = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden());
+    assert!(at_nominal.samples[0].inside);
+}
+
+#[test]
+fn every_frontier_sample_bounded_by_a_joint_is_within_a_grid_step_of_its_limit() {
+    let quad = preset();
+    let feet = quad.nominal_feet(&nominal_pose(&quad));
+    let mut wide = QuadrupedParams::preset();
+    wide.leg.joint_lower = Vector3::repeat(-10.0);
+    wide.leg.joint_upper = Vector3::repeat(10.0);
+    let unlimited = Quadruped::new(wide).unwrap();
+    let ws = robot(31);
+    let samples = ws.at_yaw(0);
+    let frontier = ws.frontier(0);
+    let mut checked = 0;
+    for &i in &frontier {
+        let s = samples[i];
+        assert!(s.margin >= 0.0);
+        for j in ws.grid.neighbours(i) {
+            let Bound::JointLimit { leg, joint, .. } = samples[j].bound else {
+                continue;
+            };
+            if samples[j].inside {
+                continue;
+            }
+            let id = LegId::ALL.into_iter().find(|l| l.name() == leg).unwrap();
+            let angles = |k: usize| {
+                let pose = BodyPose::level(ws.grid.point(k));
+                let foot_h = unlimited.foot_in_hip(id, &pose, &feet[id.index()]);
+                unlimited
+                    .leg()
+                    .inverse_kinematics(&foot_h, KneeBend::Positive)
+                    .unwrap()
+            };
+            // The joint crosses its limit between the two samples: its slack inside, and so
+            // the least margin, is at most its change over one step.
+            let change = (angles(i)[joint] - angles(j)[joint]).abs();
+            assert!(
+                s.margin <= change + 1e-12,
+                "margin {} > change {change}",
+                s.margin
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+#[test]
+fn the_leg_workspace_converges_and_names_what_bounds_it() {
+    let quad = preset();
+    let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    let run = |n: usize| {
+        let grid = Grid::around(nominal, [0.25; 3], [n; 3]).unwrap();
+        leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden())
+    };
+    let volumes: Vec<f64> = [11, 21, 41].iter().map(|&n| run(n).volume(0)).collect();
+    assert!(relative(volumes[2], volumes[1]) < 0.05, "{volumes:?}");
+    let ws = run(21);
+    assert!(!ws.touches_boundary(0));
+    let kinds = |f: fn(&Bound) -> bool| {
+        ws.samples
+            .iter()
+            .filter(|s| !s.inside && f(&s.bound))
+            .count()
+    };
+    assert!(kinds(|b| matches!(b, Bound::Unreachable { .. })) > 0);
+    assert!(kinds(|b| matches!(b, Bound::JointLimit { joint: 0, .. })) > 0);
+    // A point beyond a2 + a3 from joint 2 is out of reach.
+    let far = Grid::around(Vector3::new(0.0, 0.0, 0.03 + 0.21), [0.0; 3], [1; 3]).unwrap();
+    let far = leg_workspace(&quad, LegId::FR, &far, &ProgressBar::hidden());
+    assert!(matches!(
+        far.samples[0].bound,
+        Bound::Unreachable { leg: "FR" }
+    ));
+}
+
+#[test]
+fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() {
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    let grid = Grid::around(pose.position, [0.04, 0.04, 0.0], [3, 3, 1]).unwrap();
+    let st = static_workspace(
+        &quad,
+        &feet,
+        &grid,
+        ConeModel::Exact,
+        &ProgressBar::hidden(),
+    );
+    let weight = 13.0 * 9.81;
+    let centre = &st[4];
+    assert!(centre.reachable);
+    let four = centre.margins[0].unwrap();
+    assert!(relative(four, 4.0 * 100.0 / weight) < 1e-6, "{four}");
+    // Centred, each tripod's support triangle has the centre of mass on its edge.
+    assert!(
+        centre.margins[1..]
+            .iter()
+            .all(|m| m.is_none_or(|m| m < 1.0))
+    );
+    // Shifted toward FR (+x, +y), the tripod without HL stands; the one without FR cannot.
+    let toward_fr = &st[8];
+    assert_eq!(toward_fr.position[..2], [0.04, 0.04]);
+    let (no_fr, no_hl) = (
+        STANCES.iter().position(|(n, _)| *n == "no FR").unwrap(),
+        STANCES.iter().position(|(n, _)| *n == "no HL").unwrap(),
+    );
+    assert!(
+        toward_fr.margins[no_hl].is_some_and(|m| m >= 1.0),
+        "{toward_fr:?}"
+    );
+    assert!(
+        toward_fr.margins[no_fr].is_none_or(|m| m < 1.0),
+        "{toward_fr:?}"
+    );
+}
+
+#[test]
+fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_loads() {
+    let quad = preset();
+    let report = requirements::check(&quad, [1.0; 3]);
+    let leg = quad.leg();
+    let nominal = leg.forward_kinematics(&quad.params().nominal_stance);
+    let g = 9.81;
+    let mut worst = [0.0f64; 3];
+    for i in 0..9 {
+        for j in 0..7 {
+            for k in 0..7 {
+                let offset = Vector3::new(
+                    BOX_HALF[0] * (i as f64 / 4.0 - 1.0),
+                    BOX_HALF[1] * (j as f64 / 3.0 - 1.0),
+                    BOX_HALF[2] * (k as f64 / 3.0 - 1.0),
+                );
+                let q = leg
+                    .inverse_kinematics(&(nominal + offset), KneeBend::Positive)
+                    .unwrap();
+                for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                    let f = Vector3::new(
+                        sx * LOAD_MASSES[0] * g,
+                        sy * LOAD_MASSES[1] * g,
+                        -LOAD_MASSES[2] * g,
+                    );
+                    let zero = Vector3::zeros();
+                    let u = leg.inverse_dynamics(&q, &zero, &zero, Some(&f), Model::Full);
+                    for (w, x) in worst.iter_mut().zip(u.iter()) {
+                        *w = w.max(x.abs());
+                    }
+                }
+            }
+        }
+    }
+    for j in 0..3 {
+        assert!(
+            (report.sizing[j] - worst[j]).abs() < 1e-9,
+            "{:?} vs {worst:?}",
+            report.sizing
+        );
+    }
+    // The design's own reading of it: (1.0, 7.2, 2.8) N m, to its one decimal.
+    for (s, spec) in report.sizing.iter().zip([1.0, 7.2, 2.8]) {
+        assert!((s - spec).abs() <= 0.05, "{:?}", report.sizing);
+    }
+    let torque = &report.requirements[4];
+    assert!(
+        torque.pass && relative(torque.margin, 4.0 - worst[2]) < 1e-9,
+        "{torque:?}"
+    );
+    // A hip-pitch actuator of 7 N m no longer carries the loads, by 0.15 N m.
+    let mut weak = QuadrupedParams::preset();
+    weak.leg.torque_limit.y = 7.0;
+    let report = requirements::check(&Quadruped::new(weak).unwrap(), [1.0; 3]);
+    let torque = &report.requirements[4];
+    assert!(
+        !torque.pass && (torque.margin - (7.0 - worst[1])).abs() < 1e-9,
+        "{torque:?}"
+    );
+}
+
+#[test]
+fn the_friction_requirement_is_mu_times_the_supporting_load_less_the_horizontal_one() {
+    let report = requirements::check(&preset(), [1.0; 3]);
+    let friction = &report.requirements[5];
+    let expected = 9.81 * (0.5 * 4.5 - (1.0f64 + 0.25).sqrt());
+    assert!(
+        friction.pass && (friction.margin - expected).abs() < 1e-9,
+        "{friction:?}"
+    );
+    // Loads 10 % heavier sideways and 10 % lighter downward: still inside.
+    let report = requirements::check(&preset(), [1.1, 1.1, 0.9]);
+    let expected = 9.81 * (0.5 * 4.5 * 0.9 - (1.21f64 + 0.25 * 1.21).sqrt());
+    assert!((report.requirements[5].margin - expected).abs() < 1e-9);
+}
+
+#[test]
+fn the_requirements_monte_carlo_is_reproducible_and_consistent() {
+    let params = QuadrupedParams::preset();
+    let run = || requirements::monte_carlo(&params, 40, 7, &ProgressBar::hidden()).unwrap();
+    let (a, b) = (run(), run());
+    assert_eq!(a, b);
+    assert_eq!(a.samples, 40);
+    let least = a
+        .per_requirement
+        .iter()
+        .map(|(_, s)| *s)
+        .fold(1.0, f64::min);
+    assert!(a.pass_share <= least + 1e-12, "{a:?}");
+    // Table 1's loads are inside the cone for every draw within ± 10 %.
+    assert_eq!(a.per_requirement[5].1, 1.0);
+}
