@@ -222,8 +222,8 @@ impl<T: Real> Leg<T> {
         let two_a2a3 = lit::<T>(2.0) * p.a2 * p.a3;
         let c3 = (distance_sq - a2_sq - a3_sq) / two_a2a3;
         // The rounding of c3: a few ε of the sum of squares it is made of.
-        let rounding = lit::<T>(8.0) * T::default_epsilon() * (distance_sq + a2_sq + a3_sq)
-            / two_a2a3;
+        let rounding =
+            lit::<T>(8.0) * T::default_epsilon() * (distance_sq + a2_sq + a3_sq) / two_a2a3;
         if !(c3 >= -T::one() - rounding && c3 <= T::one() + rounding) {
             return Err(crate::LegError::Unreachable {
                 distance: distance_sq.sqrt().as_f64(),

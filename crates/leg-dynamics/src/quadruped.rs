@@ -212,8 +212,8 @@ impl<T: Real> QuadrupedParams<T> {
     ///
     /// # Errors
     /// The leg's [`LegError`]; [`LegError::NonPositiveLength`] for `side` or `thickness`,
-    /// [`LegError::NonPositiveMass`] for `body_mass`, [`LegError::NonFiniteGravity`] for
-    /// `gravity`, and [`LegError::InvalidQuadrupedParameter`] naming any other field.
+    /// [`LegError::NonPositiveMass`] for `body_mass`, and
+    /// [`LegError::InvalidQuadrupedParameter`] naming any other field.
     pub fn validate(&self) -> Result<(), LegError> {
         self.leg.validate()?;
         let zero = T::zero();
@@ -232,14 +232,6 @@ impl<T: Real> QuadrupedParams<T> {
                 value: self.body_mass.as_f64(),
             });
         }
-        for (axis, &value) in self.gravity.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(LegError::NonFiniteGravity {
-                    axis,
-                    value: value.as_f64(),
-                });
-            }
-        }
         let invalid = |name, index, value: T, must_be, lower, upper| {
             Err(LegError::InvalidQuadrupedParameter {
                 name,
@@ -253,6 +245,18 @@ impl<T: Real> QuadrupedParams<T> {
         for (i, &yaw) in self.mounting_yaw.iter().enumerate() {
             if !yaw.is_finite() {
                 return invalid("mounting_yaw", Some(i), yaw, "finite", -inf, inf);
+            }
+        }
+        for (axis, &value) in self.gravity.iter().enumerate() {
+            if !value.is_finite() {
+                return invalid(
+                    "gravity",
+                    Some(axis),
+                    value,
+                    "finite (m/s^2, in W)",
+                    -inf,
+                    inf,
+                );
             }
         }
         for (j, &speed) in self.joint_speed_limit.iter().enumerate() {
@@ -435,7 +439,9 @@ impl<T: Real> Quadruped<T> {
     /// `g_H = R_BHᵀ R_WBᵀ g_W`, the leg's `g` parameter under that pose. Its norm is
     /// `|g_W|`; for a level body it is `g_W` (the mountings turn about z).
     pub fn gravity_in_hip(&self, leg: LegId, pose: &BodyPose<T>) -> Vector3<T> {
-        let in_body = pose.rotation().inverse_transform_vector(&self.params.gravity);
+        let in_body = pose
+            .rotation()
+            .inverse_transform_vector(&self.params.gravity);
         self.mounting_rotation(leg)
             .inverse_transform_vector(&in_body)
     }
