@@ -260,6 +260,42 @@ impl Leg {
         )
     }
 
+    /// Joint angles (rad) that put the foot at `p` (m, in H), within the joint limits:
+    /// (3,) or (N, 3). `knee`: "preset" or "positive" (q3 ≥ 0), "negative" (q3 ≤ 0). A point
+    /// out of reach or beyond a joint limit raises an ArgumentError naming `p` (and the row)
+    /// and the joint.
+    #[pyo3(signature = (p, knee="preset"))]
+    fn inverse_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        p: &Bound<'py, PyAny>,
+        #[pyo3(from_py_with = crate::quadruped::knee)] knee: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let knee = crate::quadruped::knee_bend(knee)?;
+        let (v, batch) = self.rows(py, &[("p", p)], |leg, r| {
+            leg.inverse_kinematics(&r[0], knee)
+                .map_or([f64::NAN; 3], vector_row)
+        })?;
+        // The rows are finite, so a NaN marks a row without a solution: solve it again for
+        // the core's error.
+        if let Some(i) = v.chunks(3).position(|row| row.iter().any(|x| x.is_nan())) {
+            let a = array("p", p)?;
+            let foot = Rows::shaped("p", &a)?.get(i);
+            if let Err(e) = self.inner.inverse_kinematics(&foot, knee) {
+                let at = if batch {
+                    format!(" row {i}")
+                } else {
+                    String::new()
+                };
+                return Err(crate::errors::argument_error_text(
+                    "p",
+                    format!("p{at} has no joint angles: {e}"),
+                ));
+            }
+        }
+        array_out(py, v, 3, batch)
+    }
+
     /// (kinetic, potential) energy (J): two floats, or two (N,) arrays (the columns of one
     /// (N, 2) array).
     fn energy<'py>(

@@ -11,6 +11,7 @@ mod errors;
 mod interrupt;
 mod leg;
 mod params;
+mod quadruped;
 mod simulation;
 mod studies;
 
@@ -21,6 +22,8 @@ use pyo3::prelude::*;
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::LegParams>()?;
     m.add_class::<leg::Leg>()?;
+    m.add_class::<quadruped::QuadrupedParams>()?;
+    m.add_class::<quadruped::Quadruped>()?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_raw, m)?)?;

@@ -19,12 +19,12 @@ result cannot be allocated. Long batches can be interrupted with Ctrl-C.
 import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
-from ._pyquadleg import Leg, LegParams
+from ._pyquadleg import Leg, LegParams, Quadruped, QuadrupedParams
 from .simulation import SimulationResult, simulate
 from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
                     paper_study, paper_study_runs)
 
-__all__ = ["ArgumentError", "ArgumentTypeError", "Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
+__all__ = ["ArgumentError", "ArgumentTypeError", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
            "forward_dynamics_timing", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
 
 

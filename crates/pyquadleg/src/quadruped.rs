@@ -1,0 +1,418 @@
+//! `QuadrupedParams` and `Quadruped`: the quadruped of docs/model.md §16 on numpy arrays,
+//! W-frame positions (m) and angles (rad), four legs in the order FR, FL, HR, HL.
+
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{BodyPose, KneeBend, LegError, LegId};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::args::{float, instance, text};
+use crate::arrays::{Rows, array, array_out, vector, vector_row};
+use crate::errors::{argument_error, argument_error_text, params_error, value_error};
+use crate::leg::Leg;
+use crate::params::LegParams;
+
+/// `knee`: a string; its value is read by [`knee_bend`].
+pub fn knee<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
+    text("knee", obj)
+}
+
+/// `knee`: "preset" or "positive" (q3 ≥ 0, the preset's), or "negative" (q3 ≤ 0).
+pub fn knee_bend(name: &str) -> PyResult<KneeBend> {
+    match name {
+        "preset" => Ok(KneeBend::Positive),
+        _ => name.parse().map_err(|_| {
+            argument_error(
+                "knee",
+                format!("is not valid (\"preset\", \"positive\" or \"negative\"), got {name:?}"),
+            )
+        }),
+    }
+}
+
+/// A `(3,)` argument that may hold infinities (a limit of "none"): its values are the
+/// core's to check.
+fn limits3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
+    let a = array(name, obj)?;
+    let rows = Rows::shaped(name, &a)?;
+    if rows.batch {
+        return Err(argument_error(name, "must have shape (3,)"));
+    }
+    Ok(rows.get(0))
+}
+
+/// A `(4,)` argument, one value per leg.
+fn per_leg(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; 4]> {
+    let a = array(name, obj)?;
+    let view = a.as_array();
+    match (
+        view.shape(),
+        view.iter().copied().collect::<Vec<f64>>().as_slice(),
+    ) {
+        ([4], &[a, b, c, d]) => Ok([a, b, c, d]),
+        (shape, _) => Err(argument_error(
+            name,
+            format!(
+                "must have shape (4,), one value per leg (FR, FL, HR, HL), got {}",
+                tuple(shape)
+            ),
+        )),
+    }
+}
+
+/// A shape as Python writes it: `(3,)`, `(4, 2)`.
+fn tuple(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+            format!("({})", dims.join(", "))
+        }
+    }
+}
+
+/// A `(4, 3)` argument of finite values, one row per leg.
+fn four_rows(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[Vector3<f64>; 4]> {
+    let a = array(name, obj)?;
+    let rows = Rows::shaped(name, &a)?;
+    if !rows.batch || rows.len() != 4 {
+        let shape = a.as_array().shape().to_vec();
+        return Err(argument_error(
+            name,
+            format!(
+                "must have shape (4, 3), one row per leg (FR, FL, HR, HL), got {}",
+                tuple(&shape)
+            ),
+        ));
+    }
+    rows.check_finite(name, 0..4)?;
+    Ok(core::array::from_fn(|i| rows.get(i)))
+}
+
+/// Four vectors as a `(4, 3)` array.
+fn four_out<'py>(py: Python<'py>, rows: [Vector3<f64>; 4]) -> PyResult<Bound<'py, PyAny>> {
+    array_out(
+        py,
+        rows.iter().flat_map(|v| vector_row(*v)).collect(),
+        3,
+        true,
+    )
+}
+
+/// The body pose from `body_position` (m, in W) and `body_rpy` (rad).
+fn pose(position: &Bound<'_, PyAny>, rpy: &Bound<'_, PyAny>) -> PyResult<BodyPose<f64>> {
+    Ok(BodyPose::new(
+        vector("body_position", position)?,
+        vector("body_rpy", rpy)?,
+    ))
+}
+
+/// A core error about a quadruped field as an `ArgumentError` naming it.
+fn field_error(e: &LegError) -> PyErr {
+    match *e {
+        LegError::InvalidQuadrupedParameter { name, .. }
+        | LegError::NonPositiveLength { name, .. }
+        | LegError::NonPositiveMass { name, .. } => argument_error_text(name, e.to_string()),
+        _ => value_error(e),
+    }
+}
+
+/// The quadruped's parameters (docs/model.md §16): the leg (a LegParams, with its joint and
+/// torque limits), the platform, the legs' mounting yaws (FR, FL, HR, HL), the limits and the
+/// nominal stance, SI units and radians. Every keyword is optional and defaults to the
+/// preset's; invalid values raise `pyquadleg.ArgumentError` naming the field.
+#[pyclass(module = "pyquadleg._pyquadleg", frozen, eq, from_py_object)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuadrupedParams {
+    pub inner: leg_dynamics::QuadrupedParams<f64>,
+}
+
+#[pymethods]
+impl QuadrupedParams {
+    #[new]
+    #[pyo3(signature = (*, leg=None, side=None, thickness=None, body_mass=None, mounting_yaw=None,
+                        joint_speed_limit=None, mu=None, normal_min=None, normal_max=None,
+                        nominal_stance=None, gravity=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        leg: Option<&Bound<'_, PyAny>>,
+        side: Option<&Bound<'_, PyAny>>,
+        thickness: Option<&Bound<'_, PyAny>>,
+        body_mass: Option<&Bound<'_, PyAny>>,
+        mounting_yaw: Option<&Bound<'_, PyAny>>,
+        joint_speed_limit: Option<&Bound<'_, PyAny>>,
+        mu: Option<&Bound<'_, PyAny>>,
+        normal_min: Option<&Bound<'_, PyAny>>,
+        normal_max: Option<&Bound<'_, PyAny>>,
+        nominal_stance: Option<&Bound<'_, PyAny>>,
+        gravity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mut p = leg_dynamics::QuadrupedParams::<f64>::preset();
+        if let Some(leg) = leg {
+            p.leg = instance::<LegParams>("leg", "LegParams", leg)?.get().inner;
+        }
+        for (name, slot, value) in [
+            ("side", &mut p.side, side),
+            ("thickness", &mut p.thickness, thickness),
+            ("body_mass", &mut p.body_mass, body_mass),
+            ("mu", &mut p.mu, mu),
+            ("normal_min", &mut p.normal_min, normal_min),
+            ("normal_max", &mut p.normal_max, normal_max),
+        ] {
+            if let Some(value) = value {
+                *slot = float(name, value)?;
+            }
+        }
+        if let Some(yaw) = mounting_yaw {
+            p.mounting_yaw = per_leg("mounting_yaw", yaw)?;
+        }
+        for (name, slot, value) in [
+            (
+                "joint_speed_limit",
+                &mut p.joint_speed_limit,
+                joint_speed_limit,
+            ),
+            ("nominal_stance", &mut p.nominal_stance, nominal_stance),
+            ("gravity", &mut p.gravity, gravity),
+        ] {
+            if let Some(value) = value {
+                *slot = limits3(name, value)?;
+            }
+        }
+        // The leg's fields are named under `leg`, the quadruped's by themselves.
+        p.leg.validate().map_err(|e| params_error(&e, "leg"))?;
+        p.validate().map_err(|e| field_error(&e))?;
+        Ok(Self { inner: p })
+    }
+
+    /// The preset of docs/model.md §16.
+    #[staticmethod]
+    fn preset() -> Self {
+        Self {
+            inner: leg_dynamics::QuadrupedParams::preset(),
+        }
+    }
+
+    /// The leg's parameters, with the preset's joint and torque limits.
+    #[getter]
+    fn leg(&self) -> LegParams {
+        LegParams {
+            inner: self.inner.leg,
+        }
+    }
+
+    /// Side of the square platform (m).
+    #[getter]
+    fn side(&self) -> f64 {
+        self.inner.side
+    }
+
+    /// Thickness of the platform (m).
+    #[getter]
+    fn thickness(&self) -> f64 {
+        self.inner.thickness
+    }
+
+    /// Body mass (kg).
+    #[getter]
+    fn body_mass(&self) -> f64 {
+        self.inner.body_mass
+    }
+
+    /// Mounting yaw of each leg, FR, FL, HR, HL (rad).
+    #[getter]
+    fn mounting_yaw(&self) -> (f64, f64, f64, f64) {
+        let [a, b, c, d] = self.inner.mounting_yaw;
+        (a, b, c, d)
+    }
+
+    /// Joint speed limit per joint (rad/s).
+    #[getter]
+    fn joint_speed_limit(&self) -> (f64, f64, f64) {
+        let v = self.inner.joint_speed_limit;
+        (v.x, v.y, v.z)
+    }
+
+    /// Foot–ground friction coefficient.
+    #[getter]
+    fn mu(&self) -> f64 {
+        self.inner.mu
+    }
+
+    /// Least normal force of a stance foot (N).
+    #[getter]
+    fn normal_min(&self) -> f64 {
+        self.inner.normal_min
+    }
+
+    /// Largest normal force of a stance foot (N).
+    #[getter]
+    fn normal_max(&self) -> f64 {
+        self.inner.normal_max
+    }
+
+    /// Joint angles of the nominal stance (rad).
+    #[getter]
+    fn nominal_stance(&self) -> (f64, f64, f64) {
+        let v = self.inner.nominal_stance;
+        (v.x, v.y, v.z)
+    }
+
+    /// Gravity in W (m/s²).
+    #[getter]
+    fn gravity(&self) -> (f64, f64, f64) {
+        let v = self.inner.gravity;
+        (v.x, v.y, v.z)
+    }
+
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let kw = PyDict::new(py);
+        kw.set_item("leg", self.leg())?;
+        kw.set_item("side", self.side())?;
+        kw.set_item("thickness", self.thickness())?;
+        kw.set_item("body_mass", self.body_mass())?;
+        kw.set_item("mounting_yaw", self.mounting_yaw())?;
+        kw.set_item("joint_speed_limit", self.joint_speed_limit())?;
+        kw.set_item("mu", self.mu())?;
+        kw.set_item("normal_min", self.normal_min())?;
+        kw.set_item("normal_max", self.normal_max())?;
+        kw.set_item("nominal_stance", self.nominal_stance())?;
+        kw.set_item("gravity", self.gravity())?;
+        Ok((PyTuple::empty(py), kw))
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let (_, kw) = self.__getnewargs_ex__(py)?;
+        let fields: Vec<String> = kw
+            .iter()
+            .map(|(k, v)| Ok(format!("{k}={}", v.repr()?)))
+            .collect::<PyResult<_>>()?;
+        Ok(format!("QuadrupedParams({})", fields.join(", ")))
+    }
+}
+
+/// A quadruped (docs/model.md §16): four legs of `QuadrupedParams.leg` at the corners of
+/// the platform. Positions in W (m, z toward the ground), body orientation as (roll, pitch,
+/// yaw) (rad) with R_WB = Rz(yaw) Ry(pitch) Rx(roll); legs in the order FR, FL, HR, HL.
+#[pyclass(module = "pyquadleg._pyquadleg", frozen, eq)]
+#[derive(Debug, PartialEq)]
+pub struct Quadruped {
+    inner: leg_dynamics::Quadruped<f64>,
+}
+
+#[pymethods]
+impl Quadruped {
+    #[new]
+    fn new(params: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let params = instance::<QuadrupedParams>("params", "QuadrupedParams", params)?.get();
+        Ok(Self {
+            inner: leg_dynamics::Quadruped::new(params.inner)
+                .map_err(|e| params_error(&e, "params"))?,
+        })
+    }
+
+    fn __getnewargs__(&self) -> (QuadrupedParams,) {
+        (self.params(),)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "Quadruped({})",
+            self.params().into_pyobject(py)?.repr()?
+        ))
+    }
+
+    /// The parameters.
+    #[getter]
+    fn params(&self) -> QuadrupedParams {
+        QuadrupedParams {
+            inner: *self.inner.params(),
+        }
+    }
+
+    /// The leg (the same for all four), with the gravity of a level body.
+    #[getter]
+    fn leg(&self) -> Leg {
+        Leg {
+            inner: *self.inner.leg(),
+        }
+    }
+
+    /// The leg names in the order of every (4, 3) array: ("FR", "FL", "HR", "HL").
+    #[staticmethod]
+    fn leg_names() -> (&'static str, &'static str, &'static str, &'static str) {
+        let [a, b, c, d] = LegId::ALL.map(LegId::name);
+        (a, b, c, d)
+    }
+
+    /// The hips in the body frame B (m): (4, 3).
+    fn hip_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        four_out(py, self.inner.hip_positions())
+    }
+
+    /// The feet of the nominal stance in W (m) for the body pose: (4, 3).
+    fn nominal_feet<'py>(
+        &self,
+        py: Python<'py>,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pose = pose(body_position, body_rpy)?;
+        four_out(py, self.inner.nominal_feet(&pose))
+    }
+
+    /// The feet in W (m) at joint angles `q` (rad, (4, 3)) for the body pose: (4, 3).
+    fn feet_in_world<'py>(
+        &self,
+        py: Python<'py>,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pose = pose(body_position, body_rpy)?;
+        let q = four_rows("q", q)?;
+        let mut out = [Vector3::zeros(); 4];
+        for ((leg, q), o) in LegId::ALL.into_iter().zip(&q).zip(&mut out) {
+            *o = self.inner.foot_in_world(leg, &pose, q);
+        }
+        four_out(py, out)
+    }
+
+    /// Gravity in each leg's hip frame (m/s²) for the body orientation: (4, 3).
+    fn gravity_in_hips<'py>(
+        &self,
+        py: Python<'py>,
+        body_rpy: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pose = BodyPose::new(Vector3::zeros(), vector("body_rpy", body_rpy)?);
+        four_out(
+            py,
+            LegId::ALL.map(|leg| self.inner.gravity_in_hip(leg, &pose)),
+        )
+    }
+
+    /// Joint angles (rad, (4, 3)) that put the feet at `feet` (m, (4, 3), in W) for the body
+    /// pose, within the joint limits. `knee`: "preset" or "positive" (q3 ≥ 0), "negative".
+    /// An error names the leg and the joint (or that the foot is out of reach).
+    #[pyo3(signature = (body_position, body_rpy, feet, knee="preset"))]
+    fn stance_ik<'py>(
+        &self,
+        py: Python<'py>,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+        feet: &Bound<'py, PyAny>,
+        #[pyo3(from_py_with = knee)] knee: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let knee = knee_bend(knee)?;
+        let pose = pose(body_position, body_rpy)?;
+        let feet = four_rows("feet", feet)?;
+        let q = self
+            .inner
+            .stance_ik(&pose, &feet, knee)
+            .map_err(|e| argument_error("feet", format_args!("cannot be reached: {e}")))?;
+        four_out(py, q)
+    }
+}
