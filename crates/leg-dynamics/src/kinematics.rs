@@ -247,11 +247,10 @@ impl<T: Real> Leg<T> {
         let (lower, upper) = (p.joint_lower, p.joint_upper);
         // One yaw solution: q1 and the signed reach, checked against the limits.
         let solve = |q1: T, rho: T| -> Result<Vector3<T>, crate::LegError> {
-            let q = Vector3::new(q1, zeta.atan2(rho) - knee_angle, q3);
-            let mut out = q;
-            for joint in 0..3 {
-                let (angle, lo, hi) = (q[joint], lower[joint], upper[joint]);
-                out[joint] = within_limits(angle, lo, hi).map_err(|value| {
+            let mut q = Vector3::new(q1, zeta.atan2(rho) - knee_angle, q3);
+            let limits = lower.iter().zip(upper.iter());
+            for (joint, (angle, (&lo, &hi))) in q.iter_mut().zip(limits).enumerate() {
+                *angle = within_limits(*angle, lo, hi).map_err(|value| {
                     crate::LegError::BeyondJointLimit {
                         joint,
                         value: value.as_f64(),
@@ -260,7 +259,7 @@ impl<T: Real> Leg<T> {
                     }
                 })?;
             }
-            Ok(out)
+            Ok(q)
         };
         if rho == T::zero() {
             let q1 = T::zero().max(lower.x).min(upper.x);

@@ -294,9 +294,8 @@ impl<T: Real> QuadrupedParams<T> {
                 inf,
             );
         }
-        let (lower, upper) = (self.leg.joint_lower, self.leg.joint_upper);
-        for (j, &q) in self.nominal_stance.iter().enumerate() {
-            let (lo, hi) = (lower[j], upper[j]);
+        let limits = self.leg.joint_lower.iter().zip(self.leg.joint_upper.iter());
+        for (j, (&q, (&lo, &hi))) in self.nominal_stance.iter().zip(limits).enumerate() {
             if !(q >= lo && q <= hi) {
                 return invalid(
                     "nominal_stance",

@@ -40,6 +40,11 @@ fn v<T: Real>(x: f64, y: f64, z: f64) -> Vector3<T> {
     Vector3::new(T::cast_f64(x), T::cast_f64(y), T::cast_f64(z))
 }
 
+/// Whether every angle of `q` lies within the joint limits of `p`, ends included.
+fn within_limits<T: Real>(q: &Vector3<T>, p: &LegParams<T>) -> bool {
+    (0..3).all(|j| q[j] >= p.joint_lower[j] && q[j] <= p.joint_upper[j])
+}
+
 fn as_f64<T: Real>(q: &Vector3<T>) -> Vector3<f64> {
     q.map(|x| x.as_f64())
 }
@@ -150,7 +155,7 @@ fn fk_of_ik_on_random_points<T: Real>(tol: f64) {
     let (mut reached, mut refused) = (0, 0);
     for _ in 0..20_000 {
         let distance = rng.uniform((a2 - a3).abs() * 1.001, (a2 + a3) * 0.999);
-        let azimuth = rng.uniform(-3.14, 3.14);
+        let azimuth = rng.uniform(-core::f64::consts::PI, core::f64::consts::PI);
         let elevation = rng.uniform(-1.5, 1.5);
         let target = Vector3::new(
             distance * elevation.cos() * azimuth.cos(),
@@ -172,12 +177,7 @@ fn fk_of_ik_on_random_points<T: Real>(tol: f64) {
                 let err = (as_f64(&preset.forward_kinematics(&q)) - target).amax();
                 assert!(err <= tol, "preset, {target}: error {err}");
                 let pp = preset.params();
-                for j in 0..3 {
-                    assert!(
-                        q[j] >= pp.joint_lower[j] && q[j] <= pp.joint_upper[j],
-                        "{q}"
-                    );
-                }
+                assert!(within_limits(&q, pp), "{q}");
             }
             Err(LegError::BeyondJointLimit {
                 joint,
@@ -315,12 +315,7 @@ fn on_the_limits_exactly<T: Real>(tol: f64) {
                     (as_f64(&solved) - as_f64(&q)).amax() <= tol,
                     "{q} -> {solved}"
                 );
-                for j in 0..3 {
-                    assert!(
-                        solved[j] >= p.joint_lower[j] && solved[j] <= p.joint_upper[j],
-                        "{q} -> {solved}"
-                    );
-                }
+                assert!(within_limits(&solved, &p), "{q} -> {solved}");
             }
         }
     }

@@ -202,9 +202,8 @@ fn random_stance<T: Real>(pose: BodyPose<T>, offsets: [[f64; 3]; 4], tol: f64) {
             "{leg}: {reached}"
         );
         let p = quad.params().leg;
-        for j in 0..3 {
-            assert!(q[i][j] >= p.joint_lower[j] && q[i][j] <= p.joint_upper[j]);
-        }
+        let within = |j: usize| q[i][j] >= p.joint_lower[j] && q[i][j] <= p.joint_upper[j];
+        assert!((0..3).all(within), "{leg}: {}", q[i]);
     }
 }
 
@@ -377,7 +376,8 @@ fn the_preset_is_the_contract_table() {
 #[test]
 fn invalid_parameters_name_the_field() {
     let base = QuadrupedParams::<f64>::preset();
-    let cases: [(&str, fn(&mut QuadrupedParams<f64>)); 11] = [
+    type Change = fn(&mut QuadrupedParams<f64>);
+    let cases: [(&str, Change); 11] = [
         ("side", |p| p.side = 0.0),
         ("thickness", |p| p.thickness = -0.05),
         ("body_mass", |p| p.body_mass = -5.0),
