@@ -347,9 +347,9 @@ impl<T: Real> Quadruped<T> {
     pub fn new(params: QuadrupedParams<T>) -> Result<Self, LegError> {
         params.validate()?;
         let leg = Leg::new(params.leg)?;
-        // |g|₁ of any rotation of g is at most √3 |g|, below the 2 |g| checked here even
-        // after rounding.
-        let worst = Vector3::repeat(params.gravity.norm() * lit::<T>(2.0 / 3.0f64.sqrt()));
+        // |g|₁ of any rotation of g is at most √3 |g|, below the |g|₁ = 2 |g| checked here
+        // even after rounding.
+        let worst = Vector3::repeat(params.gravity.norm() * lit::<T>(2.0 / 3.0));
         leg.with_gravity(worst)?;
         let mounting = params
             .mounting_yaw

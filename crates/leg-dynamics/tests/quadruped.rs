@@ -407,3 +407,50 @@ fn invalid_parameters_name_the_field() {
             if (upper - 150f64.to_radians()).abs() < 1e-12
     ));
 }
+
+#[test]
+fn a_leg_under_any_tilt_stays_within_the_bounds_checked_at_construction() {
+    // The bound of G is |g|₁ (m1 + m2 + m3)(d1 + a2 + a3) ≤ 1e8 N m (2.0 kg, 0.23 m): a level
+    // g of 1.5e8 m/s² passes it (0.69e8), but tilted toward (1, 1, 1) its |g|₁ is √3 times
+    // larger (1.2e8): the quadruped refuses it. At 1e8 m/s² every tilt stays within.
+    let with_g = |g: f64| QuadrupedParams::<f64> {
+        gravity: Vector3::new(0.0, 0.0, g),
+        ..QuadrupedParams::preset()
+    };
+    assert!(matches!(
+        Quadruped::new(with_g(1.5e8)),
+        Err(LegError::DynamicsOutOfRange {
+            name: "gravity",
+            ..
+        })
+    ));
+    let quad = Quadruped::new(with_g(1e8)).unwrap();
+    let leg = quad.leg();
+    let tilted = Vector3::repeat(1e8 / 3f64.sqrt());
+    assert!(leg.with_gravity(tilted).is_ok());
+    let level_1_5 = leg.with_gravity(Vector3::new(0.0, 0.0, 1.5e8));
+    assert!(level_1_5.is_ok());
+    assert!(
+        leg.with_gravity(Vector3::repeat(1.5e8 / 3f64.sqrt()))
+            .is_err()
+    );
+    assert!(matches!(
+        leg.with_gravity(Vector3::new(0.0, f64::NAN, 0.0)),
+        Err(LegError::NonFiniteGravity { axis: 1, .. })
+    ));
+    // With the same gravity, the same leg as Leg::new builds.
+    let g = Vector3::new(1.0, -2.0, 9.0);
+    let direct = leg_dynamics::Leg::new(leg_dynamics::LegParams {
+        gravity: g,
+        ..*leg.params()
+    })
+    .unwrap();
+    assert_eq!(leg.with_gravity(g).unwrap(), direct);
+    let pose = BodyPose::new(Vector3::zeros(), Vector3::new(0.3, -0.4, 2.0));
+    let under = quad.leg_under(LegId::HR, &pose).unwrap();
+    assert_eq!(
+        under,
+        leg.with_gravity(quad.gravity_in_hip(LegId::HR, &pose))
+            .unwrap()
+    );
+}
