@@ -251,6 +251,9 @@ VECTOR_FIELDS = ["inertia1", "inertia2", "inertia3", "gravity", "armature", "vis
 # Every public function: (call taking keyword arguments, the valid arguments, their kinds).
 GOOD_SIM = dict(leg=LEG, q0=[0.0, 0.0, 1.5], q_des=[0.1, 0.0, 1.5], duration=0.01, kp=[30, 30, 10],
                 kd=[0.7, 0.7, 0.12])
+QUAD = ql.Quadruped(ql.QuadrupedParams.preset())
+STAND = {"body_position": [0.0, 0.0, -0.11], "body_rpy": Z}
+FEET = QUAD.nominal_feet(**STAND)
 FUNCTIONS = {
     **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {a: Z for a in args}, {a: JUNK_ARRAY for a in args})
        for name, args in [("forward_kinematics", "q"), ("jacobian", "q"), ("mass_matrix", "q"),
@@ -261,6 +264,22 @@ FUNCTIONS = {
               {"q": JUNK_ARRAY, "qd": JUNK_ARRAY, third: JUNK_ARRAY, "f_ext": [a for a in JUNK_ARRAY if a is not None],
                "model": JUNK_TEXT})
        for name, third in [("forward_dynamics", "tau"), ("inverse_dynamics", "qdd")]},
+    "inverse_kinematics": (lambda **kw: LEG.inverse_kinematics(**kw), {"p": [0.12, 0.0, 0.11], "knee": "preset"},
+                           {"p": JUNK_ARRAY + [[1.0, 0.0, 0.0]], "knee": JUNK_TEXT}),
+    "QuadrupedParams": (ql.QuadrupedParams, {},
+                        {**{f: [j for j in JUNK_FIELD if j is not None] for f in ("side", "thickness", "body_mass", "mu", "normal_min")},
+                         "normal_max": [j for j in JUNK_FIELD if j is not None and not (isinstance(j, float) and j == np.inf)],
+                         **{f: [j for j in JUNK_VECTOR_FIELD if j is not None] for f in ("joint_speed_limit", "nominal_stance", "gravity")},
+                         "mounting_yaw": [[1, 2, 3], [0, 0, 0, np.nan], 1.0, "abc", [1j, 0, 0, 0], {}, object()],
+                         "leg": [1, "p", LEG, {}, object()]}),
+    "Quadruped": (ql.Quadruped, {"params": ql.QuadrupedParams.preset()}, {"params": [None, 1, "p", ql.LegParams(), {}, object()]}),
+    **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw), {**STAND, **extra},
+              {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY,
+               **{a: JUNK_ARRAY + [np.zeros((4, 2)), np.zeros((3, 3))] for a in extra if a != "knee"},
+               **({"knee": JUNK_TEXT} if "knee" in extra else {})})
+       for name, extra in [("nominal_feet", {}), ("feet_in_world", {"q": np.tile([0.0, 0.0, 1.5], (4, 1))}),
+                           ("stance_ik", {"feet": FEET, "knee": "preset"})]},
+    "gravity_in_hips": (lambda **kw: QUAD.gravity_in_hips(**kw), {"body_rpy": Z}, {"body_rpy": JUNK_ARRAY}),
     "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "model": "full", "controller": "pd",
                                "internal_model": "full", "rate": 1000.0, "substeps": 2},
                  {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()], "q0": JUNK_ARRAY,
