@@ -398,6 +398,12 @@ impl<T: Real> Quadruped<T> {
         leg.of(&self.mounting)
     }
 
+    /// `R_HB = Rz(ψ)ᵀ` of `leg` (3×3, H ← B): a vector in B expressed in H,
+    /// `p_H = R_HB (p_B − h)`; the inverse of [`Quadruped::mounting_rotation`].
+    pub fn hip_rotation(&self, leg: LegId) -> Rotation3<T> {
+        self.mounting_rotation(leg).inverse()
+    }
+
     /// The foot position `foot_w` (m, in W) in leg `leg`'s hip frame (m, 3):
     /// `p_H = R_BHᵀ (R_WBᵀ (p_W − p_B) − h)` for the body `pose`.
     pub fn foot_in_hip(&self, leg: LegId, pose: &BodyPose<T>, foot_w: &Vector3<T>) -> Vector3<T> {

@@ -51,6 +51,9 @@ fn hips_and_mountings<T: Real>(tol: f64) {
         // H's x axis, the leg's direction at q1 = 0, points outward along the diagonal.
         let x_h = f64s(&(quad.mounting_rotation(leg) * Vector3::x()));
         assert!((x_h - outward(leg)).amax() < tol, "{leg}: x_H = {x_h}");
+        // H ← B takes the outward diagonal to x_H.
+        let back = f64s(&(quad.hip_rotation(leg) * Vector3::from(outward(leg).map(T::cast_f64))));
+        assert!((back - Vector3::x()).amax() < tol, "{leg}: {back}");
         let z_h = f64s(&(quad.mounting_rotation(leg) * Vector3::z()));
         assert!((z_h - Vector3::z()).amax() < tol);
     }
