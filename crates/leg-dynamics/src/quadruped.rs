@@ -212,8 +212,8 @@ impl<T: Real> QuadrupedParams<T> {
     ///
     /// # Errors
     /// The leg's [`LegError`]; [`LegError::NonPositiveLength`] for `side` or `thickness`,
-    /// [`LegError::NonPositiveMass`] for `body_mass`, [`LegError::NonFiniteGravity`] for
-    /// `gravity`, and [`LegError::InvalidQuadrupedParameter`] naming any other field.
+    /// [`LegError::NonPositiveMass`] for `body_mass`, and
+    /// [`LegError::InvalidQuadrupedParameter`] naming any other field.
     pub fn validate(&self) -> Result<(), LegError> {
         self.leg.validate()?;
         let zero = T::zero();
@@ -232,14 +232,6 @@ impl<T: Real> QuadrupedParams<T> {
                 value: self.body_mass.as_f64(),
             });
         }
-        for (axis, &value) in self.gravity.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(LegError::NonFiniteGravity {
-                    axis,
-                    value: value.as_f64(),
-                });
-            }
-        }
         let invalid = |name, index, value: T, must_be, lower, upper| {
             Err(LegError::InvalidQuadrupedParameter {
                 name,
@@ -253,6 +245,18 @@ impl<T: Real> QuadrupedParams<T> {
         for (i, &yaw) in self.mounting_yaw.iter().enumerate() {
             if !yaw.is_finite() {
                 return invalid("mounting_yaw", Some(i), yaw, "finite", -inf, inf);
+            }
+        }
+        for (axis, &value) in self.gravity.iter().enumerate() {
+            if !value.is_finite() {
+                return invalid(
+                    "gravity",
+                    Some(axis),
+                    value,
+                    "finite (m/s^2, in W)",
+                    -inf,
+                    inf,
+                );
             }
         }
         for (j, &speed) in self.joint_speed_limit.iter().enumerate() {
@@ -290,9 +294,8 @@ impl<T: Real> QuadrupedParams<T> {
                 inf,
             );
         }
-        let (lower, upper) = (self.leg.joint_lower, self.leg.joint_upper);
-        for (j, &q) in self.nominal_stance.iter().enumerate() {
-            let (lo, hi) = (lower[j], upper[j]);
+        let limits = self.leg.joint_lower.iter().zip(self.leg.joint_upper.iter());
+        for (j, (&q, (&lo, &hi))) in self.nominal_stance.iter().zip(limits).enumerate() {
             if !(q >= lo && q <= hi) {
                 return invalid(
                     "nominal_stance",
@@ -344,9 +347,9 @@ impl<T: Real> Quadruped<T> {
     pub fn new(params: QuadrupedParams<T>) -> Result<Self, LegError> {
         params.validate()?;
         let leg = Leg::new(params.leg)?;
-        // |g|₁ of any rotation of g is at most √3 |g|, below the 2 |g| checked here even
-        // after rounding.
-        let worst = Vector3::repeat(params.gravity.norm() * lit::<T>(2.0 / 3.0f64.sqrt()));
+        // |g|₁ of any rotation of g is at most √3 |g|, below the |g|₁ = 2 |g| checked here
+        // even after rounding.
+        let worst = Vector3::repeat(params.gravity.norm() * lit::<T>(2.0 / 3.0));
         leg.with_gravity(worst)?;
         let mounting = params
             .mounting_yaw
@@ -393,6 +396,12 @@ impl<T: Real> Quadruped<T> {
     /// its transpose.
     pub fn mounting_rotation(&self, leg: LegId) -> Rotation3<T> {
         leg.of(&self.mounting)
+    }
+
+    /// `R_HB = Rz(ψ)ᵀ` of `leg` (3×3, H ← B): a vector in B expressed in H,
+    /// `p_H = R_HB (p_B − h)`; the inverse of [`Quadruped::mounting_rotation`].
+    pub fn hip_rotation(&self, leg: LegId) -> Rotation3<T> {
+        self.mounting_rotation(leg).inverse()
     }
 
     /// The foot position `foot_w` (m, in W) in leg `leg`'s hip frame (m, 3):
