@@ -2,7 +2,8 @@
 
 use core::fmt;
 
-/// Why a set of leg parameters or controller gains was rejected.
+/// Why a set of leg parameters or controller gains was rejected, or a statics query (a
+/// singular foot Jacobian, a torque box or a foot contact) could not be answered.
 ///
 /// Every variant carries the name of the offending field (as in [`crate::LegParams`] and the
 /// Python keywords: `"m2"`, `"inertia3"`, …), the joint or component index where it applies,
@@ -143,6 +144,43 @@ pub enum LegError {
         /// The field behind the bound's largest term.
         name: &'static str,
     },
+    /// A foot Jacobian too near singular for the foot force a torque holds to be determined:
+    /// `|det J| ≤ √ε · a2 a3 (a2 + a3)`, with `det J = −a2 a3 ρ s3`, i.e. the foot on (or
+    /// near) the yaw axis (`ρ ≈ 0`) or the knee stretched or folded (`s3 ≈ 0`), or `q` not
+    /// finite (`docs/model.md` §5a).
+    SingularJacobian {
+        /// `det J` at the configuration (m³; NaN for a non-finite `q`).
+        determinant: f64,
+        /// The threshold `√ε · a2 a3 (a2 + a3)` it must exceed in magnitude (m³).
+        limit: f64,
+        /// `ρ = a2 c2 + a3 c23`, the foot's horizontal distance from the yaw axis (m).
+        reach: f64,
+        /// `s3 = sin q3`, zero for a stretched or folded knee.
+        knee_sine: f64,
+    },
+    /// A torque limit (N m) given for a force polytope is not positive and finite: the
+    /// polytope of an unbounded torque box is not a parallelepiped (`docs/model.md` §5a).
+    InvalidTorqueBox {
+        /// Joint index, 0 to 2.
+        joint: usize,
+        /// The offending value (N m).
+        value: f64,
+    },
+    /// A friction coefficient `mu` is negative or not finite.
+    InvalidFrictionCoefficient {
+        /// The offending value.
+        value: f64,
+    },
+    /// A contact's normal-force bounds (N) are not `0 ≤ normal_min < normal_max < ∞`.
+    InvalidNormalForceBounds {
+        /// The field to blame: `"normal_min"` (negative, NaN or infinite) or `"normal_max"`
+        /// (NaN, infinite, or not above `normal_min`).
+        name: &'static str,
+        /// The lower bound (N).
+        normal_min: f64,
+        /// The upper bound (N).
+        normal_max: f64,
+    },
 }
 
 impl fmt::Display for LegError {
@@ -234,6 +272,31 @@ impl fmt::Display for LegError {
             } => write!(
                 f,
                 "{name} makes the {quantity} reach {bound} at some configuration, beyond the limit {limit}"
+            ),
+            Self::SingularJacobian {
+                determinant,
+                limit,
+                reach,
+                knee_sine,
+            } => write!(
+                f,
+                "the foot Jacobian is singular here: det J = {determinant} m^3, not beyond {limit} m^3 in magnitude (foot {reach} m from the yaw axis, sin q3 = {knee_sine}), so the joint torques do not determine a foot force"
+            ),
+            Self::InvalidTorqueBox { joint, value } => write!(
+                f,
+                "torque_limit[{joint}] must be positive and finite for a force polytope, got {value}"
+            ),
+            Self::InvalidFrictionCoefficient { value } => write!(
+                f,
+                "mu must be a non-negative, finite friction coefficient, got {value}"
+            ),
+            Self::InvalidNormalForceBounds {
+                name,
+                normal_min,
+                normal_max,
+            } => write!(
+                f,
+                "{name}: the normal-force bounds must satisfy 0 <= normal_min < normal_max < inf (N), got [{normal_min}, {normal_max}]"
             ),
             Self::InvalidBandwidth { value } => write!(
                 f,

@@ -22,6 +22,9 @@
 //!   [`Model`] (§11). They share one evaluation of the sines and cosines of `q`. The methods
 //!   of [`Leg`] that take `q` are the same calls, one quantity each, at the same cost; the
 //!   leg also has inverse kinematics ([`KneeBend`]) and friction (§9).
+//! - Statics, hip held (§5a): [`Configuration::static_torque`] `u = G − Jᵀ F_e`, its inverse
+//!   [`Configuration::static_foot_force`], the [`ForcePolytope`] of a torque box, and a
+//!   foot's [`FrictionCone`] (exact, or as an inscribed [`FrictionPyramid`]).
 //! - [`bounds`]: what `Leg::new` proves of the dynamics at every configuration.
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
@@ -66,6 +69,7 @@ extern crate std;
 
 pub mod bounds;
 mod configuration;
+mod contact;
 pub mod control;
 mod coriolis;
 mod dynamics;
@@ -79,10 +83,12 @@ mod leg;
 mod mass_matrix;
 mod params;
 mod scalar;
+mod statics;
 mod trig;
 
 pub use bounds::DynamicsBounds;
 pub use configuration::Configuration;
+pub use contact::{ContactMargin, FrictionCone, FrictionPyramid};
 pub use error::LegError;
 pub use kinematics::KneeBend;
 pub use lanes::{Lanes, LegLanes};
@@ -90,6 +96,7 @@ pub use leg::{Leg, Model, UnknownModel};
 pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
 pub use scalar::Real;
+pub use statics::ForcePolytope;
 
 pub use nalgebra;
 
