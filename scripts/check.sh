@@ -3,7 +3,7 @@
 # Needs only the Rust toolchain (rustup), python3 and pip; installs the rest:
 # rustfmt, clippy, the thumbv7em-none-eabihf target, qemu-system-arm (apt-get, if missing),
 # a nightly toolchain and cargo-fuzz (for scripts/fuzz.sh), and
-# in .venv Pinocchio, MuJoCo, maturin (through pip's build of pyquadleg), pytest and mypy.
+# in .venv Pinocchio, MuJoCo, pycapacity, maturin (through pip's build of pyquadleg), pytest and mypy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

@@ -83,7 +83,9 @@ fn leg_error_field(e: &LegError) -> Option<&'static str> {
         | LegError::DynamicsOutOfRange { name, .. } => name,
         LegError::NonFiniteGravity { .. } => "gravity",
         LegError::NonPositiveSmoothing { .. } => "friction_smoothing",
-        LegError::NonPositiveTorqueLimit { .. } => "torque_limit",
+        LegError::NonPositiveTorqueLimit { .. } | LegError::InvalidTorqueBox { .. } => {
+            "torque_limit"
+        }
         // A NaN limit is that side's; limits out of order are both sides', named by the lower.
         LegError::InvalidJointLimits { upper, lower, .. } if upper.is_nan() && !lower.is_nan() => {
             "joint_upper"

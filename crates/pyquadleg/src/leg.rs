@@ -212,6 +212,20 @@ impl Leg {
         array_out(py, v, 3, batch)
     }
 
+    /// Joint torques u = G − Jᵀ F_e (N m) that hold the leg still, hip held, under the foot
+    /// force `f_ext` (N, in H; a supporting ground has F_e,z < 0): (3,) or (N, 3).
+    fn static_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        f_ext: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q), ("f_ext", f_ext)], |leg, r| {
+            vector_row(leg.static_torque(&r[0], &r[1]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
     /// Joint accelerations q̈ (rad/s²) under torques `tau` (N m) and foot force `f_ext` (N,
     /// in H): (3,) or (N, 3). `model` is "full" or "simplified".
     #[pyo3(signature = (q, qd, tau, f_ext=None, model="full"))]

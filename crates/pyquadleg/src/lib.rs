@@ -12,6 +12,7 @@ mod interrupt;
 mod leg;
 mod params;
 mod simulation;
+mod statics;
 mod studies;
 
 use pyo3::prelude::*;
@@ -21,6 +22,8 @@ use pyo3::prelude::*;
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::LegParams>()?;
     m.add_class::<leg::Leg>()?;
+    m.add_class::<statics::ForcePolytope>()?;
+    m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_raw, m)?)?;

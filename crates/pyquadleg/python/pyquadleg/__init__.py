@@ -19,13 +19,13 @@ result cannot be allocated. Long batches can be interrupted with Ctrl-C.
 import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
-from ._pyquadleg import Leg, LegParams
+from ._pyquadleg import ForcePolytope, Leg, LegParams, force_polytope
 from .simulation import SimulationResult, simulate
 from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
                     paper_study, paper_study_runs)
 
-__all__ = ["ArgumentError", "ArgumentTypeError", "Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
-           "forward_dynamics_timing", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
+__all__ = ["ArgumentError", "ArgumentTypeError", "ForcePolytope", "Leg", "LegParams", "SimulationResult", "StepRun", "compare_controllers", "controller_costs",
+           "force_polytope", "forward_dynamics_timing", "monte_carlo", "paper_study", "paper_study_runs", "simulate"]
 
 
 def _expose_fields() -> None:
