@@ -186,6 +186,23 @@ impl<T: Real> Configuration<'_, T> {
 /// torque box under the affine map `u ↦ J⁻ᵀ (G − u)`: a parallelepiped.
 ///
 /// Made by [`Configuration::force_polytope`] or [`Leg::force_polytope`].
+///
+/// ```
+/// use leg_dynamics::{FrictionCone, Leg};
+/// use nalgebra::Vector3;
+///
+/// let leg = Leg::<f64>::paper_default();
+/// let q = Vector3::new(0.0, 0.0, core::f64::consts::FRAC_PI_2); // foot below the knee
+/// let poly = leg.force_polytope(&q, &Vector3::new(3.0, 9.0, 4.0))?; // τ_max, N m
+/// let support = Vector3::new(0.0, 0.0, -4.5 * 9.81); // the ground carries 4.5 kg (N, in H)
+/// assert!(poly.contains(&support));
+/// let u = leg.static_torque(&q, &support); // N m: G − Jᵀ F_e
+/// assert!((u.y - (leg.gravity_torque(&q).y + 0.12 * 4.5 * 9.81)).abs() < 1e-12);
+/// assert!((leg.static_foot_force(&q, &u)? - support).norm() < 1e-9);
+/// let cone = FrictionCone::new(0.5, 1.0, 100.0)?; // μ, f_min, f_max (N)
+/// assert!(cone.contains(&support, &Vector3::z()) && cone.pyramid::<4>(&Vector3::z()).contains(&support));
+/// # Ok::<(), leg_dynamics::LegError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForcePolytope<T: Real> {
     vertices: [Vector3<T>; 8],
