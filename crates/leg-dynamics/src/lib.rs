@@ -27,6 +27,9 @@
 //!   [`Configuration::acceleration_capability`].
 //! - [`Quadruped`] ([`QuadrupedParams`], [`LegId`], [`BodyPose`]): four legs on a square
 //!   platform, the body, hip and world frames, and the inverse kinematics of a stance.
+//! - Statics, hip held (§5a): [`Configuration::static_torque`] `u = G − Jᵀ F_e`, its inverse
+//!   [`Configuration::static_foot_force`], the [`ForcePolytope`] of a torque box, and a
+//!   foot's [`FrictionCone`] (exact, or as an inscribed [`FrictionPyramid`]).
 //! - [`bounds`]: what `Leg::new` proves of the dynamics at every configuration.
 //! - [`control`]: PD and model-based joint controllers behind one guard (§12).
 //! - [`lanes`]: forward dynamics of `N` legs and states in lockstep ([`LegLanes`]), each
@@ -72,6 +75,7 @@ extern crate std;
 pub mod bounds;
 mod capability;
 mod configuration;
+mod contact;
 pub mod control;
 mod coriolis;
 mod dynamics;
@@ -87,10 +91,12 @@ mod mass_matrix;
 mod params;
 mod quadruped;
 mod scalar;
+mod statics;
 mod trig;
 
 pub use bounds::DynamicsBounds;
 pub use configuration::Configuration;
+pub use contact::{ContactMargin, FrictionCone, FrictionPyramid};
 pub use error::LegError;
 pub use interference::{ADJACENT_LEGS, Interference, MIN_FOOT_SEPARATION};
 pub use kinematics::{KneeBend, UnknownKneeBend};
@@ -100,6 +106,7 @@ pub use mass_matrix::MassMatrix;
 pub use params::{LegParams, bar_inertia};
 pub use quadruped::{BodyPose, LegId, Quadruped, QuadrupedParams};
 pub use scalar::Real;
+pub use statics::ForcePolytope;
 
 pub use nalgebra;
 

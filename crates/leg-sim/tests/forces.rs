@@ -326,7 +326,7 @@ fn a_tripod_needs_the_body_over_its_support_triangle() {
     assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
     for (f, u) in d.forces.iter().zip(&d.torques) {
         let normal = -f.z;
-        assert!(normal >= 1.0 - 1e-9 && normal <= 100.0 + 1e-9);
+        assert!((1.0 - 1e-9..=100.0 + 1e-9).contains(&normal));
         assert!(f.xy().norm() <= 0.5 * normal + 1e-9);
         let limit = quad.leg().params().torque_limit;
         assert!((0..3).all(|j| u[j].abs() <= limit[j] + 1e-9), "{u}");

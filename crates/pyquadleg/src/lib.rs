@@ -13,6 +13,7 @@ mod leg;
 mod params;
 mod quadruped;
 mod simulation;
+mod statics;
 mod studies;
 
 use pyo3::prelude::*;
@@ -24,6 +25,8 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<leg::Leg>()?;
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
+    m.add_class::<statics::ForcePolytope>()?;
+    m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_raw, m)?)?;

@@ -68,7 +68,7 @@ impl Grid {
             }
         }
         let total = counts.iter().try_fold(1usize, |acc, &n| acc.checked_mul(n));
-        if !total.is_some_and(|t| t <= MAX_GRID_POINTS) {
+        if total.is_none_or(|t| t > MAX_GRID_POINTS) {
             return Err(GridError {
                 message: format!(
                     "grid of {counts:?} points exceeds the limit of {MAX_GRID_POINTS} points"

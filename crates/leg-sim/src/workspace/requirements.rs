@@ -131,7 +131,7 @@ pub fn check(quad: &Quadruped<f64>, load_scale: [f64; 3]) -> Table1Report {
                     format!("{s_a:.2} m/s^2 at {}", at_point(p))
                 });
                 for f in &loads {
-                    let u = at.gravity_torque() - at.foot_force_torque(f);
+                    let u = at.static_torque(f);
                     for j in 0..3 {
                         if u[j].abs() > sizing[j] {
                             sizing[j] = u[j].abs();
