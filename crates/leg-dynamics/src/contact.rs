@@ -128,22 +128,27 @@ impl<T: Real> FrictionCone<T> {
     /// for its faces.
     pub fn pyramid<const N: usize>(&self, normal: &Vector3<T>) -> FrictionPyramid<T, N> {
         const { assert!(N >= 3, "a friction pyramid needs at least three faces") };
-        let n = *normal;
-        let (e1, e2) = tangent_basis(&n);
-        let half_angle = lit::<T>(core::f64::consts::PI / N as f64);
-        let (_, cos_half) = half_angle.sin_cos_of();
-        let inscribed = self.mu * cos_half;
-        let faces = core::array::from_fn(|k| {
-            let theta = lit::<T>(2.0 * core::f64::consts::PI * k as f64 / N as f64);
-            let (s, c) = theta.sin_cos_of();
-            e1 * c + e2 * s + n * inscribed
-        });
         FrictionPyramid {
-            faces,
-            normal: n,
+            faces: core::array::from_fn(|k| self.pyramid_face(normal, k, N)),
+            normal: *normal,
             normal_min: self.normal_min,
             normal_max: self.normal_max,
         }
+    }
+
+    /// Face `k` of the pyramid with `faces` faces inscribed in this cone at the contact of
+    /// unit normal `normal` (into the ground): `a_k = t_k + μ cos(π/faces) n` of the
+    /// half-space `a_k · F ≤ 0`, with `t_k` at `θ_k = 2π k / faces` in the tangent basis of
+    /// [`FrictionPyramid`]. For a number of faces known only at run time (a solver's rows);
+    /// [`FrictionCone::pyramid`] gives them all. Meaningful for `faces ≥ 3`.
+    pub fn pyramid_face(&self, normal: &Vector3<T>, k: usize, faces: usize) -> Vector3<T> {
+        let n = *normal;
+        let (e1, e2) = tangent_basis(&n);
+        let faces = faces as f64;
+        let (_, cos_half) = lit::<T>(core::f64::consts::PI / faces).sin_cos_of();
+        let theta = lit::<T>(2.0 * core::f64::consts::PI * k as f64 / faces);
+        let (s, c) = theta.sin_cos_of();
+        e1 * c + e2 * s + n * (self.mu * cos_half)
     }
 }
 

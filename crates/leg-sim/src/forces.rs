@@ -15,12 +15,13 @@
 //! - friction, `‖F_i − (n·F_i) n‖ ≤ μ f_n,i`: the exact cone (a second-order cone), or an
 //!   inscribed pyramid of `N` faces, `t_k·F_i ≤ μ cos(π/N) f_n,i` for the `N` horizontal
 //!   directions `t_k` at angles `2πk/N` (a QP; each face touches the cone from inside, so a
-//!   pyramid-feasible force is cone-feasible).
+//!   pyramid-feasible force is cone-feasible). The cone, its bounds and the pyramid's faces
+//!   are leg-dynamics' [`FrictionCone`]'s.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
-use leg_dynamics::{BodyPose, LegError, LegId, Quadruped};
+use leg_dynamics::{BodyPose, FrictionCone, LegError, LegId, Quadruped};
 
 /// One stance foot of a force-distribution problem (module docs for the symbols).
 #[derive(Debug, Clone, PartialEq)]
@@ -37,17 +38,6 @@ pub struct StanceFoot {
     pub torque_limit: Vector3<f64>,
 }
 
-/// The ground contact of every stance foot.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// Coulomb friction coefficient μ (≥ 0).
-    pub mu: f64,
-    /// Least normal force `f_min` (N, ≥ 0): a foot that presses less may slip off.
-    pub normal_min: f64,
-    /// Largest normal force `f_max` (N, > f_min, `+∞` for none).
-    pub normal_max: f64,
-}
-
 /// How the friction cone is represented.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ConeModel {
@@ -62,8 +52,8 @@ pub enum ConeModel {
 pub struct ForceProblem {
     /// The stance feet (at least one).
     pub feet: Vec<StanceFoot>,
-    /// Their contact with the ground.
-    pub contact: Contact,
+    /// Their contact with the ground: μ and the normal-force bounds, the same for every foot.
+    pub contact: FrictionCone<f64>,
     /// External force on the robot at its centre of mass, its weight included (N, W).
     pub force: Vector3<f64>,
     /// External moment about the centre of mass (N m, W).
@@ -139,12 +129,10 @@ pub enum ForceError {
         /// What, e.g. `"feet[2].position"`.
         what: String,
     },
-    /// A contact or cone parameter out of range.
-    InvalidContact {
-        /// The field (`"mu"`, `"normal_min"`, `"normal_max"`, `"faces"`).
-        name: &'static str,
-        /// Its value.
-        value: f64,
+    /// A pyramid with fewer than three faces.
+    TooFewFaces {
+        /// The number asked for.
+        faces: usize,
     },
     /// The solver stopped without an answer (iteration limit, numerical trouble).
     Solver {
@@ -158,16 +146,18 @@ impl std::fmt::Display for ForceError {
         match self {
             Self::NoStanceFeet => write!(f, "a force distribution needs at least one stance foot"),
             Self::NotFinite { what } => write!(f, "{what} must be finite"),
-            Self::InvalidContact { name, value } => write!(
-                f,
-                "{name} is out of range, got {value} (mu ≥ 0, 0 ≤ normal_min < normal_max, faces ≥ 3)"
-            ),
+            Self::TooFewFaces { faces } => {
+                write!(f, "a friction pyramid needs at least 3 faces, got {faces}")
+            }
             Self::Solver { status } => write!(f, "the conic solver stopped with status {status}"),
         }
     }
 }
 
 impl std::error::Error for ForceError {}
+
+/// The ground's normal in W, into the ground.
+const GROUND_NORMAL: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
 /// The relative slack below which a constraint counts as binding.
 const BINDING_TOLERANCE: f64 = 1e-6;
@@ -286,32 +276,10 @@ fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
     }
     finite("force".into(), all_finite(problem.force.iter()))?;
     finite("moment".into(), all_finite(problem.moment.iter()))?;
-    let c = problem.contact;
-    if !(c.mu >= 0.0 && c.mu.is_finite()) {
-        return Err(ForceError::InvalidContact {
-            name: "mu",
-            value: c.mu,
-        });
-    }
-    if !(c.normal_min >= 0.0 && c.normal_min.is_finite()) {
-        return Err(ForceError::InvalidContact {
-            name: "normal_min",
-            value: c.normal_min,
-        });
-    }
-    if !(c.normal_max > c.normal_min) {
-        return Err(ForceError::InvalidContact {
-            name: "normal_max",
-            value: c.normal_max,
-        });
-    }
     if let ConeModel::Pyramid(faces) = cone
         && faces < 3
     {
-        return Err(ForceError::InvalidContact {
-            name: "faces",
-            value: faces as f64,
-        });
+        return Err(ForceError::TooFewFaces { faces });
     }
     Ok(())
 }
@@ -346,16 +314,16 @@ fn binding(problem: &ForceProblem, forces: &[Vector3<f64>]) -> Vec<Binding> {
                 });
             }
         }
-        let normal = -f.z;
-        let scale = 1.0 + normal.abs();
-        if normal - c.normal_min <= BINDING_TOLERANCE * scale {
-            add(Constraint::NormalMin);
-        }
-        if c.normal_max.is_finite() && c.normal_max - normal <= BINDING_TOLERANCE * scale {
-            add(Constraint::NormalMax);
-        }
-        if c.mu * normal - f.xy().norm() <= BINDING_TOLERANCE * scale {
-            add(Constraint::Friction);
+        let margin = c.margin(f, &GROUND_NORMAL);
+        let tolerance = BINDING_TOLERANCE * (1.0 + c.normal_force(f, &GROUND_NORMAL).abs());
+        for (slack, constraint) in [
+            (margin.normal_min, Constraint::NormalMin),
+            (margin.normal_max, Constraint::NormalMax),
+            (margin.friction, Constraint::Friction),
+        ] {
+            if slack <= tolerance {
+                add(constraint);
+            }
         }
     }
     found
@@ -466,20 +434,15 @@ impl Program {
                 );
                 self.row(&[(at(0), m[0]), (at(1), m[1]), (at(2), m[2])], limit + bias);
             }
-            // f_n = −F_z ≥ f_min  ⇔  F_z ≤ −f_min;  f_n ≤ f_max  ⇔  −F_z ≤ f_max.
-            self.row(&[(at(2), 1.0)], -c.normal_min);
-            if c.normal_max.is_finite() {
-                self.row(&[(at(2), -1.0)], c.normal_max);
+            let n = GROUND_NORMAL;
+            // f_n = −n·F ≥ f_min  ⇔  n·F ≤ −f_min;  f_n ≤ f_max  ⇔  −n·F ≤ f_max.
+            for (a, b) in [(n, -c.normal_min()), (-n, c.normal_max())] {
+                self.row(&[(at(0), a.x), (at(1), a.y), (at(2), a.z)], b);
             }
             if let ConeModel::Pyramid(faces) = cone {
-                let mu = c.mu * (core::f64::consts::PI / faces as f64).cos();
                 for face in 0..faces {
-                    let angle = 2.0 * core::f64::consts::PI * face as f64 / faces as f64;
-                    // t·F_t ≤ μ' f_n = −μ' F_z.
-                    self.row(
-                        &[(at(0), angle.cos()), (at(1), angle.sin()), (at(2), mu)],
-                        0.0,
-                    );
+                    let a = c.pyramid_face(&n, face, faces);
+                    self.row(&[(at(0), a.x), (at(1), a.y), (at(2), a.z)], 0.0);
                 }
             }
         }
@@ -489,7 +452,7 @@ impl Program {
 
     /// `(μ f_n, F_x, F_y)` in the second-order cone, per foot.
     fn friction_cones(&mut self, problem: &ForceProblem) {
-        let mu = problem.contact.mu;
+        let mu = problem.contact.mu();
         for i in 0..problem.feet.len() {
             // s = b − A x: s0 = −μ F_z, s1 = F_x, s2 = F_y.
             self.row(&[(3 * i + 2, mu)], 0.0);
@@ -551,7 +514,8 @@ impl Program {
 /// foot's `b_i` is its leg's gravity torque under the pose and `M_i = (R_WB R_BH,i J_i)ᵀ`.
 ///
 /// # Errors
-/// [`LegError::NonFinitePose`] for a pose that is not finite.
+/// [`LegError::NonFinitePose`] for a pose that is not finite; the contact errors of
+/// [`FrictionCone::new`] for a quadruped whose `normal_max` is infinite.
 pub fn stance_problem(
     quad: &Quadruped<f64>,
     pose: &BodyPose<f64>,
@@ -590,11 +554,7 @@ pub fn stance_problem(
     }
     Ok(ForceProblem {
         feet,
-        contact: Contact {
-            mu: params.mu,
-            normal_min: params.normal_min,
-            normal_max: params.normal_max,
-        },
+        contact: FrictionCone::new(params.mu, params.normal_min, params.normal_max)?,
         force: params.gravity * mass + load,
         moment: Vector3::zeros(),
     })

@@ -3,9 +3,10 @@
 //! the exact cone and of the inscribed pyramid, the normal-force and torque limits, and the
 //! load margin they give.
 
+use leg_dynamics::FrictionCone;
 use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use leg_sim::forces::{
-    ConeModel, Constraint, Contact, ForceError, ForceProblem, StanceFoot, distribute, load_margin,
+    ConeModel, Constraint, ForceError, ForceProblem, StanceFoot, distribute, load_margin,
 };
 
 const WEIGHT: f64 = 13.0 * 9.81;
@@ -21,12 +22,8 @@ fn foot(i: usize, position: Vector3<f64>) -> StanceFoot {
     }
 }
 
-fn contact(mu: f64, normal_max: f64) -> Contact {
-    Contact {
-        mu,
-        normal_min: 1.0,
-        normal_max,
-    }
+fn contact(mu: f64, normal_max: f64) -> FrictionCone<f64> {
+    FrictionCone::new(mu, 1.0, normal_max).unwrap()
 }
 
 /// Four feet at the corners of a square, at depth `depth` below the centre of mass.
@@ -38,7 +35,7 @@ fn square(depth: f64) -> Vec<StanceFoot> {
         .collect()
 }
 
-fn problem(feet: Vec<StanceFoot>, contact: Contact, force: Vector3<f64>) -> ForceProblem {
+fn problem(feet: Vec<StanceFoot>, contact: FrictionCone<f64>, force: Vector3<f64>) -> ForceProblem {
     ForceProblem {
         feet,
         contact,
@@ -105,7 +102,7 @@ fn with_no_limit_active_the_solution_is_the_least_norm_one_of_equilibrium() {
     }
     let p = ForceProblem {
         feet,
-        contact: contact(2.0, f64::INFINITY),
+        contact: contact(2.0, 1e6),
         force: Vector3::new(3.0, -2.0, WEIGHT),
         moment: Vector3::new(0.5, -0.8, 0.3),
     };
@@ -251,25 +248,10 @@ fn bad_problems_are_errors_that_name_what_is_wrong() {
     p.feet[2].position.y = f64::NAN;
     let err = distribute(&p, ConeModel::Exact).unwrap_err();
     assert!(err.to_string().contains("feet[2].position"), "{err}");
-    let mut p = good.clone();
-    p.contact.mu = -0.1;
-    assert!(matches!(
-        distribute(&p, ConeModel::Exact),
-        Err(ForceError::InvalidContact { name: "mu", .. })
-    ));
-    let mut p = good.clone();
-    p.contact.normal_max = 0.5;
-    assert!(matches!(
-        distribute(&p, ConeModel::Exact),
-        Err(ForceError::InvalidContact {
-            name: "normal_max",
-            ..
-        })
-    ));
-    assert!(matches!(
+    assert_eq!(
         distribute(&good, ConeModel::Pyramid(2)),
-        Err(ForceError::InvalidContact { name: "faces", .. })
-    ));
+        Err(ForceError::TooFewFaces { faces: 2 })
+    );
 }
 
 /// The preset quadruped: stance IK of feet fixed at the nominal stance of the level body
