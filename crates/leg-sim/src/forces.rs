@@ -559,3 +559,94 @@ pub fn stance_problem(
         moment: Vector3::zeros(),
     })
 }
+
+/// A quadruped's force distribution on feet at given places: the stance's angles, the
+/// problem, and its solution per leg.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StanceForces {
+    /// The legs' angles from stance inverse kinematics (rad, [`LegId::ALL`] order).
+    pub q: [Vector3<f64>; 4],
+    /// Which feet stand.
+    pub stance: [bool; 4],
+    /// The problem solved (its feet: the stance feet in order).
+    pub problem: ForceProblem,
+    /// Its solution.
+    pub distribution: Distribution,
+}
+
+impl StanceForces {
+    /// Per leg, the ground's force on its foot (N, W): zero for a swing foot or when
+    /// infeasible.
+    pub fn forces(&self) -> [Vector3<f64>; 4] {
+        self.per_leg(&self.distribution.forces)
+    }
+
+    /// Per leg, the joint torques (N m): zero for a swing leg or when infeasible.
+    pub fn torques(&self) -> [Vector3<f64>; 4] {
+        self.per_leg(&self.distribution.torques)
+    }
+
+    fn per_leg(&self, values: &[Vector3<f64>]) -> [Vector3<f64>; 4] {
+        let mut out = [Vector3::zeros(); 4];
+        let stance_legs = out.iter_mut().zip(self.stance).filter(|(_, on)| *on);
+        for ((slot, _), value) in stance_legs.zip(values) {
+            *slot = *value;
+        }
+        out
+    }
+}
+
+/// Why a stance's forces could not be computed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StanceError {
+    /// Stance inverse kinematics failed (naming the leg and joint) or the pose is not
+    /// finite.
+    Leg(LegError),
+    /// The force problem could not be posed or solved.
+    Force(ForceError),
+}
+
+impl std::fmt::Display for StanceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Leg(e) => e.fmt(f),
+            Self::Force(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for StanceError {}
+
+/// The force distribution of `quad` standing with its body at `pose` on the feet `feet`
+/// (m, W, [`LegId::ALL`] order; a swing foot's entry places its leg), `stance[i]` whether
+/// foot i is on the ground, with an extra force `load` (N, W) at the centre of mass:
+/// stance inverse kinematics (the preset's knee branch), [`stance_problem`], [`distribute`].
+///
+/// # Errors
+/// [`StanceError::Leg`] when a foot is out of reach or beyond a joint limit;
+/// [`StanceError::Force`] as [`distribute`].
+pub fn distribute_stance(
+    quad: &Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    feet: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+    cone: ConeModel,
+) -> Result<StanceForces, StanceError> {
+    let q = quad
+        .stance_ik(pose, feet, leg_dynamics::KneeBend::Positive)
+        .map_err(StanceError::Leg)?;
+    if !load.iter().all(|x| x.is_finite()) {
+        return Err(StanceError::Force(ForceError::NotFinite {
+            what: "load".into(),
+        }));
+    }
+    let problem = stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
+    let distribution = distribute(&problem, cone).map_err(StanceError::Force)?;
+    Ok(StanceForces {
+        q,
+        stance,
+        problem,
+        distribution,
+    })
+}

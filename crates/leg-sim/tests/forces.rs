@@ -314,3 +314,50 @@ fn a_tripod_needs_the_body_over_its_support_triangle() {
         assert!((0..3).all(|j| u[j].abs() <= limit[j] + 1e-9), "{u}");
     }
 }
+
+#[test]
+fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
+    use leg_dynamics::{BodyPose, Quadruped};
+    use leg_sim::forces::{StanceError, distribute_stance};
+    let quad = Quadruped::preset().unwrap();
+    let feet = quad.nominal_feet(&BodyPose::level(Vector3::new(0.0, 0.0, -0.11)));
+    let pose = BodyPose::level(Vector3::new(0.03, 0.03, -0.11));
+    let stance = [true, true, true, false];
+    let s = distribute_stance(
+        &quad,
+        &pose,
+        &feet,
+        stance,
+        Vector3::zeros(),
+        ConeModel::Exact,
+    )
+    .unwrap();
+    assert!(s.distribution.feasible);
+    let per_leg = s.forces();
+    assert_eq!(per_leg[3], Vector3::zeros());
+    assert_eq!(&per_leg[..3], &s.distribution.forces[..]);
+    assert_eq!(
+        s.problem.feet.iter().map(|f| f.name).collect::<Vec<_>>(),
+        ["FR", "FL", "HR"]
+    );
+    assert_eq!(s.torques()[3], Vector3::zeros());
+    // A foot out of reach names its leg.
+    let mut far = feet;
+    far[1].y -= 0.5;
+    let err = distribute_stance(
+        &quad,
+        &pose,
+        &far,
+        stance,
+        Vector3::zeros(),
+        ConeModel::Exact,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            StanceError::Leg(leg_dynamics::LegError::StanceIk { leg: "FL", .. })
+        ),
+        "{err}"
+    );
+}
