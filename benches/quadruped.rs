@@ -1,14 +1,58 @@
-//! Criterion benchmarks of the quadruped's statics: force distribution over four stance
-//! feet (exact cone and pyramid) and the load margin, on the preset standing level.
+//! Criterion benchmarks of the quadruped: inverse kinematics and the force polytope of one
+//! leg, force distribution over four stance feet (exact cone and pyramid) and the load
+//! margin, and the kinematic and static workspaces over grids of body positions.
 //!
 //! `cargo bench -p quadleg-benches --bench quadruped`; results in BENCHMARKS.md.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use indicatif::ProgressBar;
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, KneeBend, Quadruped};
 use leg_sim::forces::{ConeModel, distribute, load_margin, stance_problem};
+use leg_sim::workspace::kinematic::robot_workspace;
+use leg_sim::workspace::statics::static_workspace;
+use leg_sim::workspace::{Grid, nominal_pose};
+
+fn leg(c: &mut Criterion) {
+    let quad = Quadruped::<f64>::preset().expect("the preset is valid");
+    let leg = quad.leg();
+    let q = Vector3::new(0.1, -0.2, 1.4);
+    let foot = leg.forward_kinematics(&q);
+    let limit = leg.params().torque_limit;
+    let mut group = c.benchmark_group("quadruped_leg");
+    group.bench_function("inverse_kinematics", |b| {
+        b.iter(|| leg.inverse_kinematics(black_box(&foot), KneeBend::Positive))
+    });
+    group.bench_function("force_polytope", |b| {
+        b.iter(|| leg.force_polytope(black_box(&q), &limit))
+    });
+    group.bench_function("static_torque", |b| {
+        b.iter(|| leg.static_torque(black_box(&q), &Vector3::new(1.0, 2.0, -40.0)))
+    });
+    group.finish();
+}
+
+fn workspaces(c: &mut Criterion) {
+    let quad = Quadruped::<f64>::preset().expect("the preset is valid");
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    let hidden = ProgressBar::hidden();
+    let mut group = c.benchmark_group("workspace");
+    group.sample_size(10);
+    let grid = Grid::new([-0.15, -0.15, -0.26], [0.15, 0.15, 0.02], [100, 100, 100])
+        .expect("a valid grid");
+    group.bench_function("robot_kinematic_1e6_poses", |b| {
+        b.iter(|| robot_workspace(&quad, &feet, black_box(&grid), &[0.0], &hidden))
+    });
+    let grid =
+        Grid::new([-0.06, -0.06, -0.11], [0.06, 0.06, -0.11], [10, 10, 1]).expect("a valid grid");
+    group.bench_function("static_100_poses_exact", |b| {
+        b.iter(|| static_workspace(&quad, &feet, black_box(&grid), ConeModel::Exact, &hidden))
+    });
+    group.finish();
+}
 
 fn forces(c: &mut Criterion) {
     let quad = Quadruped::<f64>::preset().expect("the preset is valid");
@@ -40,5 +84,5 @@ fn forces(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, forces);
+criterion_group!(benches, leg, forces, workspaces);
 criterion_main!(benches);

@@ -172,6 +172,16 @@ const BINDING_TOLERANCE: f64 = 1e-6;
 pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distribution, ForceError> {
     check(problem, cone)?;
     let k = problem.feet.len();
+    if outside_support_polygon(problem) {
+        return Ok(Distribution {
+            feasible: false,
+            forces: vec![Vector3::zeros(); k],
+            torques: vec![Vector3::zeros(); k],
+            objective: f64::NAN,
+            binding: Vec::new(),
+            iterations: 0,
+        });
+    }
     let mut program = Program::new(problem, cone, Objective::LeastForces);
     let solution = program.solve()?;
     match solution.status {
@@ -219,6 +229,12 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
 /// As [`distribute`].
 pub fn load_margin(problem: &ForceProblem, cone: ConeModel) -> Result<LoadMargin, ForceError> {
     check(problem, cone)?;
+    if outside_support_polygon(problem) {
+        return Ok(LoadMargin {
+            factor: None,
+            binding: Vec::new(),
+        });
+    }
     let k = problem.feet.len();
     let mut program = Program::new(problem, cone, Objective::LargestLoad);
     let solution = program.solve()?;
@@ -282,6 +298,48 @@ fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
         return Err(ForceError::TooFewFaces { faces });
     }
     Ok(())
+}
+
+/// Whether no load can be held for geometric reasons alone, so that no program need be
+/// solved: at least three feet on one level plane, a purely vertical external force with
+/// no moment, and the centre of mass's projection strictly outside the feet's support
+/// polygon. The ground forces' centre of pressure lies in that polygon, and in equilibrium
+/// under a vertical force it is the centre of mass's projection.
+fn outside_support_polygon(problem: &ForceProblem) -> bool {
+    let feet = &problem.feet;
+    let scale = problem.force.norm();
+    let level = feet
+        .iter()
+        .all(|f| (f.position.z - feet[0].position.z).abs() <= 1e-12);
+    let vertical = problem.force.xy().norm() <= 1e-12 * scale
+        && problem.force.z > 0.0
+        && problem.moment.norm() == 0.0;
+    if feet.len() < 3 || !level || !vertical {
+        return false;
+    }
+    // The origin (the centre of mass's projection) is in the hull of the feet iff it is in
+    // a triangle of three of them (Carathéodory); strictly outside every one by a margin.
+    let points: Vec<_> = feet.iter().map(|f| f.position.xy()).collect();
+    let cross = |a: &leg_dynamics::nalgebra::Vector2<f64>,
+                 b: &leg_dynamics::nalgebra::Vector2<f64>| {
+        a.x * b.y - a.y * b.x
+    };
+    let tolerance = 1e-12;
+    let in_triangle = |i: usize, j: usize, k: usize| {
+        let (a, b, c) = (points[i], points[j], points[k]);
+        let area = cross(&(b - a), &(c - a));
+        if area.abs() <= tolerance {
+            return true; // degenerate: let the solver decide
+        }
+        let sign = area.signum();
+        // The origin against each edge, measured as a signed distance.
+        [(a, b), (b, c), (c, a)].iter().all(|(p, q)| {
+            let edge = q - p;
+            sign * cross(&edge, &(-p)) / edge.norm().max(f64::MIN_POSITIVE) >= -tolerance
+        })
+    };
+    let n = points.len();
+    !(0..n).any(|i| (i + 1..n).any(|j| (j + 1..n).any(|k| in_triangle(i, j, k))))
 }
 
 fn all_finite<'a>(mut values: impl Iterator<Item = &'a f64>) -> bool {

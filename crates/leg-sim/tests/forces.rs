@@ -361,3 +361,53 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
         "{err}"
     );
 }
+
+#[test]
+fn the_support_polygon_shortcut_agrees_with_the_solver() {
+    // A vanishing moment makes the solver decide; without it, a centre of mass outside the
+    // support polygon is answered without solving. Both must agree, on tripods and squares
+    // shifted every way.
+    let mut disagreements = Vec::new();
+    let mut outside = 0;
+    for shift_x in [-0.3, -0.15, -0.05, 0.0, 0.07, 0.16, 0.25] {
+        for shift_y in [-0.25, -0.1, 0.03, 0.12, 0.3] {
+            for lifted in [None, Some(0), Some(3)] {
+                let mut feet = square(0.11);
+                for f in &mut feet {
+                    f.position.x += shift_x;
+                    f.position.y += shift_y;
+                }
+                if let Some(i) = lifted {
+                    feet.remove(i);
+                }
+                let p = problem(feet, contact(0.5, 100.0), Vector3::new(0.0, 0.0, WEIGHT));
+                let mut solved = p.clone();
+                solved.moment = Vector3::new(0.0, 0.0, 1e-200);
+                let (fast, slow) = (
+                    load_margin(&p, ConeModel::Exact).unwrap().factor,
+                    load_margin(&solved, ConeModel::Exact).unwrap().factor,
+                );
+                outside += usize::from(fast.is_none());
+                let agree = match (fast, slow) {
+                    (None, None) => true,
+                    (Some(a), Some(b)) => relative_eq(a, b),
+                    _ => false,
+                };
+                if !agree {
+                    disagreements.push((shift_x, shift_y, lifted, fast, slow));
+                }
+                let d = distribute(&p, ConeModel::Exact).unwrap();
+                assert_eq!(
+                    d.feasible,
+                    distribute(&solved, ConeModel::Exact).unwrap().feasible
+                );
+            }
+        }
+    }
+    assert!(disagreements.is_empty(), "{disagreements:?}");
+    assert!(outside > 20, "{outside}");
+}
+
+fn relative_eq(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-6 * b.abs().max(1.0)
+}
