@@ -243,11 +243,14 @@ impl<T: Real> Leg<T> {
             KneeBend::Negative => -s3_abs,
         };
         let q3 = s3.atan2(c3);
-        let knee_angle = (p.a3 * s3).atan2(p.a2 + p.a3 * c3);
+        // q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3), as one atan2 of the angle difference
+        // (mod 2π, which the limit check below wraps away).
+        let (knee_y, knee_x) = (p.a3 * s3, p.a2 + p.a3 * c3);
         let (lower, upper) = (p.joint_lower, p.joint_upper);
         // One yaw solution: q1 and the signed reach, checked against the limits.
         let solve = |q1: T, rho: T| -> Result<Vector3<T>, crate::LegError> {
-            let mut q = Vector3::new(q1, zeta.atan2(rho) - knee_angle, q3);
+            let q2 = (zeta * knee_x - rho * knee_y).atan2(rho * knee_x + zeta * knee_y);
+            let mut q = Vector3::new(q1, q2, q3);
             let limits = lower.iter().zip(upper.iter());
             for (joint, (angle, (&lo, &hi))) in q.iter_mut().zip(limits).enumerate() {
                 *angle = within_limits(*angle, lo, hi).map_err(|value| {
