@@ -2,6 +2,7 @@
 
 use std::fmt::Write as _;
 
+use super::workspace::{KinematicSummary, WorkspaceSummary, describe_cone};
 use crate::study::controllers::{Comparison, ComparisonTiming};
 use crate::study::montecarlo::{Distribution3, MonteCarloSummary};
 use crate::study::paper::{StudySummary, Timing};
@@ -122,6 +123,176 @@ pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -
             let _ = write!(md, " {:.1} |", cost.cost_ns);
         }
         md.push('\n');
+    }
+    md
+}
+
+/// A margin with its unit, or `–` for none (a requirement that could not be evaluated).
+fn margin(value: f64, unit: &str) -> String {
+    if value.is_nan() {
+        "–".into()
+    } else {
+        format!("{value:.4} {unit}")
+    }
+}
+
+/// `a × b × c points over x [lo, hi], y [lo, hi], z [lo, hi] m`, one-point axes as their value.
+fn grid(g: &crate::workspace::Grid) -> String {
+    let counts: Vec<String> = g
+        .counts
+        .iter()
+        .filter(|n| **n > 1)
+        .map(ToString::to_string)
+        .collect();
+    let counts = if counts.is_empty() {
+        "1".to_string()
+    } else {
+        counts.join(" × ")
+    };
+    let axes: Vec<String> = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            if g.counts[k] > 1 {
+                format!("{name} ∈ [{:.3}, {:.3}]", g.lower[k], g.upper[k])
+            } else {
+                format!("{name} = {:.3}", 0.5 * (g.lower[k] + g.upper[k]))
+            }
+        })
+        .collect();
+    format!("{counts} points, {} m", axes.join(", "))
+}
+
+fn percent(share: f64) -> String {
+    format!("{:.1} %", 100.0 * share)
+}
+
+/// One row per yaw of `w`, named `name` (with the yaw when `with_yaw`).
+fn kinematic_rows(md: &mut String, name: &str, with_yaw: bool, w: &KinematicSummary) {
+    for y in &w.yaws {
+        let name = if with_yaw {
+            format!("{name}, yaw {}°", y.yaw_deg)
+        } else {
+            name.to_string()
+        };
+        let encloses = if y.touches_boundary {
+            "no: a lower bound"
+        } else {
+            "yes"
+        };
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {:.3e} | {} | {} | {encloses} |",
+            w.sampled, y.volume_m3, y.inside, y.frontier,
+        );
+    }
+}
+
+/// The `summary.md` of `leg-sim workspace`: Table 1's requirements, the actuator sizing, the
+/// Monte Carlo's pass shares, the workspaces' volumes and the static workspace's shares.
+pub fn workspace(s: &WorkspaceSummary) -> String {
+    let l = &s.limits;
+    let mut md = format!(
+        "# The quadruped's workspaces and Table 1's requirements\n\n\
+         The preset quadruped: torque limits {} N m, joint limits q1 ∈ [{:.0}°, {:.0}°], \
+         q2 ∈ [{:.0}°, {:.0}°], q3 ∈ [{:.0}°, {:.0}°], joint speeds up to {:.2} rad/s, μ = {}, \
+         normal force in [{}, {}] N.\n\n\
+         ## Table 1 as requirements (leg FR; the four are identical)\n\n\
+         | requirement | result | margin | where |\n|---|---|---:|---|\n",
+        per_joint(&l.torque_limit_nm),
+        l.joint_lower_deg[0],
+        l.joint_upper_deg[0],
+        l.joint_lower_deg[1],
+        l.joint_upper_deg[1],
+        l.joint_lower_deg[2],
+        l.joint_upper_deg[2],
+        l.joint_speed_limit_rad_s[0],
+        l.mu,
+        l.normal_min_n,
+        l.normal_max_n,
+    );
+    let report = &s.requirements;
+    for r in &report.requirements {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            r.name,
+            if r.pass { "pass" } else { "fail" },
+            margin(r.margin, r.unit),
+            r.detail
+        );
+    }
+    let _ = write!(
+        md,
+        "\nAll requirements: {} ({} foot positions checked).\n\n\
+         ## Actuator sizing\n\n\
+         The largest torque each joint needs over the displacement box under Table 1's loads, \
+         against its limit; the 95th percentile over the Monte Carlo's designs.\n\n\
+         | joint | needed (N m) | limit (N m) | share of the limit | Monte Carlo p95 (N m) |\n\
+         |---|---:|---:|---:|---:|\n",
+        if report.pass() { "pass" } else { "fail" },
+        report.points
+    );
+    for j in 0..3 {
+        let _ = writeln!(
+            md,
+            "| q{} | {:.2} | {} | {} | {:.2} |",
+            j + 1,
+            report.sizing[j],
+            report.torque_limit[j],
+            percent(report.sizing[j] / report.torque_limit[j]),
+            s.monte_carlo.sizing_p95[j]
+        );
+    }
+    let mc = &s.monte_carlo;
+    let _ = write!(
+        md,
+        "\n## Monte Carlo over Table 1's ± 10 %\n\n\
+         {} designs (seed {}) within ± 10 % of the leg's lengths, thickness and masses and of \
+         each load: {} pass every requirement.\n\n\
+         | requirement | designs passing |\n|---|---:|\n",
+        mc.samples,
+        mc.seed,
+        percent(mc.pass_share)
+    );
+    for (name, share) in &mc.per_requirement {
+        let _ = writeln!(md, "| {name} | {} |", percent(*share));
+    }
+    let _ = write!(
+        md,
+        "\n## Kinematic workspaces\n\n\
+         Robot: {}; leg: {}.\n\n\
+         | workspace | sampled | volume (m³) | samples inside | frontier samples | grid encloses it |\n\
+         |---|---|---:|---:|---:|---|\n",
+        grid(&s.robot.grid),
+        grid(&s.leg.grid)
+    );
+    kinematic_rows(&mut md, "robot", true, &s.robot);
+    kinematic_rows(&mut md, "leg FR", false, &s.leg);
+    let st = &s.statics;
+    let _ = write!(
+        md,
+        "\n## Static workspace\n\n\
+         Level body over {}, feet fixed at the nominal stance, {} friction cone: {} of the \
+         positions are reachable. Inside: the stance can hold at least the robot's weight \
+         (load margin ≥ 1).\n\n\
+         | stance | inside | grid encloses it |\n|---|---:|---|\n",
+        grid(&st.grid),
+        describe_cone(s.settings.cone),
+        percent(st.reachable_share)
+    );
+    for stance in &st.stances {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            stance.stance,
+            percent(stance.inside_share),
+            if stance.touches_boundary {
+                "no: a lower bound"
+            } else {
+                "yes"
+            }
+        );
     }
     md
 }

@@ -1,4 +1,5 @@
-//! Writing results: CSV ([`csv`]), JSON (serde) and Markdown ([`markdown`]).
+//! Writing results: CSV ([`csv`]), JSON (serde) and Markdown ([`markdown`]); the files of
+//! `leg-sim workspace` and the grids it samples in [`workspace`].
 //!
 //! Results and measured times go to separate files: `summary.json` and `controllers.json`
 //! hold only results, the same bit for bit on every run, and `timing.json` and
@@ -11,6 +12,7 @@
 
 pub mod csv;
 pub mod markdown;
+pub mod workspace;
 
 use core::fmt;
 use std::fs;
@@ -19,6 +21,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 pub use self::csv::{write_step_csv, write_trajectory_csv};
+pub use self::workspace::write_workspace;
 use crate::study::controllers::{Comparison, ComparisonTiming};
 use crate::study::montecarlo::MonteCarlo;
 use crate::study::paper::{Study, Timing};
