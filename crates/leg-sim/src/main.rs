@@ -3,14 +3,17 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
-use leg_dynamics::Leg;
+use clap::{Parser, Subcommand, ValueEnum};
 use leg_dynamics::control::PdGains;
+use leg_dynamics::{Leg, Quadruped};
+use leg_sim::forces::ConeModel;
+use leg_sim::output::workspace::{self as ws_out, Settings, WorkspaceRun, WorkspaceSummary};
 use leg_sim::output::{self, markdown};
 use leg_sim::scenario::Scenario;
 use leg_sim::study::controllers::compare_controllers;
 use leg_sim::study::montecarlo::{self, Spread};
 use leg_sim::study::paper::measure_forward_dynamics;
+use leg_sim::workspace::{self, kinematic, requirements, statics};
 use leg_sim::{LoopConfig, paper_study};
 
 /// Simulate a quadruped robot's 3-joint leg under joint control, and reproduce the study of
@@ -20,7 +23,7 @@ use leg_sim::{LoopConfig, paper_study};
     name = "leg-sim",
     version,
     about,
-    after_help = "Examples:\n  leg-sim reproduce --out out/study\n  leg-sim simulate scenarios/paper_manoeuvre2_step1.toml --out run.csv\n  leg-sim montecarlo --samples 1000 --seed 2007 --out out/mc\n\nExit codes: 0 done, 1 a run that failed (diverged, or a file that could not be written), 2 bad input.\n\nAngles are in degrees in files people write (scenarios, waypoint CSVs, outputs) and radians in the library."
+    after_help = "Examples:\n  leg-sim reproduce --out out/study\n  leg-sim simulate scenarios/paper_manoeuvre2_step1.toml --out run.csv\n  leg-sim montecarlo --samples 1000 --seed 2007 --out out/mc\n  leg-sim workspace --out out/workspace\n  leg-sim workspace --points 61 --cone pyramid --faces 8 --out out/workspace-fine\n\nExit codes: 0 done, 1 a run that failed (diverged, or a file that could not be written), 2 bad input.\n\nAngles are in degrees in files people write (scenarios, waypoint CSVs, outputs) and radians in the library."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -74,6 +77,52 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The preset quadruped's workspaces and Table 1 as requirements (docs/model.md §19): the
+    /// robot's kinematic workspace (body positions in W, x, y in [-0.15, 0.15] m, z in
+    /// [-0.26, 0.02] m, at yaws -15, 0 and 15 deg), leg FR's (foot positions within 0.25 m of
+    /// the nominal foot in H), the static workspace (body x, y at the nominal height, feet at
+    /// the nominal stance, all four feet and each tripod), and Table 1's requirements with a
+    /// Monte Carlo over its ± 10 %. Writes workspace.json, robot_workspace.csv,
+    /// leg_workspace.csv, static_workspace.csv, requirements.csv and summary.md.
+    Workspace {
+        /// Points per axis of the robot's and the leg's workspace grids (at most 10^7 points
+        /// per grid).
+        #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u64).range(1..))]
+        points: u64,
+        /// Points per axis (x and y) of the static workspace's grid.
+        #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..))]
+        static_points: u64,
+        /// Designs drawn for the Table 1 Monte Carlo (at most 100 000).
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=montecarlo::MAX_SAMPLES as u64))]
+        samples: u64,
+        /// Seed of the Monte Carlo: the same seed gives the same designs.
+        #[arg(long, default_value_t = 2007)]
+        seed: u64,
+        /// The friction cone of the static workspace: the exact cone or an inscribed pyramid.
+        #[arg(long, value_enum, default_value_t = Cone::Exact)]
+        cone: Cone,
+        /// Faces of the pyramid (with --cone pyramid; default 8).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(3..=MAX_FACES))]
+        faces: Option<u64>,
+        /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// The most faces a friction pyramid may have.
+const MAX_FACES: u64 = 1024;
+
+/// The faces of the pyramid when `--faces` is not given.
+const DEFAULT_FACES: usize = 8;
+
+/// The friction cone's representation on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Cone {
+    /// The exact (second-order) cone.
+    Exact,
+    /// An inscribed pyramid of --faces faces.
+    Pyramid,
 }
 
 /// Why a command failed: bad input (exit 2) or a failure while running it (exit 1).
@@ -139,8 +188,110 @@ fn run(cli: Cli) -> Result<(), Failure> {
             print!("{}", markdown::monte_carlo(&mc.summary()));
             eprintln!("wrote {}", out.display());
         }
+        Command::Workspace {
+            points,
+            static_points,
+            samples,
+            seed,
+            cone,
+            faces,
+            out,
+        } => {
+            let settings = workspace_settings(points, static_points, samples, seed, cone, faces)?;
+            let run = run_workspace(settings, &out)?;
+            let summary = WorkspaceSummary::of(&run);
+            output::write_workspace(&out, &run, &summary).map_err(|e| Run(e.to_string()))?;
+            print!("{}", markdown::workspace(&summary));
+            eprintln!("wrote {}", out.display());
+        }
     }
     Ok(())
+}
+
+/// The checked settings of `workspace`.
+fn workspace_settings(
+    points: u64,
+    static_points: u64,
+    samples: u64,
+    seed: u64,
+    cone: Cone,
+    faces: Option<u64>,
+) -> Result<Settings, Failure> {
+    let size = |name: &str, n: u64| {
+        usize::try_from(n).map_err(|_| Failure::Input(format!("{name} {n} is too large")))
+    };
+    let cone = match (cone, faces) {
+        (Cone::Exact, Some(_)) => {
+            return Err(Failure::Input(
+                "--faces applies to --cone pyramid only".into(),
+            ));
+        }
+        (Cone::Exact, None) => ConeModel::Exact,
+        (Cone::Pyramid, faces) => {
+            ConeModel::Pyramid(faces.map_or(Ok(DEFAULT_FACES), |f| size("--faces", f))?)
+        }
+    };
+    Ok(Settings {
+        points: size("--points", points)?,
+        static_points: size("--static-points", static_points)?,
+        samples: size("--samples", samples)?,
+        seed,
+        cone,
+    })
+}
+
+/// Runs `workspace`'s analyses on the preset quadruped, once its grids and `out` are known
+/// to be good, with a progress bar for each.
+fn run_workspace(settings: Settings, out: &std::path::Path) -> Result<WorkspaceRun, Failure> {
+    use Failure::{Input, Run};
+    let quad = Quadruped::<f64>::preset().map_err(|e| Run(format!("the preset quadruped: {e}")))?;
+    let points = settings.points;
+    let robot_grid =
+        ws_out::robot_grid(points).map_err(|e| Input(format!("--points {points}: {e}")))?;
+    let leg_grid =
+        ws_out::leg_grid(&quad, points).map_err(|e| Input(format!("--points {points}: {e}")))?;
+    let static_points = settings.static_points;
+    let static_grid = ws_out::static_grid(&quad, static_points)
+        .map_err(|e| Input(format!("--static-points {static_points}: {e}")))?;
+    // A folder that cannot be written fails now, not after the analyses.
+    drop(output::Staging::new(out).map_err(|e| Run(e.to_string()))?);
+
+    let bar = |len: usize, message: &'static str| {
+        let bar = montecarlo::progress_bar(len);
+        bar.set_message(message);
+        bar
+    };
+    let yaws = ws_out::yaws();
+    let feet = quad.nominal_feet(&workspace::nominal_pose(&quad));
+    let progress = bar(robot_grid.len() * yaws.len(), "robot workspace");
+    let robot = kinematic::robot_workspace(&quad, &feet, &robot_grid, &yaws, &progress);
+    progress.finish();
+    let progress = bar(leg_grid.len(), "leg workspace");
+    let leg = kinematic::leg_workspace(&quad, ws_out::LEG, &leg_grid, &progress);
+    progress.finish();
+    let progress = bar(static_grid.len(), "static workspace");
+    let statics = statics::static_workspace(&quad, &feet, &static_grid, settings.cone, &progress);
+    progress.finish();
+    let report = requirements::check(&quad, [1.0; 3]);
+    let progress = bar(settings.samples, "Table 1 Monte Carlo");
+    let monte_carlo =
+        requirements::monte_carlo(quad.params(), settings.samples, settings.seed, &progress)
+            .map_err(|e| {
+                Run(format!(
+                    "the Table 1 Monte Carlo drew an invalid design: {e}"
+                ))
+            })?;
+    progress.finish();
+    Ok(WorkspaceRun {
+        settings,
+        params: *quad.params(),
+        requirements: report,
+        monte_carlo,
+        robot,
+        leg,
+        static_grid,
+        statics,
+    })
 }
 
 fn main() -> ExitCode {
