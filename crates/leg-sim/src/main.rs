@@ -85,12 +85,12 @@ enum Command {
     /// Monte Carlo over its ± 10 %. Writes workspace.json, robot_workspace.csv,
     /// leg_workspace.csv, static_workspace.csv, requirements.csv and summary.md.
     Workspace {
-        /// Points per axis of the robot's and the leg's workspace grids (at most 10^7 points
-        /// per grid).
-        #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Points per axis of the robot's and the leg's workspace grids (a grid has at most
+        /// 10^7 points: at most 215 per axis).
+        #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u64).range(1..=MAX_AXIS_POINTS))]
         points: u64,
-        /// Points per axis (x and y) of the static workspace's grid.
-        #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Points per axis (x and y) of the static workspace's grid (at most 3162).
+        #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=MAX_AXIS_POINTS))]
         static_points: u64,
         /// Designs drawn for the Table 1 Monte Carlo (at most 100 000).
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=montecarlo::MAX_SAMPLES as u64))]
@@ -109,6 +109,10 @@ enum Command {
         out: PathBuf,
     },
 }
+
+/// The most points per axis `--points` and `--static-points` take; whether the grid they
+/// make is small enough is `Grid::new`'s to say.
+const MAX_AXIS_POINTS: u64 = workspace::MAX_GRID_POINTS as u64;
 
 /// The most faces a friction pyramid may have.
 const MAX_FACES: u64 = 1024;
