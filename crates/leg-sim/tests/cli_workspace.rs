@@ -390,6 +390,17 @@ fn the_markdown_reports_every_part_of_the_summary() {
         assert!(md.contains(r.name), "{}", r.name);
         assert!(md.contains(&format!("| {} | 75.0 % |", r.name)));
     }
+    // A pipe in a detail (`|f_t| = …`) is escaped: every row has as many cells as its header.
+    assert!(md.contains("\\|f_t\\|"), "{md}");
+    let mut columns = None;
+    for line in md.lines() {
+        if line.starts_with('|') {
+            let cells = line.replace("\\|", "").matches('|').count();
+            assert_eq!(*columns.get_or_insert(cells), cells, "{line}");
+        } else {
+            columns = None;
+        }
+    }
     assert!(md.contains("4 designs (seed 11)"));
     assert!(md.contains("25.0 % pass every requirement"));
     assert!(md.contains("| robot, yaw -15° |"));

@@ -127,6 +127,11 @@ pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -
     md
 }
 
+/// `text` fit for a table cell: its pipes (`|f_t|`) escaped, so that they do not split it.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
 /// A margin with its unit, or `–` for none (a requirement that could not be evaluated).
 fn margin(value: f64, unit: &str) -> String {
     if value.is_nan() {
@@ -216,10 +221,10 @@ pub fn workspace(s: &WorkspaceSummary) -> String {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} |",
-            r.name,
+            cell(r.name),
             if r.pass { "pass" } else { "fail" },
             margin(r.margin, r.unit),
-            r.detail
+            cell(&r.detail)
         );
     }
     let _ = write!(
@@ -256,7 +261,7 @@ pub fn workspace(s: &WorkspaceSummary) -> String {
         percent(mc.pass_share)
     );
     for (name, share) in &mc.per_requirement {
-        let _ = writeln!(md, "| {name} | {} |", percent(*share));
+        let _ = writeln!(md, "| {} | {} |", cell(name), percent(*share));
     }
     let _ = write!(
         md,

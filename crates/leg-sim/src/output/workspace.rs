@@ -12,7 +12,7 @@
 //!   a `binding_<stance>` column (constraints joined with `;`) per stance set of
 //!   [`STANCES`];
 //! - `requirements.csv`: `name, pass, margin, unit, detail` per requirement;
-//! - `summary.md`: [`markdown::workspace`](super::markdown::workspace) of the summary.
+//! - `summary.md`: [`markdown::workspace`] of the summary.
 //!
 //! Numbers are written in Rust's shortest form that reads back to the same `f64`; a margin
 //! that does not exist (outside a workspace, a failed requirement, no load held) is an empty
