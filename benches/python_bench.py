@@ -3,7 +3,10 @@
     .venv/bin/python benches/python_bench.py
 
 Reports medians: the per-call cost of mass_matrix on one state, forward_dynamics on a batch
-of 10^6 states, and the same forward dynamics with Pinocchio's aba called in a Python loop.
+of 10^6 states, and the same forward dynamics with Pinocchio's aba called in a Python loop;
+for the quadruped, inverse kinematics (one point and a batch), the force polytope against
+pycapacity's on the same Jacobian, torque limits and gravity, and one force distribution over
+four feet against cvxpy on the same program.
 """
 
 import platform
@@ -59,6 +62,66 @@ def main():
     print(f"Pinocchio aba, Python loop, per state:       {pin_per_state * 1e9:8.0f} ns")
     print(f"Pinocchio loop over 10^6 states (scaled):     {pin_per_state * n * 1e3:8.1f} ms"
           f"  = {pin_per_state * n / batch:.0f}x the pyquadleg batch")
+    quadruped()
+
+
+def quadruped():
+    import pycapacity.robot as pycap
+
+    qp = ql.QuadrupedParams.preset()
+    quad = ql.Quadruped(qp)
+    leg = quad.leg
+    q = np.array([0.1, -0.2, 1.4])
+    foot = leg.forward_kinematics(q)
+    rng = np.random.default_rng(1)
+    feet = leg.forward_kinematics(np.column_stack([rng.uniform(-1.0, 1.0, 100_000), rng.uniform(-1.2, 1.2, 100_000),
+                                                   rng.uniform(0.3, 2.5, 100_000)]))
+    tau = np.array(qp.leg.torque_limit)
+    ik_one = median_seconds(lambda: leg.inverse_kinematics(foot), repeats=15, number=20_000)
+    ik_batch = median_seconds(lambda: leg.inverse_kinematics(feet), repeats=7)
+    ours = median_seconds(lambda: ql.force_polytope(leg, q, tau), repeats=15, number=5_000)
+    jacobian, bias = leg.jacobian(q), leg.gravity_torque(q)
+    theirs = median_seconds(lambda: pycap.force_polytope(jacobian, tau, -tau, bias), repeats=7, number=50)
+    print(f"inverse_kinematics, one point, per call:     {ik_one * 1e9:8.0f} ns")
+    print(f"inverse_kinematics, batch of 10^5, per point:{ik_batch / 1e5 * 1e9:8.0f} ns")
+    print(f"force_polytope, per call:                     {ours * 1e6:8.2f} us")
+    print(f"pycapacity force_polytope, per call:          {theirs * 1e6:8.2f} us  = {theirs / ours:.0f}x pyquadleg")
+    distribute = getattr(quad, "distribute_forces", None)
+    if distribute is None:
+        return
+    position, rpy = np.array([0.01, -0.01, -0.11]), np.array([0.05, 0.0, 0.1])
+    nominal = quad.nominal_feet(np.array([0.0, 0.0, -0.11]), np.zeros(3))
+    ours = median_seconds(lambda: distribute(position, rpy, nominal), repeats=7, number=200)
+    print(f"distribute_forces, four feet, exact cone:     {ours * 1e6:8.1f} us")
+    cvxpy_time = _cvxpy_distribution_time(distribute(position, rpy, nominal).problem)
+    if cvxpy_time is not None:
+        print(f"cvxpy (ECOS) on the same program:             {cvxpy_time * 1e6:8.1f} us  = {cvxpy_time / ours:.0f}x pyquadleg")
+
+
+def _cvxpy_distribution_time(problem):
+    """The same program solved by cvxpy with ECOS, None if cvxpy or ECOS is missing. Timed on
+    solve alone (the problem built once, as a parameterised program would be)."""
+    try:
+        import cvxpy as cp
+    except ImportError:
+        return None
+    if "ECOS" not in cp.installed_solvers():
+        return None
+    p = problem
+    k = len(p["positions"]) if isinstance(p, dict) else len(p.positions)
+    get = (lambda name: p[name]) if isinstance(p, dict) else (lambda name: getattr(p, name))
+    forces = cp.Variable((k, 3))
+    cons = [cp.sum(forces, axis=0) + get("force") == 0]
+    moment = sum(cp.hstack([r[1] * forces[i, 2] - r[2] * forces[i, 1], r[2] * forces[i, 0] - r[0] * forces[i, 2],
+                            r[0] * forces[i, 1] - r[1] * forces[i, 0]]) for i, r in enumerate(get("positions")))
+    cons.append(moment + get("moment") == 0)
+    for i in range(k):
+        u = get("torque_biases")[i] - get("torque_maps")[i] @ forces[i]
+        cons += [cp.abs(u) <= get("torque_limits")[i], -forces[i, 2] >= get("normal_min"),
+                 -forces[i, 2] <= get("normal_max"), cp.norm(forces[i, :2]) <= get("mu") * -forces[i, 2]]
+    program = cp.Problem(cp.Minimize(cp.sum_squares(forces)), cons)
+    program.solve(solver="ECOS")
+    return median_seconds(lambda: program.solve(solver="ECOS"), repeats=5, number=5)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 //!
 //! Simulation of the quadleg leg under control: a controller ticking at a fixed rate with
 //! zero-order hold, the plant (full or simplified model) integrated between ticks, and the
-//! paper's study (docs/model.md §13) end to end.
+//! paper's study (docs/model.md §13) end to end; and the quadruped's statics: its foot
+//! forces and workspaces (§18–§19).
 //!
 //! Layers, each importing only from those above it in this list:
 //!
@@ -15,7 +16,9 @@
 //! 3. **Scenarios**: [`scenario`] (TOML files into a checked, runnable [`scenario::Scenario`],
 //!    errors naming their key path).
 //! 4. **Studies**: [`study`] (the paper's, Monte Carlo, the controllers comparison), timed
-//!    with the one timer of [`timing`].
+//!    with the one timer of [`timing`]; [`workspace`] (the quadruped's kinematic and static
+//!    workspaces, Table 1's requirements and their Monte Carlo, on [`forces`] and the
+//!    study's leg sampler).
 //! 5. **Output**: [`output`] (CSV, JSON and Markdown files; results and times apart).
 //!
 //! The `leg-sim` binary parses its arguments, calls these and writes their output.
