@@ -65,11 +65,8 @@ impl<T: Real> Configuration<'_, T> {
         let d = self.mass_matrix();
         let g = self.gravity_torque();
         let [a0, a1, a2] = rows;
-        let through_d = [
-            a0 * d.m11 + a1 * d.m12 + a2 * d.m13,
-            a0 * d.m21 + a1 * d.m22 + a2 * d.m23,
-            a0 * d.m31 + a1 * d.m32 + a2 * d.m33,
-        ];
+        // D's yaw row and column are zero off the diagonal (D12 = D13 = 0).
+        let through_d = [a0 * d.m11, a1 * d.m22 + a2 * d.m23, a1 * d.m32 + a2 * d.m33];
         let left = [
             torque_limit.x - g.x.abs(),
             torque_limit.y - g.y.abs(),
