@@ -8,6 +8,7 @@
 mod args;
 mod arrays;
 mod errors;
+mod forces;
 mod interrupt;
 mod leg;
 mod params;
@@ -15,6 +16,7 @@ mod quadruped;
 mod simulation;
 mod statics;
 mod studies;
+mod workspace;
 
 use pyo3::prelude::*;
 
@@ -26,6 +28,11 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
     m.add_class::<statics::ForcePolytope>()?;
+    m.add_class::<forces::ForceDistribution>()?;
+    m.add_class::<workspace::Workspace>()?;
+    m.add_class::<workspace::StaticWorkspace>()?;
+    m.add_function(wrap_pyfunction!(workspace::table1_requirements_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace::table1_monte_carlo_raw, m)?)?;
     m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;

@@ -415,4 +415,139 @@ impl Quadruped {
             .map_err(|e| argument_error("feet", format_args!("cannot be reached: {e}")))?;
         four_out(py, q)
     }
+
+    /// The ground forces (N, W) that hold the robot with its body at the pose and its feet
+    /// at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
+    /// feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
+    /// mass beside the weight, of least Σ‖F‖² within every foot's torque limits, normal
+    /// force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
+    /// cone) or "pyramid" (the inscribed pyramid of `faces` faces). Angles from stance
+    /// inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
+    /// raises an ArgumentError naming `feet`, the leg and the joint.
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4)")]
+    #[allow(clippy::too_many_arguments)]
+    fn distribute_forces(
+        &self,
+        py: Python<'_>,
+        body_position: &Bound<'_, PyAny>,
+        body_rpy: &Bound<'_, PyAny>,
+        feet: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
+        load: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
+        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+    ) -> PyResult<crate::forces::ForceDistribution> {
+        let (pose, feet, load, cone) =
+            self.force_args(body_position, body_rpy, feet, load, cone, faces)?;
+        crate::forces::distribute(py, &self.inner, &pose, &feet, stance, load, cone)
+    }
+
+    /// The load margin of the stance (docs/model.md §18): the largest factor λ ≥ 0 by which
+    /// the weight plus `load` could grow and still be held, `(λ, binding)` with the
+    /// constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
+    /// be held (the centre of mass outside the support polygon, a normal-force floor that
+    /// cannot be met). Arguments as `distribute_forces`.
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4)")]
+    #[allow(clippy::too_many_arguments)]
+    fn load_margin(
+        &self,
+        py: Python<'_>,
+        body_position: &Bound<'_, PyAny>,
+        body_rpy: &Bound<'_, PyAny>,
+        feet: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
+        load: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
+        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+    ) -> PyResult<(Option<f64>, Vec<(String, String)>)> {
+        let (pose, feet, load, cone) =
+            self.force_args(body_position, body_rpy, feet, load, cone, faces)?;
+        crate::forces::margin(py, &self.inner, &pose, &feet, stance, load, cone)
+    }
+
+    /// The robot's kinematic workspace (Fig. 3, docs/model.md §19): the level body's
+    /// positions (m, W) on the grid from `lower` to `upper` with `counts` points per axis
+    /// (x fastest), at each yaw of `yaws` (rad), at which all four legs reach their feet,
+    /// fixed on the ground at the nominal stance of the nominal pose, within their joint
+    /// limits and clear of the platform and the ground.
+    #[pyo3(signature = (lower, upper, counts, yaws=None),
+           text_signature = "(self, lower, upper, counts, yaws=(0.0,))")]
+    fn kinematic_workspace(
+        &self,
+        py: Python<'_>,
+        lower: &Bound<'_, PyAny>,
+        upper: &Bound<'_, PyAny>,
+        counts: &Bound<'_, PyAny>,
+        yaws: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<crate::workspace::Workspace> {
+        let grid = crate::workspace::grid(lower, upper, counts)?;
+        let yaws = match yaws {
+            Some(y) => crate::workspace::yaws(y, &grid)?,
+            None => vec![0.0],
+        };
+        Ok(crate::workspace::robot(py, &self.inner, &grid, &yaws))
+    }
+
+    /// Leg `leg`'s kinematic workspace (docs/model.md §19): the foot positions (m, in the
+    /// leg's hip frame H) on the grid that it reaches within its joint limits, the body in
+    /// the nominal pose and the other feet at the nominal stance, clear of the platform, the
+    /// ground and the other feet, with a foot speed of 0.3 m/s and an acceleration of
+    /// 3 m/s² in every direction.
+    #[pyo3(signature = (lower, upper, counts, leg="FR"))]
+    fn leg_workspace(
+        &self,
+        py: Python<'_>,
+        lower: &Bound<'_, PyAny>,
+        upper: &Bound<'_, PyAny>,
+        counts: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+    ) -> PyResult<crate::workspace::Workspace> {
+        let grid = crate::workspace::grid(lower, upper, counts)?;
+        let leg = crate::workspace::leg_id(leg)?;
+        Ok(crate::workspace::leg(py, &self.inner, leg, &grid))
+    }
+
+    /// The static workspace (Fig. 4, docs/model.md §19): per level body position (m, W) on
+    /// the grid, the load margin of all four feet and of each tripod, the feet on the
+    /// ground at the nominal stance of the nominal pose. `cone` and `faces` as
+    /// `distribute_forces`.
+    #[pyo3(signature = (lower, upper, counts, cone="exact", faces=4))]
+    fn static_workspace(
+        &self,
+        py: Python<'_>,
+        lower: &Bound<'_, PyAny>,
+        upper: &Bound<'_, PyAny>,
+        counts: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
+        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+    ) -> PyResult<crate::workspace::StaticWorkspace> {
+        let grid = crate::workspace::grid(lower, upper, counts)?;
+        crate::workspace::static_ws(py, &self.inner, grid, cone, faces)
+    }
+}
+
+impl Quadruped {
+    /// The arguments shared by `distribute_forces` and `load_margin`, converted.
+    fn force_args(
+        &self,
+        body_position: &Bound<'_, PyAny>,
+        body_rpy: &Bound<'_, PyAny>,
+        feet: &Bound<'_, PyAny>,
+        load: Option<&Bound<'_, PyAny>>,
+        cone: &str,
+        faces: usize,
+    ) -> PyResult<(
+        BodyPose<f64>,
+        [Vector3<f64>; 4],
+        Vector3<f64>,
+        leg_sim::forces::ConeModel,
+    )> {
+        let pose = pose(body_position, body_rpy)?;
+        let feet = four_rows("feet", feet)?;
+        let load = load.map_or(Ok(Vector3::zeros()), |l| vector("load", l))?;
+        let cone = crate::forces::cone_model(cone, faces)?;
+        Ok((pose, feet, load, cone))
+    }
 }

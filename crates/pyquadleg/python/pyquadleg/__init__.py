@@ -19,14 +19,17 @@ result cannot be allocated. Long batches can be interrupted with Ctrl-C.
 import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
-from ._pyquadleg import ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, force_polytope
+from ._pyquadleg import (ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, StaticWorkspace,
+                         Workspace, force_polytope)
 from .simulation import SimulationResult, simulate
 from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
                     paper_study, paper_study_runs)
+from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table1_requirements
 
-__all__ = ["ArgumentError", "ArgumentTypeError", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "SimulationResult", "StepRun",
-           "compare_controllers", "controller_costs", "force_polytope", "forward_dynamics_timing", "monte_carlo", "paper_study",
-           "paper_study_runs", "simulate"]
+__all__ = ["ArgumentError", "ArgumentTypeError", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped",
+           "QuadrupedParams", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
+           "Workspace", "compare_controllers", "controller_costs", "force_polytope", "forward_dynamics_timing",
+           "monte_carlo", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements"]
 
 
 def _expose_fields() -> None:

@@ -1,0 +1,278 @@
+//! `Quadruped.distribute_forces`, `Quadruped.load_margin` and `ForceDistribution`: leg-sim's
+//! force distribution over the stance feet (docs/model.md §18) on numpy arrays, in W.
+
+use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{BodyPose, KneeBend, LegError};
+use leg_sim::forces::{self, ConeModel, ForceError, StanceError, StanceForces};
+use leg_sim::workspace::statics::describe;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::args::{described, flag, integer, text};
+use crate::arrays::{array_out, reserve, vector_row};
+use crate::errors::{argument_error, value_error};
+
+/// The most pyramid faces `faces` may ask for: far more than any linearisation needs, few
+/// enough that the program stays small.
+pub const MAX_FACES: usize = 1024;
+
+/// `cone`: a string; its value is read by [`cone_model`].
+pub fn cone<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
+    text("cone", obj)
+}
+
+/// `faces`: an integer; fewer than three is the core's to refuse.
+pub fn faces(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    integer("faces", obj, 0, MAX_FACES)
+}
+
+/// `stance`: four booleans, FR, FL, HR, HL.
+pub fn stance(obj: &Bound<'_, PyAny>) -> PyResult<[bool; 4]> {
+    let shape_error = || {
+        argument_error(
+            "stance",
+            format!(
+                "must be four booleans, one per leg (FR, FL, HR, HL), got {}",
+                described(obj)
+            ),
+        )
+    };
+    if obj.is_instance_of::<pyo3::types::PyString>() {
+        return Err(shape_error());
+    }
+    let items: Vec<Bound<'_, PyAny>> = obj
+        .try_iter()
+        .map_err(|_| shape_error())?
+        .collect::<PyResult<_>>()
+        .map_err(|_| shape_error())?;
+    let [a, b, c, d] = items.as_slice() else {
+        return Err(shape_error());
+    };
+    Ok([
+        flag("stance", a)?,
+        flag("stance", b)?,
+        flag("stance", c)?,
+        flag("stance", d)?,
+    ])
+}
+
+/// The friction model: `"exact"` (the second-order cone) or `"pyramid"` with `faces` faces.
+pub fn cone_model(name: &str, faces: usize) -> PyResult<ConeModel> {
+    match name {
+        "exact" => Ok(ConeModel::Exact),
+        "pyramid" => Ok(ConeModel::Pyramid(faces)),
+        _ => Err(argument_error(
+            "cone",
+            format!("is not valid (\"exact\" or \"pyramid\"), got {name:?}"),
+        )),
+    }
+}
+
+/// A core force error as an `ArgumentError` naming the argument it is about.
+pub fn force_error(e: &ForceError) -> PyErr {
+    match e {
+        ForceError::NoStanceFeet => argument_error("stance", format_args!("has no foot down: {e}")),
+        ForceError::TooFewFaces { .. } => argument_error("faces", format_args!("invalid: {e}")),
+        ForceError::NotFinite { what } if what == "load" => {
+            argument_error("load", "contains NaN or infinite values")
+        }
+        _ => value_error(e),
+    }
+}
+
+/// A stance error: stance inverse kinematics names `feet` (and, in its message, the leg and
+/// the joint); the rest as [`force_error`].
+fn stance_error(e: &StanceError) -> PyErr {
+    match e {
+        StanceError::Leg(e) => leg_stance_error(e),
+        StanceError::Force(e) => force_error(e),
+    }
+}
+
+fn leg_stance_error(e: &LegError) -> PyErr {
+    match e {
+        LegError::StanceIk { .. } => argument_error("feet", format_args!("cannot be reached: {e}")),
+        _ => value_error(e),
+    }
+}
+
+/// `"FR torque q2 +"` as `("FR", "torque q2 +")`.
+fn binding_pairs(binding: &[forces::Binding]) -> Vec<(String, String)> {
+    binding
+        .iter()
+        .map(|b| {
+            let text = describe(b);
+            match text.split_once(' ') {
+                Some((leg, what)) => (leg.to_owned(), what.to_owned()),
+                None => (b.name.to_owned(), text),
+            }
+        })
+        .collect()
+}
+
+/// The core's force distribution for a quadruped's stance (no GIL held).
+pub fn distribute(
+    py: Python<'_>,
+    quad: &leg_dynamics::Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    feet: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+    cone: ConeModel,
+) -> PyResult<ForceDistribution> {
+    let inner = py
+        .detach(|| forces::distribute_stance(quad, pose, feet, stance, load, cone))
+        .map_err(|e| stance_error(&e))?;
+    Ok(ForceDistribution { inner })
+}
+
+/// The load margin of a quadruped's stance: stance inverse kinematics (the preset's knee),
+/// the core's stance problem and its load margin (no GIL held). `(factor or None, binding)`.
+pub fn margin(
+    py: Python<'_>,
+    quad: &leg_dynamics::Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    feet: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+    cone: ConeModel,
+) -> PyResult<(Option<f64>, Vec<(String, String)>)> {
+    let margin = py.detach(|| {
+        let q = quad
+            .stance_ik(pose, feet, KneeBend::Positive)
+            .map_err(StanceError::Leg)?;
+        let problem =
+            forces::stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
+        forces::load_margin(&problem, cone).map_err(StanceError::Force)
+    });
+    let margin = margin.map_err(|e| stance_error(&e))?;
+    Ok((margin.factor, binding_pairs(&margin.binding)))
+}
+
+/// The ground forces that hold the quadruped on its stance feet with the least Σ‖F‖²
+/// (docs/model.md §18), made by `Quadruped.distribute_forces`. Forces in W (N, ground on
+/// foot, z toward the ground: a supporting force has F_z < 0), torques in N m, angles in rad;
+/// per-leg arrays are (4, 3) in the order FR, FL, HR, HL, zero rows for swing feet.
+#[pyclass(module = "pyquadleg._pyquadleg", frozen)]
+#[derive(Debug)]
+pub struct ForceDistribution {
+    inner: StanceForces,
+}
+
+fn four<'py>(py: Python<'py>, rows: [Vector3<f64>; 4]) -> PyResult<Bound<'py, PyAny>> {
+    array_out(
+        py,
+        rows.iter().flat_map(|v| vector_row(*v)).collect(),
+        3,
+        true,
+    )
+}
+
+#[pymethods]
+impl ForceDistribution {
+    /// Whether forces within every constraint exist.
+    #[getter]
+    fn feasible(&self) -> bool {
+        self.inner.distribution.feasible
+    }
+
+    /// The ground's force on each foot (N, W), (4, 3): zero for a swing foot, all zero when
+    /// infeasible.
+    #[getter]
+    fn forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        four(py, self.inner.forces())
+    }
+
+    /// Each leg's joint torques u = G − Jᵀ F_H (N m), (4, 3): zero for a swing leg, all zero
+    /// when infeasible.
+    #[getter]
+    fn torques<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        four(py, self.inner.torques())
+    }
+
+    /// The stance's joint angles from stance inverse kinematics (rad), (4, 3).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        four(py, self.inner.q)
+    }
+
+    /// Which feet stand, FR, FL, HR, HL.
+    #[getter]
+    fn stance(&self) -> (bool, bool, bool, bool) {
+        let [a, b, c, d] = self.inner.stance;
+        (a, b, c, d)
+    }
+
+    /// Σ‖F_i‖² (N²); NaN when infeasible.
+    #[getter]
+    fn objective(&self) -> f64 {
+        self.inner.distribution.objective
+    }
+
+    /// The constraints at their limits as `(leg, constraint)`, e.g. `("FR", "torque q2 +")`,
+    /// `("HL", "friction")`, `("FL", "normal force min")`: at the solution, or when
+    /// infeasible at the largest feasible scale of the load (the ones that stop it).
+    #[getter]
+    fn binding(&self) -> Vec<(String, String)> {
+        binding_pairs(&self.inner.distribution.binding)
+    }
+
+    /// Interior-point iterations of the solve.
+    #[getter]
+    fn iterations(&self) -> u32 {
+        self.inner.distribution.iterations
+    }
+
+    /// The program's data, to re-solve it: a dict with `legs` (the stance feet's names),
+    /// per stance foot `positions` (k, 3) relative to the centre of mass (m, W),
+    /// `torque_maps` (k, 3, 3) M_i and `torque_biases` (k, 3) b_i with u_i = b_i − M_i F_i
+    /// (m and N m), `torque_limits` (k, 3) (N m, inf for none); `force` (3,) and `moment`
+    /// (3,), the external wrench at the centre of mass, the weight included (N, N m, W), so
+    /// that Σ F_i + force = 0 and Σ r_i × F_i + moment = 0; `mu`, `normal_min` and
+    /// `normal_max` (N) of every foot's contact with the ground (normal (0, 0, 1) in W, into
+    /// the ground: f_n = −F_z).
+    #[getter]
+    fn problem<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.inner.problem;
+        let k = p.feet.len();
+        let mut positions = reserve("problem", k, 3)?;
+        let mut maps = reserve("problem", k, 9)?;
+        let mut biases = reserve("problem", k, 3)?;
+        let mut limits = reserve("problem", k, 3)?;
+        for foot in &p.feet {
+            positions.extend(vector_row(foot.position));
+            maps.extend(crate::arrays::matrix_row(foot.torque_map));
+            biases.extend(vector_row(foot.torque_bias));
+            limits.extend(vector_row(foot.torque_limit));
+        }
+        let out = PyDict::new(py);
+        let names: Vec<&str> = p.feet.iter().map(|f| f.name).collect();
+        out.set_item("legs", names)?;
+        out.set_item("positions", array_out(py, positions, 3, true)?)?;
+        out.set_item("torque_maps", array_out(py, maps, 9, true)?)?;
+        out.set_item("torque_biases", array_out(py, biases, 3, true)?)?;
+        out.set_item("torque_limits", array_out(py, limits, 3, true)?)?;
+        out.set_item(
+            "force",
+            array_out(py, vector_row(p.force).to_vec(), 3, false)?,
+        )?;
+        out.set_item(
+            "moment",
+            array_out(py, vector_row(p.moment).to_vec(), 3, false)?,
+        )?;
+        out.set_item("mu", p.contact.mu())?;
+        out.set_item("normal_min", p.contact.normal_min())?;
+        out.set_item("normal_max", p.contact.normal_max())?;
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        let d = &self.inner.distribution;
+        format!(
+            "ForceDistribution(feasible={}, objective={}, binding={:?})",
+            if d.feasible { "True" } else { "False" },
+            d.objective,
+            self.binding()
+        )
+    }
+}
