@@ -97,7 +97,7 @@ fn leg_stance_error(e: &LegError) -> PyErr {
 }
 
 /// `"FR torque q2 +"` as `("FR", "torque q2 +")`.
-fn binding_pairs(binding: &[forces::Binding]) -> Vec<(String, String)> {
+fn binding_pairs(binding: &[forces::Binding]) -> Bindings {
     binding
         .iter()
         .map(|b| {
@@ -126,6 +126,16 @@ pub fn distribute(
     Ok(ForceDistribution { inner })
 }
 
+/// The constraints at their limits, as `(leg, constraint)` pairs.
+pub type Bindings = Vec<(String, String)>;
+
+/// A load margin and its binding constraints: `(factor or None, binding)`.
+pub type Margin = (Option<f64>, Bindings);
+
+/// The arguments of a stance's forces: the body pose, the feet (W), the load (N, W) and the
+/// friction model.
+pub type StanceArgs = (BodyPose<f64>, [Vector3<f64>; 4], Vector3<f64>, ConeModel);
+
 /// The load margin of a quadruped's stance: stance inverse kinematics (the preset's knee),
 /// the core's stance problem and its load margin (no GIL held). `(factor or None, binding)`.
 pub fn margin(
@@ -136,7 +146,7 @@ pub fn margin(
     stance: [bool; 4],
     load: Vector3<f64>,
     cone: ConeModel,
-) -> PyResult<(Option<f64>, Vec<(String, String)>)> {
+) -> PyResult<Margin> {
     let margin = py.detach(|| {
         let q = quad
             .stance_ik(pose, feet, KneeBend::Positive)
@@ -213,7 +223,7 @@ impl ForceDistribution {
     /// `("HL", "friction")`, `("FL", "normal force min")`: at the solution, or when
     /// infeasible at the largest feasible scale of the load (the ones that stop it).
     #[getter]
-    fn binding(&self) -> Vec<(String, String)> {
+    fn binding(&self) -> Bindings {
         binding_pairs(&self.inner.distribution.binding)
     }
 

@@ -461,7 +461,7 @@ impl Quadruped {
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
         #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
-    ) -> PyResult<(Option<f64>, Vec<(String, String)>)> {
+    ) -> PyResult<crate::forces::Margin> {
         let (pose, feet, load, cone) =
             self.force_args(body_position, body_rpy, feet, load, cone, faces)?;
         crate::forces::margin(py, &self.inner, &pose, &feet, stance, load, cone)
@@ -538,12 +538,7 @@ impl Quadruped {
         load: Option<&Bound<'_, PyAny>>,
         cone: &str,
         faces: usize,
-    ) -> PyResult<(
-        BodyPose<f64>,
-        [Vector3<f64>; 4],
-        Vector3<f64>,
-        leg_sim::forces::ConeModel,
-    )> {
+    ) -> PyResult<crate::forces::StanceArgs> {
         let pose = pose(body_position, body_rpy)?;
         let feet = four_rows("feet", feet)?;
         let load = load.map_or(Ok(Vector3::zeros()), |l| vector("load", l))?;

@@ -1,4 +1,5 @@
-"""``python -m pyquadleg reproduce --out DIR``: the paper's study with its figures."""
+"""``python -m pyquadleg reproduce --out DIR``: the paper's study with its figures, and the
+quadruped's workspaces (Figs. 3 and 4), a force polytope and the actuator sizing."""
 
 from __future__ import annotations
 
@@ -7,15 +8,17 @@ import json
 import sys
 from pathlib import Path
 
-from ._pyquadleg import paper_study_raw
+from ._pyquadleg import QuadrupedParams, paper_study_raw
 from .study import StepRun, controller_costs
+from .workspace import table1_requirements
 
 
 def main(argv: "list[str] | None" = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pyquadleg", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
     reproduce = commands.add_parser(
-        "reproduce", help="the paper's study: Figs. 5-10, differences, summaries, and the controllers comparison")
+        "reproduce", help="the paper's study: Figs. 5-10, differences, summaries, the controllers comparison, "
+        "and the quadruped's Figs. 3-4, force polytope and actuator sizing")
     reproduce.add_argument("--out", type=Path, required=True, help="folder to write into (created if missing)")
     args = parser.parse_args(argv)
     try:
@@ -39,11 +42,18 @@ def main(argv: "list[str] | None" = None) -> int:
         (args.out / "controllers_timing.json").write_text(json.dumps(costs, indent=2) + "\n")
         plotting.plot_controllers(comparison, args.out / "controllers.png")
         paths.append(args.out / "controllers.png")
+        print("computing the quadruped's workspaces, static workspace and Table 1 ...", file=sys.stderr)
+        paths += plotting.write_quadruped_figures(args.out)
+        report = table1_requirements(QuadrupedParams.preset())
+        (args.out / "table1.json").write_text(json.dumps(
+            {"requirements": report.requirements, "sizing": report.sizing.tolist(),
+             "torque_limit": report.torque_limit.tolist(), "points": report.points, "passed": report.passed},
+            indent=2) + "\n")
     except OSError as e:
         print(f"pyquadleg: cannot write {args.out}: {e}", file=sys.stderr)
         return 2
     print(markdown)
-    print(f"wrote {len(paths)} figures, summary.json and summary.md to {args.out}", file=sys.stderr)
+    print(f"wrote {len(paths)} figures, summary.json, summary.md and table1.json to {args.out}", file=sys.stderr)
     return 0
 
 
