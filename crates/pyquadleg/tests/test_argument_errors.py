@@ -254,6 +254,11 @@ GOOD_SIM = dict(leg=LEG, q0=[0.0, 0.0, 1.5], q_des=[0.1, 0.0, 1.5], duration=0.0
 QUAD = ql.Quadruped(ql.QuadrupedParams.preset())
 STAND = {"body_position": [0.0, 0.0, -0.11], "body_rpy": Z}
 FEET = QUAD.nominal_feet(**STAND)
+JUNK_STANCE = [None, 1, "abcd", (True,) * 3, (True,) * 5, (True, True, True, None), (True, True, True, 2), (False,) * 4,
+               {}, object()]
+JUNK_COUNTS = [None, "abc", 3, (0, 1, 1), (1, 1), (1.5, 1, 1), (1, 1, -1), (1, 1, 2**70), (10**4, 10**4, 10**4), object()]
+JUNK_YAWS = [(), [np.nan], np.zeros((2, 2)), "abc", [1j], [None], object()]
+BOX = {"lower": [-0.01, -0.01, -0.12], "upper": [0.01, 0.01, -0.10], "counts": (2, 2, 2)}
 FUNCTIONS = {
     **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {a: Z for a in args}, {a: JUNK_ARRAY for a in args})
        for name, args in [("forward_kinematics", "q"), ("jacobian", "q"), ("mass_matrix", "q"),
@@ -280,6 +285,23 @@ FUNCTIONS = {
        for name, extra in [("nominal_feet", {}), ("feet_in_world", {"q": np.tile([0.0, 0.0, 1.5], (4, 1))}),
                            ("stance_ik", {"feet": FEET, "knee": "preset"})]},
     "gravity_in_hips": (lambda **kw: QUAD.gravity_in_hips(**kw), {"body_rpy": Z}, {"body_rpy": JUNK_ARRAY}),
+    **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw),
+              {**STAND, "feet": FEET, "stance": (True,) * 4, "load": Z, "cone": "exact", "faces": 4},
+              {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY, "feet": JUNK_ARRAY + [np.zeros((4, 2)), FEET + [0.3, 0, 0]],
+               "stance": JUNK_STANCE, "load": [a for a in JUNK_ARRAY if a is not None], "cone": JUNK_TEXT,
+               "faces": JUNK_INT + [1025]})
+       for name in ("distribute_forces", "load_margin")},
+    **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw), {**BOX, extra: value},
+              {"lower": JUNK_ARRAY, "upper": JUNK_ARRAY, "counts": JUNK_COUNTS, extra: junk})
+       for name, extra, value, junk in [("kinematic_workspace", "yaws", (0.0,), JUNK_YAWS),
+                                        ("leg_workspace", "leg", "FR", JUNK_TEXT + ["fr"]),
+                                        ("static_workspace", "cone", "exact", JUNK_TEXT)]},
+    "table1_requirements": (ql.table1_requirements, {"params": ql.QuadrupedParams.preset(), "load_scale": (1, 1, 1)},
+                            {"params": [None, 1, "p", LEG, QUAD, ql.LegParams(), object()],
+                             "load_scale": [a for a in JUNK_ARRAY if a is not None]}),
+    "table1_monte_carlo": (ql.table1_monte_carlo, {"params": ql.QuadrupedParams.preset(), "samples": 1, "seed": 1},
+                           {"params": [None, 1, "p", LEG, QUAD, object()], "samples": JUNK_INT + [0, 100_001],
+                            "seed": JUNK_INT + [2**64]}),
     "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "model": "full", "controller": "pd",
                                "internal_model": "full", "rate": 1000.0, "substeps": 2},
                  {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()], "q0": JUNK_ARRAY,
