@@ -48,7 +48,9 @@ def test_reproduce_writes_figures_that_are_not_blank(tmp_path):
     import matplotlib.image as mpimg
 
     assert main(["reproduce", "--out", str(tmp_path)]) == 0
-    names = [f"fig{n:02d}.png" for n in range(5, 11)] + ["difference.png", "controllers.png"]
+    names = [f"fig{n:02d}.png" for n in range(5, 11)] + ["difference.png", "controllers.png", "fig03_workspace.png",
+                                                         "fig04_static_workspace.png", "force_polytope.png",
+                                                         "actuator_sizing.png"]
     for name in names:
         image = mpimg.imread(tmp_path / name)
         assert image.shape[0] > 400 and image.shape[1] > 400, name
@@ -57,6 +59,8 @@ def test_reproduce_writes_figures_that_are_not_blank(tmp_path):
         assert len(np.unique(image[..., :3].reshape(-1, 3), axis=0)) > 50, name
     assert json.loads((tmp_path / "summary.json").read_text())["steps"][0]["manoeuvre"] == 1
     assert (tmp_path / "summary.md").read_text().startswith("# The paper's study")
+    table1 = json.loads((tmp_path / "table1.json").read_text())
+    assert len(table1["requirements"]) == 6 and len(table1["sizing"]) == 3
 
 
 def test_unwritable_output_is_exit_code_2(tmp_path, capsys):
