@@ -6,7 +6,7 @@ Reports medians: the per-call cost of mass_matrix on one state, forward_dynamics
 of 10^6 states, and the same forward dynamics with Pinocchio's aba called in a Python loop;
 for the quadruped, inverse kinematics (one point and a batch), the force polytope against
 pycapacity's on the same Jacobian, torque limits and gravity, and one force distribution over
-four feet against cvxpy on the same program.
+four feet against cvxpy (SCS) on the same program.
 """
 
 import platform
@@ -95,17 +95,16 @@ def quadruped():
     print(f"distribute_forces, four feet, exact cone:     {ours * 1e6:8.1f} us")
     cvxpy_time = _cvxpy_distribution_time(distribute(position, rpy, nominal).problem)
     if cvxpy_time is not None:
-        print(f"cvxpy (ECOS) on the same program:             {cvxpy_time * 1e6:8.1f} us  = {cvxpy_time / ours:.0f}x pyquadleg")
+        print(f"cvxpy (SCS) on the same program:              {cvxpy_time * 1e6:8.1f} us  = {cvxpy_time / ours:.0f}x pyquadleg")
 
 
 def _cvxpy_distribution_time(problem):
-    """The same program solved by cvxpy with ECOS, None if cvxpy or ECOS is missing. Timed on
-    solve alone (the problem built once, as a parameterised program would be)."""
+    """The same program solved by cvxpy with SCS (at its default accuracy), None if cvxpy is
+    missing. Timed on solve alone (the problem built once, as a parameterised program would
+    be)."""
     try:
         import cvxpy as cp
     except ImportError:
-        return None
-    if "ECOS" not in cp.installed_solvers():
         return None
     p = problem
     k = len(p["positions"]) if isinstance(p, dict) else len(p.positions)
@@ -120,8 +119,8 @@ def _cvxpy_distribution_time(problem):
         cons += [cp.abs(u) <= get("torque_limits")[i], -forces[i, 2] >= get("normal_min"),
                  -forces[i, 2] <= get("normal_max"), cp.norm(forces[i, :2]) <= get("mu") * -forces[i, 2]]
     program = cp.Problem(cp.Minimize(cp.sum_squares(forces)), cons)
-    program.solve(solver="ECOS")
-    return median_seconds(lambda: program.solve(solver="ECOS"), repeats=5, number=5)
+    program.solve(solver="SCS")
+    return median_seconds(lambda: program.solve(solver="SCS"), repeats=5, number=5)
 
 
 if __name__ == "__main__":

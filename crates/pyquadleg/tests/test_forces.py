@@ -15,10 +15,12 @@ import pytest
 
 import pyquadleg as ql
 
-cp = pytest.importorskip("cvxpy")
+# The test command installs cvxpy (the [test] extra); a missing reference is a failure, not
+# a skip.
+import cvxpy as cp  # noqa: E402
+
 SOLVER = "SCS"
-if SOLVER not in cp.installed_solvers():  # pragma: no cover - depends on the environment
-    pytest.skip(f"cvxpy has no {SOLVER}", allow_module_level=True)
+assert SOLVER in cp.installed_solvers(), f"cvxpy has no {SOLVER}: {cp.installed_solvers()}"
 
 QP = ql.QuadrupedParams.preset()
 QUAD = ql.Quadruped(QP)
