@@ -92,7 +92,8 @@ impl<T: Real> Quadruped<T> {
     }
 
     /// The least distance between adjacent feet (m) of the four feet `feet` (any one frame,
-    /// in [`LegId::ALL`] order), and the pair at that distance.
+    /// in [`LegId::ALL`] order), and the pair at that distance (the first in
+    /// [`ADJACENT_LEGS`] order among equals).
     pub fn adjacent_feet_distance(&self, feet: &[Vector3<T>; 4]) -> (T, (LegId, LegId)) {
         let distance = |(a, b): (LegId, LegId)| ((a.of(feet) - b.of(feet)).norm(), (a, b));
         let [first, rest @ ..] = ADJACENT_LEGS;

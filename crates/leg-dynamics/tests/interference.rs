@@ -112,13 +112,42 @@ proptest! {
 fn adjacent_feet_are_l_plus_2_a2_sin_45_apart_in_the_nominal_stance() {
     let quad = preset();
     let feet = quad.nominal_feet(&nominal_pose());
-    let (distance, _) = quad.adjacent_feet_distance(&feet);
+    let (distance, pair) = quad.adjacent_feet_distance(&feet);
     let expected = 0.30 + 2.0 * 0.12 * core::f64::consts::FRAC_1_SQRT_2;
     assert!((distance - expected).abs() < 1e-12, "{distance}");
+    // All four pairs are equally far apart (to rounding): the first of them is named.
+    assert_eq!(pair, (LegId::FR, LegId::FL));
     // Bring HR's foot next to FR's: that pair is named.
     let mut close = feet;
     close[2] = feet[0] + Vector3::new(-0.01, 0.0, 0.0);
     let (distance, pair) = quad.adjacent_feet_distance(&close);
     assert!((distance - 0.01).abs() < 1e-12);
     assert_eq!(pair, (LegId::FR, LegId::HR));
+}
+
+#[test]
+fn the_platform_clearance_is_the_height_of_its_lowest_corner() {
+    let quad = preset();
+    let (half, t, h) = (0.15, 0.05, 0.11);
+    // Level: the bottom face, where the hips are, is the lowest: h above the ground.
+    assert!((quad.platform_clearance(&nominal_pose()) - h).abs() < 1e-12);
+    for angle in [0.2f64, -0.35] {
+        // Rolled (about x) or pitched (about y) by θ: a bottom edge at ±L/2 dips by
+        // L/2 |sin θ|.
+        for rpy in [Vector3::new(angle, 0.0, 0.0), Vector3::new(0.0, angle, 0.0)] {
+            let pose = BodyPose::new(Vector3::new(0.02, -0.01, -h), rpy);
+            let expected = h - half * angle.abs().sin();
+            let got = quad.platform_clearance(&pose);
+            assert!((got - expected).abs() < 1e-12, "{rpy}: {got} vs {expected}");
+        }
+    }
+    // Upside down (rolled by π), the top face is the lowest, t below the hips' plane.
+    let flipped = BodyPose::new(
+        Vector3::new(0.0, 0.0, -h),
+        Vector3::new(core::f64::consts::PI, 0.0, 0.0),
+    );
+    assert!((quad.platform_clearance(&flipped) - (h - t)).abs() < 1e-12);
+    // Yaw changes nothing; a lower body comes closer by as much.
+    let turned = BodyPose::new(Vector3::new(0.0, 0.0, -0.04), Vector3::new(0.0, 0.0, 0.7));
+    assert!((quad.platform_clearance(&turned) - 0.04).abs() < 1e-12);
 }
