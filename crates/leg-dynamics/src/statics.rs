@@ -144,20 +144,24 @@ impl<T: Real> Configuration<'_, T> {
         }
         let solver = self.transpose_solver()?;
         let g = self.gravity_torque();
+        // J⁻ᵀ (G − τ) is affine in τ: the centre J⁻ᵀ G and each joint's edge J⁻ᵀ τ_j e_j,
+        // four solves, then the eight corners as signed sums.
+        let centre = solver.solve(&g);
+        let edges = [
+            solver.solve(&Vector3::new(torque_limit.x, T::zero(), T::zero())),
+            solver.solve(&Vector3::new(T::zero(), torque_limit.y, T::zero())),
+            solver.solve(&Vector3::new(T::zero(), T::zero(), torque_limit.z)),
+        ];
         let vertices = core::array::from_fn(|corner| {
-            let signed = |joint: usize, limit: T| {
+            let mut vertex = centre;
+            for (joint, edge) in edges.iter().enumerate() {
                 if (corner >> joint) & 1 == 1 {
-                    limit
+                    vertex -= edge;
                 } else {
-                    -limit
+                    vertex += edge;
                 }
-            };
-            let tau = Vector3::new(
-                signed(0, torque_limit.x),
-                signed(1, torque_limit.y),
-                signed(2, torque_limit.z),
-            );
-            solver.solve(&(g - tau))
+            }
+            vertex
         });
         let jt = self.jacobian().transpose();
         let a = SMatrix::<T, 6, 3>::from_rows(&[
