@@ -44,7 +44,11 @@ fn a_thigh_turned_inward_and_raised_enters_the_platform() {
     // shank straight down: clear. (A segment parallel to a face of the box is clipped by
     // the other faces alone.)
     let under = Vector3::new(core::f64::consts::PI, 0.0, core::f64::consts::FRAC_PI_2);
-    assert!(!quad.interference(LegId::FR, &nominal_pose(), &under).platform);
+    assert!(
+        !quad
+            .interference(LegId::FR, &nominal_pose(), &under)
+            .platform
+    );
     // The same turned outward stays clear of it.
     let outward = Vector3::new(0.0, -30f64.to_radians(), 0.5);
     assert!(
