@@ -72,22 +72,23 @@ impl<T: Real> Quadruped<T> {
     pub fn platform_clearance(&self, pose: &BodyPose<T>) -> T {
         let half = self.params().side * lit::<T>(0.5);
         let r = pose.rotation();
-        let depth_of = |(sx, sy, top): (f64, f64, bool)| {
+        let signed = |positive: bool| if positive { half } else { -half };
+        let depth_of = |(front, right, top): (bool, bool, bool)| {
             let z = if top {
                 -self.params().thickness
             } else {
                 T::zero()
             };
-            (pose.position + r * Vector3::new(half * lit(sx), half * lit(sy), z)).z
+            (pose.position + r * Vector3::new(signed(front), signed(right), z)).z
         };
-        let corners =
-            [1.0, -1.0].map(|sx| [1.0, -1.0].map(|sy| [true, false].map(|top| (sx, sy, top))));
+        let corners = [true, false]
+            .map(|front| [true, false].map(|right| [true, false].map(|top| (front, right, top))));
         let lowest = corners
             .into_iter()
             .flatten()
             .flatten()
             .map(depth_of)
-            .fold(depth_of((1.0, 1.0, false)), |a, b| a.max(b));
+            .fold(depth_of((true, true, false)), |a, b| a.max(b));
         -lowest
     }
 

@@ -69,18 +69,20 @@ proptest! {
     }
 
     #[test]
-    fn a_yaw_actuator_barely_holding_a_sideways_gravity_bounds_the_acceleration(
+    fn an_actuator_barely_holding_gravity_bounds_the_acceleration(
         q in in_limits(),
         tilt in 0.2..0.5f64,
+        joint in 0..3usize,
     ) {
-        // Gravity with a sideways part puts a torque on the yaw joint; a yaw limit just
-        // above it makes that joint the one that bounds.
+        // Gravity with a sideways part puts a torque on every joint, the yaw joint included;
+        // a limit just above it on one joint makes that joint the one that bounds.
         let mut p = LegParams::paper_default();
         p.gravity = Vector3::new(0.0, 9.81 * tilt.sin(), 9.81 * tilt.cos());
         let leg = Leg::new(p).unwrap();
         let g = leg.gravity_torque(&q);
-        prop_assume!(g.x.abs() > 1e-3);
-        let tau = Vector3::new(g.x.abs() * 1.05, 50.0, 50.0);
+        prop_assume!(g[joint].abs() > 1e-3);
+        let mut tau = Vector3::repeat(50.0);
+        tau[joint] = g[joint].abs() * 1.05;
         let s = leg.acceleration_capability(&q, &tau);
         let n = leg.mass_matrix(&q) * leg.jacobian(&q).try_inverse().unwrap();
         prop_assert!(s > 0.0);
