@@ -135,3 +135,38 @@ fn segment_enters_box<T: Real>(
     }
     enter < leave
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+
+    use super::segment_enters_box;
+
+    /// Whether one of `n` points spread along `p0 → p1` is strictly inside the box.
+    fn sampled(p0: Vector3<f64>, p1: Vector3<f64>, lo: Vector3<f64>, hi: Vector3<f64>) -> bool {
+        (0..=1000).any(|k| {
+            let p = p0 + (p1 - p0) * (f64::from(k) / 1000.0);
+            p.iter()
+                .zip(lo.iter().zip(hi.iter()))
+                .all(|(x, (l, h))| x > l && x < h)
+        })
+    }
+
+    #[test]
+    fn clipping_agrees_with_sampling_for_segments_parallel_to_the_faces() {
+        let (lo, hi) = (Vector3::new(-1.0, -1.0, -0.5), Vector3::new(1.0, 1.0, 0.0));
+        // Along x, at heights and sides inside, on and outside the box's slabs.
+        for y in [-1.5, -1.0, -0.3, 0.0, 0.7, 1.0, 1.2] {
+            for z in [-0.8, -0.5, -0.25, 0.0, 0.1] {
+                for (x0, x1) in [(-2.0, 2.0), (-2.0, -1.5), (0.2, 0.4), (1.0, 3.0)] {
+                    let (p0, p1) = (Vector3::new(x0, y, z), Vector3::new(x1, y, z));
+                    assert_eq!(
+                        segment_enters_box(&p0, &p1, &lo, &hi),
+                        sampled(p0, p1, lo, hi),
+                        "{p0} -> {p1}"
+                    );
+                }
+            }
+        }
+    }
+}
