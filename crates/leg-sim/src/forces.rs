@@ -78,6 +78,20 @@ pub enum Constraint {
     Friction,
 }
 
+impl std::fmt::Display for Constraint {
+    /// `torque q2 +`, `normal force min`, `normal force max`, `friction`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::Torque { joint, upper } => {
+                write!(f, "torque q{} {}", joint + 1, if upper { "+" } else { "-" })
+            }
+            Self::NormalMin => f.write_str("normal force min"),
+            Self::NormalMax => f.write_str("normal force max"),
+            Self::Friction => f.write_str("friction"),
+        }
+    }
+}
+
 /// A constraint of one foot at its limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Binding {
@@ -87,6 +101,13 @@ pub struct Binding {
     pub name: &'static str,
     /// The constraint.
     pub constraint: Constraint,
+}
+
+impl std::fmt::Display for Binding {
+    /// The foot's name and the constraint: `FR torque q2 +`, `HL friction`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {}", self.name, self.constraint)
+    }
 }
 
 /// The solution of [`distribute`].
@@ -173,14 +194,7 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
     check(problem, cone)?;
     let k = problem.feet.len();
     if outside_support_polygon(problem) {
-        return Ok(Distribution {
-            feasible: false,
-            forces: vec![Vector3::zeros(); k],
-            torques: vec![Vector3::zeros(); k],
-            objective: f64::NAN,
-            binding: Vec::new(),
-            iterations: 0,
-        });
+        return Ok(Distribution::infeasible(k, Vec::new(), 0));
     }
     let mut program = Program::new(problem, cone, Objective::LeastForces);
     let solution = program.solve()?;
@@ -206,14 +220,11 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
         }
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             let margin = load_margin(problem, cone)?;
-            Ok(Distribution {
-                feasible: false,
-                forces: vec![Vector3::zeros(); k],
-                torques: vec![Vector3::zeros(); k],
-                objective: f64::NAN,
-                binding: margin.binding,
-                iterations: solution.iterations,
-            })
+            Ok(Distribution::infeasible(
+                k,
+                margin.binding,
+                solution.iterations,
+            ))
         }
         status => Err(ForceError::Solver {
             status: format!("{status:?}"),
@@ -632,6 +643,21 @@ pub struct StanceForces {
     pub distribution: Distribution,
 }
 
+impl Distribution {
+    /// No distribution: zero forces and torques for `feet` feet, the `binding` constraints
+    /// that stop the load, after `iterations`.
+    fn infeasible(feet: usize, binding: Vec<Binding>, iterations: u32) -> Self {
+        Self {
+            feasible: false,
+            forces: vec![Vector3::zeros(); feet],
+            torques: vec![Vector3::zeros(); feet],
+            objective: f64::NAN,
+            binding,
+            iterations,
+        }
+    }
+}
+
 impl StanceForces {
     /// Per leg, the ground's force on its foot (N, W): zero for a swing foot or when
     /// infeasible.
@@ -691,6 +717,42 @@ pub fn distribute_stance(
     load: Vector3<f64>,
     cone: ConeModel,
 ) -> Result<StanceForces, StanceError> {
+    let (q, problem) = stance_program(quad, pose, feet, stance, load)?;
+    let distribution = distribute(&problem, cone).map_err(StanceError::Force)?;
+    Ok(StanceForces {
+        q,
+        stance,
+        problem,
+        distribution,
+    })
+}
+
+/// The [`load_margin`] of `quad` standing with its body at `pose` on the feet `feet`
+/// (arguments as [`distribute_stance`]).
+///
+/// # Errors
+/// As [`distribute_stance`].
+pub fn margin_stance(
+    quad: &Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    feet: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+    cone: ConeModel,
+) -> Result<LoadMargin, StanceError> {
+    let (_, problem) = stance_program(quad, pose, feet, stance, load)?;
+    load_margin(&problem, cone).map_err(StanceError::Force)
+}
+
+/// Stance inverse kinematics (the preset's knee branch) and the [`stance_problem`] of a
+/// stance on `feet` (W) with `load` (N, W).
+fn stance_program(
+    quad: &Quadruped<f64>,
+    pose: &BodyPose<f64>,
+    feet: &[Vector3<f64>; 4],
+    stance: [bool; 4],
+    load: Vector3<f64>,
+) -> Result<([Vector3<f64>; 4], ForceProblem), StanceError> {
     let q = quad
         .stance_ik(pose, feet, leg_dynamics::KneeBend::Positive)
         .map_err(StanceError::Leg)?;
@@ -700,11 +762,5 @@ pub fn distribute_stance(
         }));
     }
     let problem = stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
-    let distribution = distribute(&problem, cone).map_err(StanceError::Force)?;
-    Ok(StanceForces {
-        q,
-        stance,
-        problem,
-        distribution,
-    })
+    Ok((q, problem))
 }

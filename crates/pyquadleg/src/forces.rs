@@ -2,9 +2,8 @@
 //! force distribution over the stance feet (docs/model.md §18) on numpy arrays, in W.
 
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{BodyPose, KneeBend, LegError};
+use leg_dynamics::{BodyPose, LegError};
 use leg_sim::forces::{self, ConeModel, ForceError, StanceError, StanceForces};
-use leg_sim::workspace::statics::describe;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -96,17 +95,11 @@ fn leg_stance_error(e: &LegError) -> PyErr {
     }
 }
 
-/// `"FR torque q2 +"` as `("FR", "torque q2 +")`.
+/// The binding constraints as `(leg, constraint)`, e.g. `("FR", "torque q2 +")`.
 fn binding_pairs(binding: &[forces::Binding]) -> Bindings {
     binding
         .iter()
-        .map(|b| {
-            let text = describe(b);
-            match text.split_once(' ') {
-                Some((leg, what)) => (leg.to_owned(), what.to_owned()),
-                None => (b.name.to_owned(), text),
-            }
-        })
+        .map(|b| (b.name.to_owned(), b.constraint.to_string()))
         .collect()
 }
 
@@ -136,8 +129,7 @@ pub type Margin = (Option<f64>, Bindings);
 /// friction model.
 pub type StanceArgs = (BodyPose<f64>, [Vector3<f64>; 4], Vector3<f64>, ConeModel);
 
-/// The load margin of a quadruped's stance: stance inverse kinematics (the preset's knee),
-/// the core's stance problem and its load margin (no GIL held). `(factor or None, binding)`.
+/// The load margin of a quadruped's stance, the core's `margin_stance` (no GIL held). `(factor or None, binding)`.
 pub fn margin(
     py: Python<'_>,
     quad: &leg_dynamics::Quadruped<f64>,
@@ -147,15 +139,9 @@ pub fn margin(
     load: Vector3<f64>,
     cone: ConeModel,
 ) -> PyResult<Margin> {
-    let margin = py.detach(|| {
-        let q = quad
-            .stance_ik(pose, feet, KneeBend::Positive)
-            .map_err(StanceError::Leg)?;
-        let problem =
-            forces::stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
-        forces::load_margin(&problem, cone).map_err(StanceError::Force)
-    });
-    let margin = margin.map_err(|e| stance_error(&e))?;
+    let margin = py
+        .detach(|| forces::margin_stance(quad, pose, feet, stance, load, cone))
+        .map_err(|e| stance_error(&e))?;
     Ok((margin.factor, binding_pairs(&margin.binding)))
 }
 

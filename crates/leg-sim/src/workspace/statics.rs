@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::Grid;
 use super::kinematic::leg_stance;
-use crate::forces::{ConeModel, Constraint, load_margin, stance_problem};
+use crate::forces::{ConeModel, load_margin, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
 /// lifted).
@@ -33,7 +33,7 @@ pub struct StaticSample {
     /// weight that its feet can hold (≥ 1: inside the static workspace); `None` where no
     /// load can be held or the pose is unreachable.
     pub margins: Vec<Option<f64>>,
-    /// Per stance set, the constraints binding at that margin (`"FR torque q2"`, …).
+    /// Per stance set, the constraints binding at that margin (`"FR torque q2 +"`, `"HL friction"`, …).
     pub binding: Vec<Vec<String>>,
 }
 
@@ -74,7 +74,10 @@ pub fn static_workspace(
                         .ok()
                         .and_then(|problem| load_margin(&problem, cone).ok())
                         .map_or((None, Vec::new()), |m| {
-                            (m.factor, m.binding.iter().map(describe).collect())
+                            (
+                                m.factor,
+                                m.binding.iter().map(ToString::to_string).collect(),
+                            )
                         })
                 })
                 .unzip();
@@ -86,17 +89,4 @@ pub fn static_workspace(
             }
         })
         .collect()
-}
-
-/// `"FR torque q2"`, `"HL friction"`, …
-pub fn describe(binding: &crate::forces::Binding) -> String {
-    let what = match binding.constraint {
-        Constraint::Torque { joint, upper } => {
-            format!("torque q{} {}", joint + 1, if upper { "+" } else { "-" })
-        }
-        Constraint::NormalMin => "normal force min".into(),
-        Constraint::NormalMax => "normal force max".into(),
-        Constraint::Friction => "friction".into(),
-    };
-    format!("{} {what}", binding.name)
 }
