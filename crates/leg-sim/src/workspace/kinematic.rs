@@ -204,15 +204,19 @@ fn robot_stance(
     if quad.platform_clearance(pose) < 0.0 {
         return Err(Bound::Body);
     }
-    let mut least: Option<(f64, Bound)> = None;
-    for (leg, foot_w) in LegId::ALL.iter().zip(feet) {
-        let foot_h = quad.foot_in_hip(*leg, pose, foot_w);
-        let stance = leg_stance(quad, *leg, pose, &foot_h)?;
-        if least.is_none_or(|(m, _)| stance.margin < m) {
-            least = Some((stance.margin, stance.nearest));
+    let stance = |leg: LegId| {
+        let foot_h = quad.foot_in_hip(leg, pose, &leg.of(feet));
+        leg_stance(quad, leg, pose, &foot_h)
+    };
+    let [first, rest @ ..] = LegId::ALL;
+    let mut least = stance(first)?;
+    for leg in rest {
+        let next = stance(leg)?;
+        if next.margin < least.margin {
+            least = next;
         }
     }
-    least.ok_or(Bound::Unreachable { leg: "none" })
+    Ok((least.margin, least.nearest))
 }
 
 fn sample(point: Vector3<f64>, yaw: f64, outcome: Result<(f64, Bound), Bound>) -> Sample {
