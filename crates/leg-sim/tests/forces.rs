@@ -110,6 +110,10 @@ fn with_no_limit_active_the_solution_is_the_least_norm_one_of_equilibrium() {
     let expected = -e.pseudo_inverse(1e-12).unwrap() * w;
     let d = distribute(&p, ConeModel::Exact).unwrap();
     assert!(d.feasible && d.binding.is_empty(), "{d:?} vs {expected}");
+    assert_eq!(
+        d.iterations, 0,
+        "no inequality binds: the closed form, unsolved"
+    );
     for (i, f) in d.forces.iter().enumerate() {
         let want = expected.fixed_rows::<3>(3 * i);
         assert!((f - want).norm() <= 1e-6 * want.norm(), "{f} vs {want}");
@@ -406,6 +410,100 @@ fn the_support_polygon_shortcut_agrees_with_the_solver() {
     }
     assert!(disagreements.is_empty(), "{disagreements:?}");
     assert!(outside > 20, "{outside}");
+}
+
+#[test]
+fn a_reused_solver_answers_as_a_fresh_one_whatever_was_solved_before() {
+    // Solvers are kept per thread and per program shape; a new thread starts with none. A
+    // sequence of problems of the same shape and of others, solved on one thread, must give
+    // what each gives alone on a fresh thread, to the last bit.
+    let problems: Vec<ForceProblem> = (0..12)
+        .map(|i| {
+            let t = f64::from(i);
+            let mut feet = square(0.11 + 0.004 * t);
+            if i % 4 == 3 {
+                feet.pop(); // a tripod: another shape
+            }
+            for f in &mut feet {
+                f.torque_map = Matrix3::new(0.1, 0.02 * t, 0.0, 0.0, 0.2, 0.01, 0.03, 0.0, 0.15);
+                f.torque_limit = Vector3::new(2.0, 9.0 + t, 4.9);
+            }
+            // Side loads that make friction and torques bind, so that the solver is used.
+            problem(
+                feet,
+                contact(0.5, 100.0),
+                Vector3::new(5.0 + 2.0 * t, -4.0, WEIGHT),
+            )
+        })
+        .collect();
+    // Debug text, so that NaN equals NaN; it prints every float to the last bit.
+    let answer = |p: &ForceProblem, cone| {
+        format!(
+            "{:?}",
+            (distribute(p, cone).unwrap(), load_margin(p, cone).unwrap())
+        )
+    };
+    let fresh = |p: &ForceProblem, cone| {
+        let p = p.clone();
+        std::thread::spawn(move || answer(&p, cone)).join().unwrap()
+    };
+    let mut solved = 0;
+    for cone in both() {
+        for p in &problems {
+            let d = distribute(p, cone).unwrap();
+            solved += usize::from(d.feasible && d.iterations > 0);
+            assert_eq!(answer(p, cone), fresh(p, cone));
+        }
+    }
+    assert!(solved >= 6, "{solved}");
+}
+
+#[test]
+fn a_closed_form_candidate_beyond_a_limit_is_not_the_answer() {
+    // The least-norm forces of equilibrium are returned unsolved only if they keep every
+    // limit. Per limit, a problem whose least-norm forces break it, by a little: the answer
+    // must keep it (and bind it), or the problem be infeasible.
+    let side = Vector3::new(6.0, -4.0, WEIGHT);
+    let free = problem(square(0.11), contact(0.6, 100.0), side);
+    let least = distribute(&free, ConeModel::Exact).unwrap();
+    assert!(
+        least.iterations == 0 && least.binding.is_empty(),
+        "{least:?}"
+    );
+    let tangential = |f: &Vector3<f64>| f.xy().norm() / -f.z;
+    let ratio = least.forces.iter().map(tangential).fold(0.0, f64::max);
+    let normal = least.forces.iter().map(|f| -f.z).fold(0.0, f64::max);
+    let mut friction = free.clone();
+    friction.contact = contact(0.98 * ratio, 100.0);
+    let mut normal_max = free.clone();
+    normal_max.contact = contact(0.6, 0.98 * normal);
+    let mut torque = free.clone();
+    let u = least.torques[0].abs();
+    for f in &mut torque.feet {
+        f.torque_limit = Vector3::new(0.98 * u.x, f64::INFINITY, f64::INFINITY);
+    }
+    for (name, p) in [
+        ("friction", friction),
+        ("normal", normal_max),
+        ("torque", torque),
+    ] {
+        for cone in [ConeModel::Exact, ConeModel::Pyramid(64)] {
+            let d = distribute(&p, cone).unwrap();
+            assert!(d.iterations > 0 && !d.binding.is_empty(), "{name}: {d:?}");
+            if !d.feasible {
+                continue;
+            }
+            for (foot, f) in p.feet.iter().zip(&d.forces) {
+                let u = foot.torque_bias - foot.torque_map * f;
+                assert!(
+                    u.x.abs() <= foot.torque_limit.x * (1.0 + 1e-9),
+                    "{name}: {u}"
+                );
+                let m = p.contact.margin(f, &Vector3::z());
+                assert!(m.least() >= -1e-7, "{name}: {m:?}");
+            }
+        }
+    }
 }
 
 fn relative_eq(a: f64, b: f64) -> bool {

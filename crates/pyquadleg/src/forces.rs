@@ -213,7 +213,8 @@ impl ForceDistribution {
         binding_pairs(&self.inner.distribution.binding)
     }
 
-    /// Interior-point iterations of the solve.
+    /// Interior-point iterations of the solve; 0 when no inequality binds and the answer is
+    /// the closed-form least-norm one of equilibrium, or the support polygon decided.
     #[getter]
     fn iterations(&self) -> u32 {
         self.inner.distribution.iterations

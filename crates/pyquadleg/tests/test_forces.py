@@ -117,7 +117,7 @@ def residuals(res, cone, faces=4):
 def cases():
     """Random poses, stance sets and loads: four feet with the body moved and turned a little,
     and each tripod with the body shifted over its triangle; the feet on the nominal stance's
-    places on the ground."""
+    places on the ground; every third load with a side force of up to 60 N."""
     rng = np.random.default_rng(2024)
     out = []
     while len(out) < 32:
@@ -131,6 +131,8 @@ def cases():
             position[:2] = rng.uniform(0.5, 0.9) * centroid[:2] + rng.uniform(-0.004, 0.004, 2)
             rpy[:2] *= 0.3
         load = rng.uniform([-6, -6, -10], [6, 6, 15])
+        if len(out) % 3 == 2:
+            load[:2] *= 10  # side loads at which friction or a torque limit binds
         try:
             QUAD.stance_ik(position, rpy, FEET)
         except ql.ArgumentError:
@@ -145,6 +147,7 @@ CASES = cases()
 @pytest.mark.parametrize("cone", ["exact", "pyramid"])
 def test_against_cvxpy_on_random_poses_stances_and_loads(cone):
     feasible = 0
+    paths = set()
     for position, rpy, stance, load in CASES:
         res = QUAD.distribute_forces(position, rpy, FEET, stance=stance, load=load, cone=cone)
         ref = solve_cvxpy(res.problem, cone)
@@ -153,6 +156,8 @@ def test_against_cvxpy_on_random_poses_stances_and_loads(cone):
             assert math.isnan(res.objective) and np.all(res.forces == 0.0)
             continue
         feasible += 1
+        # Both ways to the answer: closed form (no inequality binds) and the solver.
+        paths.add(res.iterations == 0)
         assert res.objective == pytest.approx(ref[0], rel=1e-6, abs=1e-9)
         assert res.objective == pytest.approx(float(np.sum(res.forces ** 2)), rel=1e-12)
         for what, violation in residuals(res, cone).items():
@@ -160,6 +165,7 @@ def test_against_cvxpy_on_random_poses_stances_and_loads(cone):
         # The same forces as the independent solver's (the objective is strictly convex).
         assert np.abs(res.forces[np.array(stance)] - ref[1]).max() < 1e-4
     assert feasible >= 20, feasible
+    assert paths == {True, False}, paths
 
 
 def test_pyramids_of_more_faces_against_cvxpy():
