@@ -7,6 +7,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::atan2::atan2;
 use crate::configuration::Configuration;
 use crate::leg::Leg;
 use crate::scalar::{Real, lit};
@@ -215,15 +216,18 @@ impl<T: Real> Leg<T> {
         knee: KneeBend,
     ) -> Result<Vector3<T>, crate::LegError> {
         let p = &self.params;
-        let rho = (foot.x * foot.x + foot.y * foot.y).sqrt();
+        // The knee's chain first (c3, s3), without waiting for the square root of ρ, and a
+        // product by 1/(2 a2 a3), which is independent of the foot, in place of a division.
+        let rho_sq = foot.x * foot.x + foot.y * foot.y;
         let zeta = foot.z - p.d1;
-        let distance_sq = rho * rho + zeta * zeta;
+        let distance_sq = rho_sq + zeta * zeta;
+        let rho = rho_sq.sqrt();
         let (a2_sq, a3_sq) = (p.a2 * p.a2, p.a3 * p.a3);
-        let two_a2a3 = lit::<T>(2.0) * p.a2 * p.a3;
-        let c3 = (distance_sq - a2_sq - a3_sq) / two_a2a3;
+        let per_two_a2a3 = T::one() / (lit::<T>(2.0) * p.a2 * p.a3);
+        let c3 = (distance_sq - a2_sq - a3_sq) * per_two_a2a3;
         // The rounding of c3: a few ε of the sum of squares it is made of.
         let rounding =
-            lit::<T>(8.0) * T::default_epsilon() * (distance_sq + a2_sq + a3_sq) / two_a2a3;
+            lit::<T>(8.0) * T::default_epsilon() * (distance_sq + a2_sq + a3_sq) * per_two_a2a3;
         if !(c3 >= -T::one() - rounding && c3 <= T::one() + rounding) {
             return Err(crate::LegError::Unreachable {
                 distance: distance_sq.sqrt().as_f64(),
@@ -242,17 +246,21 @@ impl<T: Real> Leg<T> {
             KneeBend::Positive => s3_abs,
             KneeBend::Negative => -s3_abs,
         };
-        let q3 = s3.atan2(c3);
+        let q3 = atan2(s3, c3);
         // q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3), as one atan2 of the angle difference
         // (mod 2π, which the limit check below wraps away).
         let (knee_y, knee_x) = (p.a3 * s3, p.a2 + p.a3 * c3);
-        let (lower, upper) = (p.joint_lower, p.joint_upper);
+        // As arrays: nalgebra's iterators cost more than the rest of the check.
+        let (lower, upper) = (
+            [p.joint_lower.x, p.joint_lower.y, p.joint_lower.z],
+            [p.joint_upper.x, p.joint_upper.y, p.joint_upper.z],
+        );
         // One yaw solution: q1 and the signed reach, checked against the limits.
         let solve = |q1: T, rho: T| -> Result<Vector3<T>, crate::LegError> {
-            let q2 = (zeta * knee_x - rho * knee_y).atan2(rho * knee_x + zeta * knee_y);
-            let mut q = Vector3::new(q1, q2, q3);
-            let limits = lower.iter().zip(upper.iter());
-            for (joint, (angle, (&lo, &hi))) in q.iter_mut().zip(limits).enumerate() {
+            let q2 = atan2(zeta * knee_x - rho * knee_y, rho * knee_x + zeta * knee_y);
+            let mut q = [q1, q2, q3];
+            let limits = lower.into_iter().zip(upper);
+            for (joint, (angle, (lo, hi))) in q.iter_mut().zip(limits).enumerate() {
                 *angle = within_limits(*angle, lo, hi).map_err(|value| {
                     crate::LegError::BeyondJointLimit {
                         joint,
@@ -262,13 +270,13 @@ impl<T: Real> Leg<T> {
                     }
                 })?;
             }
-            Ok(q)
+            Ok(Vector3::from(q))
         };
         if rho == T::zero() {
-            let q1 = T::zero().max(lower.x).min(upper.x);
+            let q1 = T::zero().max(lower[0]).min(upper[0]);
             return solve(q1, T::zero());
         }
-        let direct = foot.y.atan2(foot.x);
+        let direct = atan2(foot.y, foot.x);
         let over = if direct > T::zero() {
             direct - T::pi()
         } else {

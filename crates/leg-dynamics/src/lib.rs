@@ -72,6 +72,7 @@ compile_error!("leg-dynamics needs a float library: enable the `std` or the `lib
 #[cfg(feature = "std")]
 extern crate std;
 
+mod atan2;
 pub mod bounds;
 mod capability;
 mod configuration;

@@ -9,10 +9,13 @@ use nalgebra::RealField;
 use crate::trig::FastTrig;
 
 pub(crate) mod sealed {
-    /// What [`super::Real`] needs beyond nalgebra's `RealField`: the crate's arithmetic and
-    /// its `sin_cos`. A `pub` trait in a private module, so that outside code can neither
+    /// What [`super::Real`] needs beyond nalgebra's `RealField`: the crate's arithmetic, its
+    /// `sin_cos` and its `atan2`. A `pub` trait in a private module, so that outside code can neither
     /// name nor implement it: `Real` is implemented for `f32` and `f64` only.
-    pub trait Sealed: super::Arithmetic<Mask = bool> + crate::trig::FastTrig {}
+    pub trait Sealed:
+        super::Arithmetic<Mask = bool> + crate::trig::FastTrig + crate::atan2::FastAtan
+    {
+    }
     impl Sealed for f32 {}
     impl Sealed for f64 {}
 }
