@@ -6,7 +6,7 @@ Reports medians: the per-call cost of mass_matrix on one state, forward_dynamics
 of 10^6 states, and the same forward dynamics with Pinocchio's aba called in a Python loop;
 for the quadruped, inverse kinematics (one point and a batch), the force polytope against
 pycapacity's on the same Jacobian, torque limits and gravity, and one force distribution over
-four feet against cvxpy (SCS) on the same program.
+four feet against cvxpy (SCS) on the same program, standing and under a side load.
 """
 
 import platform
@@ -94,6 +94,13 @@ def quadruped():
     ours = median_seconds(lambda: distribute(position, rpy, nominal), repeats=7, number=200)
     print(f"distribute_forces, four feet, exact cone:     {ours * 1e6:8.1f} us")
     cvxpy_time = _cvxpy_distribution_time(distribute(position, rpy, nominal).problem)
+    if cvxpy_time is not None:
+        print(f"cvxpy (SCS) on the same program:              {cvxpy_time * 1e6:8.1f} us  = {cvxpy_time / ours:.0f}x pyquadleg")
+    # A side load at which friction binds: the solver's path, not the closed form.
+    side = np.array([44.0, -26.4, 0.0])
+    ours = median_seconds(lambda: distribute(position, rpy, nominal, load=side), repeats=7, number=100)
+    print(f"distribute_forces, side load (friction binds):{ours * 1e6:8.1f} us")
+    cvxpy_time = _cvxpy_distribution_time(distribute(position, rpy, nominal, load=side).problem)
     if cvxpy_time is not None:
         print(f"cvxpy (SCS) on the same program:              {cvxpy_time * 1e6:8.1f} us  = {cvxpy_time / ours:.0f}x pyquadleg")
 

@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the quadruped: inverse kinematics and the force polytope of one
-//! leg, force distribution over four stance feet (exact cone and pyramid) and the load
+//! leg, force distribution over four stance feet (exact cone and pyramid; standing, where
+//! the answer is closed-form, and under a side load, where the solver runs) and the load
 //! margin, and the kinematic and static workspaces over grids of body positions.
 //!
 //! `cargo bench -p quadleg-benches --bench quadruped`; results in BENCHMARKS.md.
@@ -46,9 +47,10 @@ fn workspaces(c: &mut Criterion) {
     group.bench_function("robot_kinematic_1e6_poses", |b| {
         b.iter(|| robot_workspace(&quad, &feet, black_box(&grid), &[0.0], &hidden))
     });
-    let grid =
-        Grid::new([-0.06, -0.06, -0.11], [0.06, 0.06, -0.11], [10, 10, 1]).expect("a valid grid");
-    group.bench_function("static_100_poses_exact", |b| {
+    // 10⁴ body positions over the box around the nominal stance (about 80 % reachable).
+    let grid = Grid::new([-0.06, -0.06, -0.14], [0.06, 0.06, -0.08], [25, 25, 16])
+        .expect("a valid grid");
+    group.bench_function("static_1e4_poses_exact", |b| {
         b.iter(|| static_workspace(&quad, &feet, black_box(&grid), ConeModel::Exact, &hidden))
     });
     group.finish();
@@ -76,6 +78,19 @@ fn forces(c: &mut Criterion) {
     ] {
         group.bench_function(format!("distribute_four_feet_{name}"), |b| {
             b.iter(|| distribute(black_box(&problem), cone))
+        });
+    }
+    // A side load at which torques and friction bind: no closed form, the solver's path.
+    let side = stance_problem(&quad, &pose, &q, [true; 4], Vector3::new(44.0, -26.4, 0.0))
+        .expect("the pose is finite");
+    for (name, cone) in [
+        ("exact", ConeModel::Exact),
+        ("pyramid4", ConeModel::Pyramid(4)),
+    ] {
+        let d = distribute(&side, cone).expect("a solvable problem");
+        assert!(d.feasible && d.iterations > 0, "{d:?}");
+        group.bench_function(format!("distribute_four_feet_side_load_{name}"), |b| {
+            b.iter(|| distribute(black_box(&side), cone))
         });
     }
     group.bench_function("load_margin_four_feet_exact", |b| {
