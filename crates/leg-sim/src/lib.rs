@@ -11,7 +11,8 @@
 //!    timing and its run length), [`settle`](mod@settle) (the leg brought to rest), [`reference`](mod@reference) (what
 //!    the joints are asked to follow).
 //!    [`forces`] (the ground forces that hold the quadruped: a conic program per pose)
-//!    stands beside them, on leg-dynamics alone.
+//!    stands beside them, on leg-dynamics alone, and so does [`model_files`] (the leg and
+//!    the quadruped as MJCF and URDF).
 //! 2. **Control selection**: [`control`] (a law from its kind, internal model and gains).
 //! 3. **Scenarios**: [`scenario`] (TOML files into a checked, runnable [`scenario::Scenario`],
 //!    errors naming their key path).
@@ -28,6 +29,7 @@
 pub mod control;
 pub mod forces;
 pub mod integrate;
+pub mod model_files;
 pub mod output;
 pub mod reference;
 pub mod scenario;

@@ -11,6 +11,7 @@ mod errors;
 mod forces;
 mod interrupt;
 mod leg;
+mod model_files;
 mod params;
 mod quadruped;
 mod simulation;
@@ -34,6 +35,8 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(workspace::table1_requirements_raw, m)?)?;
     m.add_function(wrap_pyfunction!(workspace::table1_monte_carlo_raw, m)?)?;
     m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
+    m.add_function(wrap_pyfunction!(model_files::to_mjcf, m)?)?;
+    m.add_function(wrap_pyfunction!(model_files::to_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_raw, m)?)?;

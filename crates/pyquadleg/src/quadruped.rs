@@ -300,7 +300,7 @@ impl QuadrupedParams {
 #[pyclass(module = "pyquadleg._pyquadleg", frozen, eq)]
 #[derive(Debug, PartialEq)]
 pub struct Quadruped {
-    inner: leg_dynamics::Quadruped<f64>,
+    pub(crate) inner: leg_dynamics::Quadruped<f64>,
 }
 
 #[pymethods]

@@ -20,7 +20,7 @@ import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
 from ._pyquadleg import (ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, StaticWorkspace,
-                         Workspace, force_polytope)
+                         Workspace, force_polytope, to_mjcf, to_urdf)
 from .simulation import SimulationResult, simulate
 from .study import (StepRun, compare_controllers, controller_costs, forward_dynamics_timing, monte_carlo,
                     paper_study, paper_study_runs)
@@ -29,7 +29,8 @@ from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table
 __all__ = ["ArgumentError", "ArgumentTypeError", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped",
            "QuadrupedParams", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
            "Workspace", "compare_controllers", "controller_costs", "force_polytope", "forward_dynamics_timing",
-           "monte_carlo", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements"]
+           "monte_carlo", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",
+           "to_mjcf", "to_urdf"]
 
 
 def _expose_fields() -> None:

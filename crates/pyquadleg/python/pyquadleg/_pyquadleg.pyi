@@ -7,7 +7,7 @@ import numpy.typing as npt
 
 __all__ = ["ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
            "controllers_raw", "force_polytope", "monte_carlo_raw", "paper_study_raw", "simulate_raw", "table1_monte_carlo_raw",
-           "table1_requirements_raw"]
+           "table1_requirements_raw", "to_mjcf", "to_urdf"]
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
@@ -289,6 +289,8 @@ class ForcePolytope:
     def margin(self, force: _ArrayLike) -> Union[float, _Array]: ...
 
 def force_polytope(leg: Leg, q: _ArrayLike, torque_limit: _ArrayLike) -> ForcePolytope: ...
+def to_mjcf(model: Union[Leg, Quadruped]) -> str: ...
+def to_urdf(model: Union[Leg, Quadruped]) -> str: ...
 
 def paper_study_raw(*, measure: bool = False) -> Dict[str, Any]: ...
 def simulate_raw(
