@@ -48,8 +48,8 @@ fn workspaces(c: &mut Criterion) {
         b.iter(|| robot_workspace(&quad, &feet, black_box(&grid), &[0.0], &hidden))
     });
     // 10⁴ body positions over the box around the nominal stance (about 80 % reachable).
-    let grid = Grid::new([-0.06, -0.06, -0.14], [0.06, 0.06, -0.08], [25, 25, 16])
-        .expect("a valid grid");
+    let grid =
+        Grid::new([-0.06, -0.06, -0.14], [0.06, 0.06, -0.08], [25, 25, 16]).expect("a valid grid");
     group.bench_function("static_1e4_poses_exact", |b| {
         b.iter(|| static_workspace(&quad, &feet, black_box(&grid), ConeModel::Exact, &hidden))
     });

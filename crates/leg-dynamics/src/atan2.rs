@@ -49,9 +49,14 @@ pub trait FastAtan: RealField + Copy {
 /// `atan2(y, x)` (rad, in (−π, π]): see the module's contract.
 #[inline]
 pub(crate) fn atan2<T: FastAtan>(y: T, x: T) -> T {
-    #[allow(clippy::eq_op)] // NaN is the one float unequal to itself
-    if y != y || x != x {
-        return y + x;
+    // NaN is the one float unequal to itself: a NaN argument is the answer.
+    #[allow(clippy::eq_op)]
+    if y != y {
+        return y;
+    }
+    #[allow(clippy::eq_op)]
+    if x != x {
+        return x;
     }
     let (ax, ay) = (x.abs(), y.abs());
     let steep = ay > ax;
