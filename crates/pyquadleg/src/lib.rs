@@ -34,6 +34,8 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<workspace::StaticWorkspace>()?;
     m.add_function(wrap_pyfunction!(workspace::table1_requirements_raw, m)?)?;
     m.add_function(wrap_pyfunction!(workspace::table1_monte_carlo_raw, m)?)?;
+    // The crate's version is the package's (maturin reads it from Cargo.toml).
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_urdf, m)?)?;

@@ -19,6 +19,7 @@ result cannot be allocated. Long batches can be interrupted with Ctrl-C.
 import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
+from ._pyquadleg import __version__
 from ._pyquadleg import (ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, StaticWorkspace,
                          Workspace, force_polytope, to_mjcf, to_urdf)
 from .simulation import SimulationResult, simulate
@@ -26,7 +27,7 @@ from .study import (StepRun, compare_controllers, controller_costs, forward_dyna
                     paper_study, paper_study_runs)
 from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table1_requirements
 
-__all__ = ["ArgumentError", "ArgumentTypeError", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped",
+__all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped",
            "QuadrupedParams", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
            "Workspace", "compare_controllers", "controller_costs", "force_polytope", "forward_dynamics_timing",
            "monte_carlo", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",

@@ -5,9 +5,11 @@ from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple,
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
+__all__ = ["__version__", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
            "controllers_raw", "force_polytope", "monte_carlo_raw", "paper_study_raw", "simulate_raw", "table1_monte_carlo_raw",
            "table1_requirements_raw", "to_mjcf", "to_urdf"]
+
+__version__: str
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = Union[npt.ArrayLike, Sequence[float]]
