@@ -38,8 +38,8 @@ pub trait FastAtan: RealField + Copy {
     const ATAN_HI: [Self; 2];
     /// Their tails.
     const ATAN_LO: [Self; 2];
-    /// A power of two: a ratio's terms are scaled by it until the larger is within
-    /// `[1/LARGE, LARGE]`, before the products and sums of the reduction.
+    /// A power of two: a ratio whose larger term exceeds it has both terms divided by it
+    /// before the sums of the reduction.
     const LARGE: Self;
 
     /// `x − atan x` for |x| ≤ 7/16: `x · (odd + even)`, fdlibm's polynomial in `x²`.
@@ -86,23 +86,23 @@ pub(crate) fn atan_of_ratio<T: FastAtan>(num: T, den: T) -> T {
         // Also both infinite, where ∞/∞ would be NaN.
         return T::ATAN_HI[1] + T::ATAN_LO[1];
     }
-    // Scaled by one power of two into a range where the products and sums below neither
-    // overflow nor lose bits (where `num` loses a subnormal's bits, the ratio is below the
-    // smallest subnormal).
+    // Large terms scaled down by a power of two, so that the products and sums below (up to
+    // 16 den) do not overflow; where `num` then loses a subnormal's bits, the ratio is below the
+    // smallest subnormal. Small terms need nothing: sums and differences of subnormals are
+    // exact.
     let (num, den) = if den > T::LARGE {
         (num / T::LARGE, den / T::LARGE)
-    } else if den < T::one() / T::LARGE {
-        (num * T::LARGE, den * T::LARGE)
     } else {
         (num, den)
     };
-    if num < lit(0.4375) * den {
+    // t < 7/16 as 16 num < 7 den: exact for subnormal terms too, where 0.4375 den is not.
+    if lit(16.0) * num < lit(7.0) * den {
         // An infinite `den` gives 0, as it should.
         let x = num / den;
         return x - T::atan_tail(x);
     }
     let two = T::one() + T::one();
-    let (hi, lo, x) = if num < lit(0.6875) * den {
+    let (hi, lo, x) = if lit(16.0) * num < lit(11.0) * den {
         let x = (two * num - den) / (two * den + num);
         (T::ATAN_HI[0], T::ATAN_LO[0], x)
     } else {
@@ -205,6 +205,14 @@ mod tests {
             v *= 8.0;
         }
         values.extend((0..=4_000).map(|k| f64::from(k) / 200.0));
+        // Next to the largest float, where the reduction's sums would overflow unscaled, and
+        // next to the scaling's threshold (2^512 for f64, 2^64 for f32).
+        for top in [largest, 2f64.powi(512), 2f64.powi(64)]
+            .into_iter()
+            .filter(|t| *t <= largest)
+        {
+            values.extend([0.999, 0.9, 0.7, 0.6, 0.5, 0.45, 0.4].map(|f| f * top));
+        }
         values
     }
 
