@@ -3,8 +3,8 @@
 //! Inverse kinematics is three arc tangents and little else, and the platform's `atan2`
 //! takes most of its time (on a microcontroller without a double-precision unit, libm's
 //! `f32` functions are also kilobytes of code). The kernel here is fdlibm's `atan`: the
-//! ratio `t = min(|x|, |y|) / max(|x|, |y|)` in [0, 1] is reduced to |x'| ≤ 7/16 about 0,
-//! 1/2 or 1 (`atan t = atan c + atan((t − c)/(1 + c t))`, with `atan c` in two parts) and
+//! ratio `t = min(|x|, |y|) / max(|x|, |y|)` in [0, 1] is reduced to |x'| ≤ 7/16 about 0 or
+//! 1/2 (`atan t = atan c + atan((t − c)/(1 + c t))`, with `atan c` in two parts) and
 //! an odd minimax polynomial of degree 23 (`f64`) or 11 (`f32`, fdlibm's `atanf`) gives
 //! `atan x'`; the quadrant then adds or subtracts π/2 and π, in two parts. Unlike fdlibm,
 //! `x'` is formed from the two terms of the ratio, with one division instead of two: the
@@ -17,9 +17,9 @@
 //! of C's `atan2` (`atan2(±0, −0) = ±π`, `atan2(±∞, −∞) = ±3π/4`, …); NaN in, NaN out.
 //! Its relative error is at most 2ε (`ε`: 2⁻⁵² for `f64`, 2⁻²³ for `f32`), or one smallest
 //! subnormal where the angle underflows. Measured in the unit tests on grids over every
-//! quadrant and binade: `f64` within 1.09ε of the platform's `atan2`, `f32` within 1.12ε
+//! quadrant and binade: `f64` within 1.27ε of the platform's `atan2`, `f32` within 0.98ε
 //! of the exact angle (the platform's `f64` function); the `f32` kernel on every float ratio
-//! in [0, 1] (an ignored test) within 0.71ε.
+//! in [0, 1] (an ignored test) within 0.81ε.
 
 // The kernels' coefficients are quoted as fdlibm prints them (π/2 and π/4 among them, as
 // the heads of two-part constants).
@@ -74,8 +74,7 @@ pub(crate) fn atan2<T: FastAtan>(y: T, x: T) -> T {
 }
 
 /// `atan(num / den)` for `0 ≤ num ≤ den`, with one division: fdlibm's reduction of
-/// `t = num/den` about 1/2 (`(2t − 1)/(2 + t)`) or 1 (`(t − 1)/(t + 1)`) is formed from `num`
-/// and `den` directly.
+/// `t = num/den` about 1/2, `(2t − 1)/(2 + t)`, is formed from `num` and `den` directly.
 #[inline(always)]
 pub(crate) fn atan_of_ratio<T: FastAtan>(num: T, den: T) -> T {
     let lit = |v: f64| T::from_subset(&v);
@@ -101,14 +100,12 @@ pub(crate) fn atan_of_ratio<T: FastAtan>(num: T, den: T) -> T {
         let x = num / den;
         return x - T::atan_tail(x);
     }
+    // t in [7/16, 1]: about 1/2, x = (2t − 1)/(2 + t) in [−1/9, 1/3] (fdlibm reduces
+    // t ≥ 11/16 about 1 instead, for a little accuracy: 1.0 ε at worst on the tests' grid
+    // rather than 1.27 ε, well inside the contract, for one more branch).
     let two = T::one() + T::one();
-    let (hi, lo, x) = if lit(16.0) * num < lit(11.0) * den {
-        let x = (two * num - den) / (two * den + num);
-        (T::ATAN_HI[0], T::ATAN_LO[0], x)
-    } else {
-        (T::ATAN_HI[1], T::ATAN_LO[1], (num - den) / (num + den))
-    };
-    hi - ((T::atan_tail(x) - lo) - x)
+    let x = (two * num - den) / (two * den + num);
+    T::ATAN_HI[0] - ((T::atan_tail(x) - T::ATAN_LO[0]) - x)
 }
 
 impl FastAtan for f64 {
