@@ -148,6 +148,13 @@ pub enum LegError {
         /// The largest value allowed (`inf`: none).
         upper: f64,
     },
+    /// A commanded foot force (N, in H) with a NaN or infinite component.
+    NonFiniteFootForce {
+        /// Component index, 0 to 2.
+        axis: usize,
+        /// The offending value.
+        value: f64,
+    },
     /// A body pose ([`crate::BodyPose`]) with a NaN or infinite component.
     NonFinitePose {
         /// `"position"` (m, in W) or `"rpy"` (rad).
@@ -159,9 +166,10 @@ pub enum LegError {
     },
     /// A controller gain is negative or not finite (`kp` must be positive).
     InvalidGain {
-        /// `"kp"`, `"kd"` or `"damping"` (a guard's fallback damping).
+        /// `"kp"`, `"kd"`, `"damping"` (a guard's fallback damping), or an impedance law's
+        /// `"stiffness"`, `"damping"` (Cartesian) or `"fallback_damping"`.
         name: &'static str,
-        /// Joint index, 0 to 2.
+        /// Joint index, 0 to 2 (for the Cartesian gains, the axis of H).
         joint: usize,
         /// The offending value.
         value: f64,
@@ -375,6 +383,9 @@ impl fmt::Display for LegError {
                     f,
                     " must be {must_be} (from {lower} to {upper}), got {value}"
                 )
+            }
+            Self::NonFiniteFootForce { axis, value } => {
+                write!(f, "foot force[{axis}] must be finite, got {value}")
             }
             Self::NonFinitePose { name, axis, value } => {
                 write!(f, "body {name}[{axis}] must be finite, got {value}")

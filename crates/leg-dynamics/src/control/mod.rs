@@ -11,6 +11,7 @@
 //! | [`PdGravity`]       | [`GravityCompensationLaw`] | `K_p e + K_d ė + Ĝ(q)`                              |
 //! | [`Feedforward`]     | [`FeedforwardLaw`]         | `ID(q_d, q̇_d, q̈_d) + K_p e + K_d ė`                 |
 //! | [`ComputedTorque`]  | [`ComputedTorqueLaw`]      | `ID(q, q̇, q̈_d + K_p e + K_d ė)`                     |
+//! | [`Impedance`]       | [`ImpedanceLaw`]           | `Jᵀ [F_ff + K_c (p_d − p) + B_c (v_d − v)] + τ_ff`   |
 //!
 //! with `e = q_d − q` (rad) and `ė = q̇_d − q̇` (rad/s), all vectors of the three joints in
 //! joint order 1–3. The first three take [`PdGains`] (`K_p` in N m/rad, `K_d` in
@@ -85,6 +86,7 @@
 mod computed_torque;
 mod feedforward;
 mod guard;
+mod impedance;
 mod model_based;
 mod pd;
 mod pd_gravity;
@@ -94,6 +96,9 @@ pub use computed_torque::{
 };
 pub use feedforward::{Feedforward, FeedforwardLaw, InverseDynamicsFeedforward};
 pub use guard::{Guard, Guarded};
+pub use impedance::{
+    CartesianImpedance, Impedance, ImpedanceFeedforward, ImpedanceGains, ImpedanceLaw,
+};
 pub use model_based::{ModelBasedEquation, ModelBasedLaw};
 pub use pd::{Pd, PdLaw};
 pub use pd_gravity::{GravityCompensation, GravityCompensationLaw, PdGravity};
