@@ -10,6 +10,29 @@ use serde_path_to_error::Segment;
 use crate::args::{described, not_real};
 use crate::errors::{argument_error, argument_error_text, leg_error, value_error};
 
+/// `fields` with its numpy values (arrays and scalars) as the Python lists and numbers of
+/// their `tolist()`, which the field reader takes; anything else as it is.
+fn plain_values<'py>(fields: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let Ok(dict) = fields.cast::<PyDict>() else {
+        return Ok(fields.clone());
+    };
+    let py = fields.py();
+    let Ok(numpy) = py.import("numpy") else {
+        return Ok(fields.clone());
+    };
+    let (array, scalar) = (numpy.getattr("ndarray")?, numpy.getattr("generic")?);
+    let plain = PyDict::new(py);
+    for (key, value) in dict.iter() {
+        let value = if value.is_instance(&array)? || value.is_instance(&scalar)? {
+            value.call_method0("tolist")?
+        } else {
+            value
+        };
+        plain.set_item(key, value)?;
+    }
+    Ok(plain.into_any())
+}
+
 /// An `ArgumentError` naming the field if a value of `fields` (or an entry of one) is a
 /// complex number or a numpy scalar that is not real, which reading it as a float would
 /// convert with a loss or a meaning it does not have (a complex's imaginary part dropped
@@ -101,6 +124,7 @@ impl LegParams {
     /// validated; `given` holds the fields the caller set (all of `fields`, or a
     /// `replace`'s changes), which an error between two fields is blamed on.
     pub fn from_mapping(fields: &Bound<'_, PyAny>, given: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let fields = &plain_values(fields)?;
         refuse_non_real(fields)?;
         let inner: leg_dynamics::LegParams<f64> =
             serde_path_to_error::deserialize(&mut Depythonizer::from_object(fields))

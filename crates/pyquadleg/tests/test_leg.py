@@ -215,9 +215,20 @@ def test_parameters_behave_like_python_values():
     assert np.array_equal(pickle.loads(pickle.dumps(leg)).mass_matrix(GOOD), leg.mass_matrix(GOOD))
 
 
+def test_parameters_take_numpy_arrays_and_scalars():
+    listed = ql.LegParams(m2=1.1, gravity=[0.0, 1.0, 9.7], torque_limit=[3.0, 9.0, 4.0])
+    assert ql.LegParams(m2=1.1, gravity=np.array([0.0, 1.0, 9.7]),
+                        torque_limit=np.array([3, 9, 4])) == listed
+    assert ql.LegParams(m2=np.float64(1.1), gravity=np.array([0.0, 1.0, 9.7]), torque_limit=(3.0, 9.0, 4.0)) == listed
+    assert ql.LegParams.paper_default().replace(m2=np.float64(1.1), gravity=np.array([0.0, 1.0, 9.7]),
+                                                torque_limit=np.arange(3.0, 10.0, 3.0)[[0, 2, 1]] - [0, 0, 2]) == listed
+
+
 @pytest.mark.parametrize("keywords, named", [
     ({"mass2": 1.0}, "mass2"), ({"m2": "heavy"}, "m2"), ({"gravity": (0.0, 9.81)}, "gravity"),
     ({"inertia1": [1e-4, 1e-4, 1e-4, 1e-4]}, "inertia1"), ({"torque_limit": "big"}, "torque_limit"),
+    ({"gravity": np.zeros((2, 3))}, "gravity"), ({"gravity": np.array([0, 1j, 9.8])}, "gravity"),
+    ({"m2": np.complex128(1 + 1j)}, "m2"), ({"inertia1": np.ones(4) * 1e-4}, "inertia1"),
 ])
 def test_malformed_parameters_raise_value_error_naming_them(keywords, named):
     with pytest.raises(ValueError, match=named):
