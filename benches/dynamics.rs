@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use leg_dynamics::control::{
-    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, JointReference, JointState, Pd,
-    PdGains, PdGravity,
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, Impedance, ImpedanceFeedforward,
+    ImpedanceGains, JointReference, JointState, Pd, PdGains, PdGravity,
 };
 use leg_dynamics::lanes::to_lanes;
 use leg_dynamics::nalgebra::Vector3;
@@ -169,6 +169,23 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
             &mut group,
             &format!("computed_torque_{name}"),
             &computed,
+            s,
+            r,
+        );
+        // Cartesian impedance with gravity compensation and a stance force (issue 13's
+        // target: 40 ns for a host f64 step).
+        let stance = ImpedanceGains::new(
+            Vector3::repeat(T::cast_f64(800.0)),
+            Vector3::repeat(T::cast_f64(20.0)),
+            ImpedanceFeedforward::Gravity,
+            Vector3::repeat(T::cast_f64(0.5)),
+        )
+        .and_then(|g| g.with_foot_force(Vector3::new(T::zero(), T::zero(), T::cast_f64(-30.0))))
+        .expect("valid gains");
+        step(
+            &mut group,
+            &format!("impedance_{name}"),
+            &Impedance::new(&leg, model, stance),
             s,
             r,
         );
