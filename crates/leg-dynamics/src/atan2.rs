@@ -297,6 +297,66 @@ mod tests {
         assert!(worst.0 <= 2.0, "{worst:?}");
     }
 
+    /// The mean signed error (ulps of the reference) of `atan_of_ratio(t, 1)` over a dense
+    /// grid of `t` in [7/16, 1], the range reduced about 1/2, against `reference`.
+    fn mean_signed_error<T: super::FastAtan + Into<f64>>(
+        reference: impl Fn(f64) -> f64,
+        cast: impl Fn(f64) -> T,
+        ulp: impl Fn(f64) -> f64,
+    ) -> f64 {
+        let n = 200_000;
+        let sum: f64 = (0..n)
+            .map(|k| {
+                let t = cast(0.4375 + 0.5625 * f64::from(k) / f64::from(n));
+                let want = reference(t.into());
+                (atan_of_ratio(t, cast(1.0)).into() - want) / ulp(want)
+            })
+            .sum();
+        sum / f64::from(n)
+    }
+
+    #[test]
+    fn the_reduction_about_one_half_is_unbiased() {
+        // atan(1/2)'s tail ATAN_LO carries less than an ulp: each result moves by a fraction
+        // of one, and a wrong tail shows as a bias of the mean, not in the worst case.
+        let f64_bias = mean_signed_error(f64::atan, |t| t, |w| f64::EPSILON * w.abs());
+        assert!(f64_bias.abs() < 0.05, "{f64_bias}");
+        let f32_bias = mean_signed_error(
+            f64::atan,
+            |t| t as f32,
+            |w| f64::from(f32::EPSILON) * w.abs(),
+        );
+        assert!(f32_bias.abs() < 0.05, "{f32_bias}");
+    }
+
+    #[test]
+    fn every_octant_is_unbiased() {
+        // The quadrant's π/2 and π carry their tails (PIO2_LO) below an ulp too: per octant
+        // of the circle, the mean signed error against the platform's f64 atan2 is near zero
+        // (at most 0.096 ε, where π/2 − a rounds; a tail with the wrong sign gives 0.25 to 1.1).
+        let n = 40_000;
+        for octant in 0..8 {
+            let (mut sum64, mut sum32) = (0.0, 0.0);
+            for k in 0..n {
+                let theta = -core::f64::consts::PI
+                    + core::f64::consts::FRAC_PI_4
+                        * (f64::from(octant) + (f64::from(k) + 0.5) / f64::from(n));
+                let (y, x) = theta.sin_cos();
+                let want = y.atan2(x);
+                sum64 += (atan2(y, x) - want) / (f64::EPSILON * want.abs());
+                let (y32, x32) = (y as f32, x as f32);
+                let want32 = f64::from(y32).atan2(f64::from(x32));
+                sum32 += (f64::from(atan2(y32, x32)) - want32)
+                    / (f64::from(f32::EPSILON) * want32.abs());
+            }
+            let (bias64, bias32) = (sum64 / f64::from(n), sum32 / f64::from(n));
+            assert!(
+                bias64.abs() < 0.15 && bias32.abs() < 0.15,
+                "octant {octant}: {bias64} {bias32}"
+            );
+        }
+    }
+
     #[test]
     fn the_special_values_of_c() {
         use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
