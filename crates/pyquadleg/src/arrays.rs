@@ -163,7 +163,7 @@ impl<'a> Rows<'a> {
     /// The first row in `range` (the only row, for a single state) with a NaN or infinite
     /// value.
     pub fn first_non_finite(&self, range: Range<usize>) -> Option<usize> {
-        let range = if self.batch { range } else { 0..1 };
+        let range = if self.broadcast() { 0..1 } else { range };
         range
             .into_iter()
             .find(|&i| self.view.row(i).iter().any(|x| !x.is_finite()))
@@ -174,17 +174,26 @@ impl<'a> Rows<'a> {
         self.view.nrows()
     }
 
-    /// Row `i`, or the single state for every `i`.
+    /// Whether the one row stands for every row of a batch: a `(3,)` state, or a `(1, 3)`
+    /// batch beside longer ones (numpy's broadcasting).
+    fn broadcast(&self) -> bool {
+        self.view.nrows() == 1
+    }
+
+    /// Row `i`, or the one row for every `i` ([`Rows::broadcast`]).
     pub fn get(&self, i: usize) -> Vector3<f64> {
-        let i = if self.batch { i } else { 0 };
+        let i = if self.broadcast() { 0 } else { i };
         Vector3::new(self.view[(i, 0)], self.view[(i, 1)], self.view[(i, 2)])
     }
 }
 
-/// The common row count of the arguments (1 if none is a batch), and whether any is.
+/// The common row count of the arguments (1 if none is a batch), and whether any is a
+/// batch. As numpy broadcasts, a `(3,)` state and a `(1, 3)` batch stand for every row of
+/// the others; batches of more rows must agree.
 pub fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
+    let batch = args.iter().any(|(_, r)| r.batch);
     let mut n: Option<(usize, &str)> = None;
-    for (name, rows) in args.iter().filter(|(_, r)| r.batch) {
+    for (name, rows) in args.iter().filter(|(_, r)| r.batch && r.len() != 1) {
         match n {
             None => n = Some((rows.len(), name)),
             Some((m, first)) if m != rows.len() => {
@@ -196,7 +205,7 @@ pub fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
             Some(_) => {}
         }
     }
-    Ok(n.map_or((1, false), |(m, _)| (m, true)))
+    Ok((n.map_or(1, |(m, _)| m), batch))
 }
 
 /// A `(3,)` argument: one finite vector.

@@ -137,6 +137,24 @@ def test_batches_equal_single_states():
     assert np.array_equal(leg.forward_dynamics(q, qd, tau[0]), np.array([leg.forward_dynamics(a, b, tau[0]) for a, b in zip(q, qd)]))
 
 
+def test_a_one_row_batch_broadcasts_as_numpy_would():
+    leg = make_leg(PARAMETER_SETS[2])
+    q, qd, tau, qdd, f = random_states(np.random.default_rng(5), 20)
+    # (1, 3) beside (N, 3) is the (3,) row for every row, in any argument.
+    expected = leg.forward_dynamics(q, qd, tau[0], f_ext=f[0])
+    assert np.array_equal(leg.forward_dynamics(q, qd, tau[:1], f_ext=f[:1]), expected)
+    assert np.array_equal(leg.forward_dynamics(q[:1], qd, tau, f_ext=f),
+                          leg.forward_dynamics(q[0], qd, tau, f_ext=f))
+    assert np.array_equal(leg.coriolis_matrix(q[:1], qd), leg.coriolis_matrix(q[0], qd))
+    # A (1, 3) batch alone, or beside (3,) states, is a batch of one row.
+    assert leg.mass_matrix(q[:1]).shape == (1, 3, 3)
+    one = leg.inverse_dynamics(q[:1], qd[0], qdd[0])
+    assert one.shape == (1, 3) and np.array_equal(one[0], leg.inverse_dynamics(q[0], qd[0], qdd[0]))
+    # Batches of more rows must still agree.
+    with pytest.raises(ql.ArgumentError, match="qd"):
+        leg.coriolis_matrix(q[:5], qd[:2])
+
+
 LEG = ql.Leg(ql.LegParams.paper_default())
 GOOD = np.zeros(3)
 CALLS = {

@@ -7,7 +7,8 @@
 
 Every method takes one state of shape (3,) or a batch of shape (N, 3) (float64, radians, SI)
 and returns (3,), (3, 3), (N, 3) or (N, 3, 3) arrays; integers and booleans convert to
-float64, complex, datetime, string, structured and object arrays do not.
+float64, complex, datetime, string, structured and object arrays do not. Arguments broadcast
+as numpy's do: a (3,) or (1, 3) argument stands for every row of an (N, 3) one.
 
 Every error names the argument it is about at the start of its message and in its
 ``argument`` attribute: :class:`ArgumentError` (a ValueError) for a wrong value (shapes, NaN or
