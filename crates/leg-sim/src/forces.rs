@@ -622,12 +622,7 @@ impl Program {
                         &mut solvers.last_mut().expect("just pushed").1
                     }
                 };
-                solver.solve();
-                Ok(Solved {
-                    status: solver.solution.status,
-                    x: solver.solution.x.clone(),
-                    iterations: solver.solution.iterations,
-                })
+                Ok(Solved::by(solver, 0))
             })
             .and_then(|solved| {
                 if concluded(solved.status) {
@@ -635,12 +630,7 @@ impl Program {
                 }
                 // The fast settings stalled: solve again with Clarabel's robust defaults.
                 let mut solver = self.new_solver(&a, Settings::Robust)?;
-                solver.solve();
-                Ok(Solved {
-                    status: solver.solution.status,
-                    x: solver.solution.x.clone(),
-                    iterations: solved.iterations + solver.solution.iterations,
-                })
+                Ok(Solved::by(&mut solver, solved.iterations))
             })
     }
 
@@ -718,6 +708,18 @@ struct Solved {
     status: SolverStatus,
     x: Vec<f64>,
     iterations: u32,
+}
+
+impl Solved {
+    /// Runs `solver` and takes its answer, counting `earlier` iterations of a stalled solve.
+    fn by(solver: &mut DefaultSolver<f64>, earlier: u32) -> Self {
+        solver.solve();
+        Self {
+            status: solver.solution.status,
+            x: solver.solution.x.clone(),
+            iterations: earlier + solver.solution.iterations,
+        }
+    }
 }
 
 /// What makes a solver reusable for a program: the objective, the sparsity of `A` and the
@@ -809,8 +811,6 @@ pub struct StanceForces {
 }
 
 impl Distribution {
-    /// No distribution: zero forces and torques for `feet` feet, the `binding` constraints
-    /// that stop the load, after `iterations`.
     /// The distribution of the program's solution `x` (the forces, foot after foot).
     fn solved(problem: &ForceProblem, cone: ConeModel, x: &[f64], iterations: u32) -> Self {
         let forces = (0..problem.feet.len())
@@ -834,6 +834,8 @@ impl Distribution {
         }
     }
 
+    /// No distribution: zero forces and torques for `feet` feet, the `binding` constraints
+    /// that stop the load, after `iterations`.
     fn infeasible(feet: usize, binding: Vec<Binding>, iterations: u32) -> Self {
         Self {
             feasible: false,
