@@ -34,7 +34,8 @@ pub trait FastAtan: RealField + Copy {
     const PIO2_HI: Self;
     /// The tail of π/2.
     const PIO2_LO: Self;
-    /// `atan(1/2)` and `atan(1)`, the reduction's centres, in two parts: the heads.
+    /// `atan(1/2)` (the reduction's centre) and `atan(1) = π/4` (the answer for equal
+    /// terms, infinite ones included), in two parts: the heads.
     const ATAN_HI: [Self; 2];
     /// Their tails.
     const ATAN_LO: [Self; 2];

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use crate::configuration::Configuration;
 use crate::error::LegError;
 use crate::params::LegParams;
-use crate::scalar::{Real, lit};
+use crate::scalar::{Real, first_non_finite, lit};
 
 /// Which model of the leg's dynamics (`docs/model.md` §11) a computation uses.
 ///
@@ -192,13 +192,8 @@ impl<T: Real> Leg<T> {
     /// # Errors
     /// [`LegError::NonFiniteGravity`] or [`LegError::DynamicsOutOfRange`] for G.
     pub fn with_gravity(&self, gravity: Vector3<T>) -> Result<Self, LegError> {
-        for (axis, &value) in gravity.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(LegError::NonFiniteGravity {
-                    axis,
-                    value: value.as_f64(),
-                });
-            }
+        if let Some((axis, value)) = first_non_finite(&gravity) {
+            return Err(LegError::NonFiniteGravity { axis, value });
         }
         let leg = self.with_gravity_unchecked(gravity);
         crate::bounds::check_dynamics(&leg.params, &leg.k)?;

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::error::LegError;
-use crate::scalar::{Real, lit};
+use crate::scalar::{Real, first_non_finite, lit};
 
 /// Physical parameters of one 3-joint leg, in SI units, as plain data.
 ///
@@ -164,13 +164,8 @@ impl<T: Real> LegParams<T> {
         ] {
             check_inertia(name, &inertia)?;
         }
-        for (axis, &value) in self.gravity.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(LegError::NonFiniteGravity {
-                    axis,
-                    value: f(value),
-                });
-            }
+        if let Some((axis, value)) = first_non_finite(&self.gravity) {
+            return Err(LegError::NonFiniteGravity { axis, value });
         }
         for (name, coeffs) in [
             ("armature", self.armature),

@@ -20,7 +20,7 @@ use crate::error::LegError;
 use crate::kinematics::KneeBend;
 use crate::leg::Leg;
 use crate::params::LegParams;
-use crate::scalar::{Real, lit};
+use crate::scalar::{Real, first_non_finite, lit};
 
 /// One of the four legs: front or hind (`F`, `H`), right or left (`R`, `L`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -131,14 +131,8 @@ impl<T: Real> BodyPose<T> {
     /// [`LegError::NonFinitePose`] naming the first NaN or infinite component.
     pub fn check_finite(&self) -> Result<(), LegError> {
         for (name, v) in [("position", &self.position), ("rpy", &self.rpy)] {
-            for (axis, &value) in v.iter().enumerate() {
-                if !value.is_finite() {
-                    return Err(LegError::NonFinitePose {
-                        name,
-                        axis,
-                        value: value.as_f64(),
-                    });
-                }
+            if let Some((axis, value)) = first_non_finite(v) {
+                return Err(LegError::NonFinitePose { name, axis, value });
             }
         }
         Ok(())

@@ -174,6 +174,15 @@ macro_rules! scalar {
 }
 scalar!(f32, u32; f64, u64);
 
+/// The first NaN or infinite component of `v`: its index and its value (as `f64`, for an
+/// error to carry).
+pub(crate) fn first_non_finite<T: Real>(v: &nalgebra::Vector3<T>) -> Option<(usize, f64)> {
+    v.iter()
+        .enumerate()
+        .find(|(_, x)| !x.is_finite())
+        .map(|(axis, x)| (axis, x.as_f64()))
+}
+
 /// Shorthand for converting a constant into the generic scalar.
 #[inline(always)]
 pub(crate) fn lit<T: Real>(x: f64) -> T {

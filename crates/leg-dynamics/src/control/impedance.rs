@@ -6,7 +6,7 @@ use crate::LegError;
 use crate::control::model_based::{ModelBasedEquation, ModelBasedLaw};
 use crate::control::{Guarded, JointReference, JointState, validate_gains};
 use crate::leg::{Leg, Model};
-use crate::scalar::Real;
+use crate::scalar::{Real, first_non_finite};
 
 /// The joint-space torque an impedance law adds to its Cartesian force, from the internal
 /// model (full or simplified, as the law's [`Model`]).
@@ -68,11 +68,8 @@ impl<T: Real> ImpedanceGains<T> {
     /// # Errors
     /// [`LegError::NonFiniteFootForce`] naming the axis, for a NaN or infinite component.
     pub fn with_foot_force(self, force: Vector3<T>) -> Result<Self, LegError> {
-        if let Some((axis, f)) = force.iter().enumerate().find(|(_, f)| !f.is_finite()) {
-            return Err(LegError::NonFiniteFootForce {
-                axis,
-                value: f.as_f64(),
-            });
+        if let Some((axis, value)) = first_non_finite(&force) {
+            return Err(LegError::NonFiniteFootForce { axis, value });
         }
         Ok(Self {
             foot_force: force,
