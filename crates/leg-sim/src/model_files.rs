@@ -61,13 +61,34 @@ impl Names<'_> {
     }
 }
 
-/// Each joint's axis in its parent's frame and its origin there.
+/// Each link's far end in its own frame: where the next joint is, and for link 3 the foot.
+fn link_ends(p: &LegParams<f64>) -> [Vector3<f64>; 3] {
+    [
+        Vector3::new(0.0, 0.0, p.d1),
+        Vector3::new(p.a2, 0.0, 0.0),
+        Vector3::new(p.a3, 0.0, 0.0),
+    ]
+}
+
+/// Each joint's axis in its parent's frame and its origin there (the parent's far end).
 fn joint_frames(p: &LegParams<f64>) -> [(Vector3<f64>, Vector3<f64>); 3] {
+    let ends = link_ends(p);
     [
         (Vector3::z(), Vector3::zeros()),
-        (-Vector3::y(), Vector3::new(0.0, 0.0, p.d1)),
-        (-Vector3::y(), Vector3::new(p.a2, 0.0, 0.0)),
+        (-Vector3::y(), ends[0]),
+        (-Vector3::y(), ends[1]),
     ]
+}
+
+/// The MJCF file's opening: the model's name, the compiler's conventions and gravity.
+fn mjcf_header(out: &mut String, model: &str, gravity: &Vector3<f64>) {
+    let _ = writeln!(out, "<mujoco model=\"{model}\">");
+    out.push_str("  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n");
+    let _ = writeln!(
+        out,
+        "  <option gravity=\"{}\" timestep=\"0.001\"/>",
+        vec3(gravity)
+    );
 }
 
 /// Each link's mass, centre of mass (in its own frame) and principal moments.
@@ -90,13 +111,7 @@ fn platform_inertia(q: &QuadrupedParams<f64>) -> Vector3<f64> {
 pub fn leg_mjcf(leg: &Leg<f64>) -> String {
     let p = leg.params();
     let mut out = String::new();
-    out.push_str("<mujoco model=\"quadleg_leg\">\n");
-    out.push_str("  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n");
-    let _ = writeln!(
-        out,
-        "  <option gravity=\"{}\" timestep=\"0.001\"/>",
-        vec3(&p.gravity)
-    );
+    mjcf_header(&mut out, "quadleg_leg", &p.gravity);
     out.push_str("  <worldbody>\n");
     mjcf_chain(&mut out, p, &Names(""), "    ");
     out.push_str("  </worldbody>\n");
@@ -109,11 +124,7 @@ pub fn leg_mjcf(leg: &Leg<f64>) -> String {
 fn mjcf_chain(out: &mut String, p: &LegParams<f64>, names: &Names<'_>, indent: &str) {
     let frames = joint_frames(p);
     let inertias = link_inertias(p);
-    let lengths = [
-        Vector3::new(0.0, 0.0, p.d1),
-        Vector3::new(p.a2, 0.0, 0.0),
-        Vector3::new(p.a3, 0.0, 0.0),
-    ];
+    let ends = link_ends(p);
     let mut pad = indent.to_string();
     for i in 0..3 {
         let (axis, origin) = &frames[i];
@@ -155,21 +166,21 @@ fn mjcf_chain(out: &mut String, p: &LegParams<f64>, names: &Names<'_>, indent: &
             out,
             "{pad}  <geom type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.008\" contype=\"0\" \
              conaffinity=\"0\" mass=\"0\"/>",
-            vec3(&lengths[i])
+            vec3(&ends[i])
         );
         pad.push_str("  ");
     }
     let _ = writeln!(
         out,
-        "{pad}<site name=\"{}\" pos=\"{} 0 0\" size=\"0.005\"/>",
+        "{pad}<site name=\"{}\" pos=\"{}\" size=\"0.005\"/>",
         names.foot(),
-        num(p.a3)
+        vec3(&ends[2])
     );
     let _ = writeln!(
         out,
-        "{pad}<geom name=\"{}\" type=\"sphere\" pos=\"{} 0 0\" size=\"0.005\" mass=\"0\"/>",
+        "{pad}<geom name=\"{}\" type=\"sphere\" pos=\"{}\" size=\"0.005\" mass=\"0\"/>",
         names.foot(),
-        num(p.a3)
+        vec3(&ends[2])
     );
     for _ in 0..3 {
         pad.truncate(pad.len() - 2);
@@ -268,10 +279,10 @@ fn urdf_chain(
     let _ = write!(
         out,
         "  <joint name=\"{foot}_joint\" type=\"fixed\">\n    <parent link=\"{parent}\"/>\n    \
-         <child link=\"{foot}\"/>\n    <origin xyz=\"{a3} 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n  \
+         <child link=\"{foot}\"/>\n    <origin xyz=\"{foot_at}\" rpy=\"0 0 0\"/>\n  </joint>\n  \
          <link name=\"{foot}\"/>\n",
         foot = names.foot(),
-        a3 = num(p.a3),
+        foot_at = vec3(&link_ends(p)[2]),
     );
 }
 
@@ -281,13 +292,7 @@ pub fn quadruped_mjcf(quad: &Quadruped<f64>) -> String {
     let q = quad.params();
     let leg = &q.leg;
     let mut out = String::new();
-    out.push_str("<mujoco model=\"quadleg_quadruped\">\n");
-    out.push_str("  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n");
-    let _ = writeln!(
-        out,
-        "  <option gravity=\"{}\" timestep=\"0.001\"/>",
-        vec3(&q.gravity)
-    );
+    mjcf_header(&mut out, "quadleg_quadruped", &q.gravity);
     out.push_str("  <worldbody>\n");
     out.push_str("    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" zaxis=\"0 0 -1\"/>\n");
     // The level body at the height that puts the nominal stance's feet on the ground.
