@@ -595,13 +595,9 @@ impl Program {
         let a = CscMatrix::new_from_triplets(m, n, rows, cols, values);
         SOLVERS
             .with_borrow_mut(|solvers| {
-                let shape = Shape {
-                    objective: self.objective,
-                    colptr: a.colptr.clone(),
-                    rowval: a.rowval.clone(),
-                    cones: self.cones.clone(),
-                };
-                let cached = solvers.iter().position(|(s, _)| *s == shape);
+                let cached = solvers
+                    .iter()
+                    .position(|(s, _)| s.fits(self.objective, &a, &self.cones));
                 let solver = match cached {
                     Some(i) => {
                         let solver = &mut solvers[i].1;
@@ -618,6 +614,12 @@ impl Program {
                         if solvers.len() == SOLVER_CACHE {
                             solvers.remove(0);
                         }
+                        let shape = Shape {
+                            objective: self.objective,
+                            colptr: a.colptr.clone(),
+                            rowval: a.rowval.clone(),
+                            cones: self.cones.clone(),
+                        };
                         solvers.push((shape, solver));
                         &mut solvers.last_mut().expect("just pushed").1
                     }
@@ -724,12 +726,27 @@ impl Solved {
 
 /// What makes a solver reusable for a program: the objective, the sparsity of `A` and the
 /// cones (the values of `A` and `b` are updated in place).
-#[derive(PartialEq)]
 struct Shape {
     objective: Objective,
     colptr: Vec<usize>,
     rowval: Vec<usize>,
     cones: Vec<SupportedConeT<f64>>,
+}
+
+impl Shape {
+    /// Whether a program of this objective, `A` and cones has this shape (compared in place,
+    /// so that a reused solver costs no copy of the pattern).
+    fn fits(
+        &self,
+        objective: Objective,
+        a: &CscMatrix<f64>,
+        cones: &[SupportedConeT<f64>],
+    ) -> bool {
+        self.objective == objective
+            && self.colptr == a.colptr
+            && self.rowval == a.rowval
+            && self.cones == cones
+    }
 }
 
 /// How many program shapes a thread keeps a solver for: the five stance sets of the static
