@@ -558,6 +558,11 @@ def check_counts(checks: Checks, out: str) -> dict:
             if max(r["injected"].values()) > TARGET_WORST_RATIO * r["max"]}
     checks.check(not over, f"no injected input costs more than {TARGET_WORST_RATIO:g}× nominal, "
                  "for every operation and controller", str(over))
+    # The targets, deterministic like every count, so a regression fails the check.
+    over_target = {op: f"{table[op]['max']} against {limit}" for op, limit in TARGET_INSTRUCTIONS.items()
+                   if op in table and table[op]["max"] > limit}
+    checks.check(not over_target, "the instruction targets: " + ", ".join(
+        f"{op} ≤ {limit}" for op, limit in TARGET_INSTRUCTIONS.items()), str(over_target))
     (_, stack), = lines_of(out, "stack")
     (_, objects), = lines_of(out, "sizes")
     return {

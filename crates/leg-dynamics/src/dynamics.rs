@@ -39,7 +39,7 @@ impl<T: Real> Configuration<'_, T> {
             tau += self.foot_force_torque(force);
         }
         if model == Model::Full {
-            tau -= self.bias_torque(qd);
+            tau -= self.kernel().bias_torque(qd);
         }
         tau
     }

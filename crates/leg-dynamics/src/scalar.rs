@@ -84,18 +84,9 @@ pub trait Real: RealField + Copy + sealed::Sealed {
     #[doc(hidden)]
     fn smallest_normal() -> Self;
 
-    /// The sign bit of [`Real::raw_bits`].
+    /// The largest finite value (`MAX`).
     #[doc(hidden)]
-    const SIGN_BIT: u64;
-
-    /// The IEEE 754 bits, zero-extended.
-    #[doc(hidden)]
-    fn raw_bits(self) -> u64;
-
-    /// The exponent field plus one at its lowest bit: [`Real::SIGN_BIT`] is set in the
-    /// result exactly when the value is NaN or ±∞.
-    #[doc(hidden)]
-    fn exponent_carry(self) -> u64;
+    fn largest_finite() -> Self;
 }
 
 macro_rules! scalar {
@@ -116,18 +107,9 @@ macro_rules! scalar {
                 <$float>::MIN_POSITIVE
             }
 
-            const SIGN_BIT: u64 = 1 << (<$bits>::BITS - 1);
-
             #[inline(always)]
-            fn raw_bits(self) -> u64 {
-                self.to_bits().into()
-            }
-
-            #[inline(always)]
-            fn exponent_carry(self) -> u64 {
-                let exponent_lsb: $bits = 1 << (<$float>::MANTISSA_DIGITS - 1);
-                let exponent = self.to_bits() & (<$float>::INFINITY.to_bits());
-                (exponent + exponent_lsb).into()
+            fn largest_finite() -> Self {
+                <$float>::MAX
             }
         }
 

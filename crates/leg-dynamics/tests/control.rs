@@ -582,6 +582,90 @@ fn huge_finite_inputs_whose_sum_overflows_are_nominal() {
     assert!(!out.saturated && !out.reference_clamped);
 }
 
+/// The guard's probe multiplies velocity errors by accelerations: here that product
+/// overflows although every input and the torque are finite, and the output must be the
+/// law's torque with no flag, as without the probe.
+#[test]
+fn huge_finite_inputs_whose_probe_product_overflows_are_nominal() {
+    let leg = Leg::paper_default(); // no torque limit
+    let state = JointState {
+        q: Vector3::zeros(),
+        qd: Vector3::zeros(),
+    };
+    let reference = JointReference {
+        q: Vector3::zeros(),
+        qd: Vector3::new(1e200, -1e200, 1e200),
+        qdd: Vector3::new(1e200, 1e200, -1e200),
+    };
+    let pd = Pd::new(&leg, gains());
+    let out = pd.torque(&state, &reference);
+    assert_eq!(out.fault, None);
+    assert_eq!(out.torque, gains().kd().component_mul(&reference.qd));
+    assert!(!out.saturated && !out.reference_clamped);
+}
+
+/// Every input at the largest finite value, or its negative: finite, so no fault of the
+/// state or the reference (the exact test must not overflow), and the reference clamped.
+#[test]
+fn inputs_at_the_float_range_are_finite_inputs() {
+    let leg = Leg::paper_default();
+    let guard = Guard::new(Limits::of(&leg), Vector3::repeat(1.0)).unwrap();
+    let law = Guarded::from_parts(Constant(Vector3::new(0.1, -0.2, 0.3)), guard);
+    for sign in [1.0, -1.0] {
+        let big = Vector3::repeat(sign * f64::MAX);
+        let state = JointState { q: big, qd: big };
+        let reference = JointReference {
+            q: big,
+            qd: big,
+            qdd: big,
+        };
+        let out = law.torque(&state, &reference);
+        assert_eq!(out.fault, None, "sign {sign}");
+        assert_eq!(out.torque, Vector3::new(0.1, -0.2, 0.3));
+        assert!(out.reference_clamped && !out.saturated);
+    }
+}
+
+/// Without a torque limit any finite torque passes as it is, up to the largest finite
+/// value; an infinite one is a fault. At a finite limit, a torque exactly at `±τ_max` is
+/// not saturated.
+#[test]
+fn torque_at_the_limit_or_the_float_range() {
+    let hold = JointReference::hold(Vector3::zeros());
+    let rest = JointState {
+        q: Vector3::zeros(),
+        qd: Vector3::zeros(),
+    };
+    let unlimited = Leg::paper_default();
+    let guard = Guard::new(Limits::of(&unlimited), Vector3::repeat(1.0)).unwrap();
+    for torque in [
+        Vector3::new(f64::MAX, -f64::MAX, 1.0),
+        Vector3::new(1.0, 1.0, -f64::MAX),
+    ] {
+        let out = Guarded::from_parts(Constant(torque), guard).torque(&rest, &hold);
+        assert_eq!(
+            (out.torque, out.fault, out.saturated),
+            (torque, None, false)
+        );
+    }
+    for joint in 0..3 {
+        let mut torque = Vector3::new(1.0, -1.0, 1.0);
+        torque[joint] = f64::INFINITY;
+        let out = Guarded::from_parts(Constant(torque), guard).torque(&rest, &hold);
+        assert_eq!(out.fault, Some(Fault::NonFiniteTorque), "joint {joint}");
+        assert_eq!(out.torque, Vector3::zeros());
+    }
+    let limited = limited_leg(2.0);
+    let guard = Guard::new(Limits::of(&limited), Vector3::repeat(1.0)).unwrap();
+    for torque in [Vector3::new(2.0, -2.0, 2.0), Vector3::new(-2.0, 2.0, -2.0)] {
+        let out = Guarded::from_parts(Constant(torque), guard).torque(&rest, &hold);
+        assert_eq!(
+            (out.torque, out.fault, out.saturated),
+            (torque, None, false)
+        );
+    }
+}
+
 #[test]
 fn reference_beyond_joint_limits_is_clamped() {
     let leg = Leg::new(LegParams {

@@ -9,7 +9,7 @@ use crate::control::{
 };
 use crate::error::LegError;
 use crate::params::check_limits;
-use crate::scalar::Real;
+use crate::scalar::{Real, lit};
 
 /// What the guard of the module documentation enforces and falls back to: the [`Limits`]
 /// (torque limit `τ_max` in N m, joint limits in rad) and the damping `b` (N m s/rad,
@@ -18,6 +18,9 @@ use crate::scalar::Real;
 pub struct Guard<T> {
     limits: Limits<T>,
     damping: Vector3<T>,
+    /// `τ_max`, with the largest finite value where it is `+inf`: `|τ| ≤ bound` then holds
+    /// exactly when `τ` is finite and within `±τ_max`.
+    torque_bound: Vector3<T>,
 }
 
 impl<T: Real> Guard<T> {
@@ -37,7 +40,18 @@ impl<T: Real> Guard<T> {
     /// A guard from limits and damping already validated (those of a leg, non-negative,
     /// finite gains).
     pub(crate) fn from_validated(limits: Limits<T>, damping: Vector3<T>) -> Self {
-        Self { limits, damping }
+        let torque_bound = limits.torque.map(|t| {
+            if t > T::largest_finite() {
+                T::largest_finite()
+            } else {
+                t
+            }
+        });
+        Self {
+            limits,
+            damping,
+            torque_bound,
+        }
     }
 
     /// The enforced limits.
@@ -52,43 +66,41 @@ impl<T: Real> Guard<T> {
 
     /// The guard of the module documentation around `law`.
     ///
-    /// The nominal path is two tests, one before the law and one after, each a single
-    /// branch on bits gathered without comparisons (a comparison on a Cortex-M4F costs
-    /// three instructions and a pipeline transfer):
+    /// The nominal path is two tests, one before the law and one after, each of
+    /// comparisons that are false for a NaN, chained without a branch between them:
     ///
-    /// - before: the sum of every input (`q`, `q̇`, `q_d`, `q̇_d`, `q̈_d`) is finite, which
-    ///   holds when each of them is, and every `q_d − lower` and `upper − q_d` has a clear
-    ///   sign bit, which holds when each angle is within its limits. Otherwise
-    ///   [`Guard::admit`] tests the inputs one by one, answers a non-finite one with the
-    ///   fallback before the law runs (no trigonometry for a NaN), and clamps the
+    /// - before: [`finiteness_probe`] of the inputs is finite, which holds when each input
+    ///   (`q`, `q̇`, `q_d`, `q̇_d`, `q̈_d`) is, and `lower ≤ q_d ≤ upper` per joint. Otherwise
+    ///   [`Guarded::run_exact`] tests the inputs one by one, answers a non-finite one with
+    ///   the fallback before the law runs (no trigonometry for a NaN), and clamps the
     ///   reference.
-    /// - after: the torque's sum is finite and every `τ_max − |τ|` has a clear sign bit.
-    ///   Otherwise [`Guard::finish`] falls back for a non-finite torque or saturates.
+    /// - after: `|τ| ≤ τ_max` per joint, with the largest finite value for an infinite
+    ///   `τ_max`, which also proves `τ` finite. Otherwise [`Guard::finish`] falls back for a
+    ///   non-finite torque or saturates.
     ///
-    /// Both tests are conservative (a false alarm only takes the exact path): a sum that
-    /// overflows, or a `−0` margin, is sorted out there. Probing every input, rather than
-    /// relying on the torque to carry a non-finite input through, is what makes the guard
-    /// sound for any law: one that ignores `q` must still fault on a NaN `q`.
+    /// The first test is conservative (a probe that overflows is a false alarm, sorted out
+    /// on the exact path). Probing every input, rather than relying on the torque to carry
+    /// a non-finite input through, is what makes the guard sound for any law: one that
+    /// ignores `q` must still fault on a NaN `q`.
     #[inline(always)]
     fn run<L: ControlLaw<T>>(
-        &self,
-        law: &L,
+        guarded: &Guarded<T, L>,
         state: &JointState<T>,
         reference: &JointReference<T>,
     ) -> ControlOutput<T> {
-        let limits = &self.limits;
-        let inputs = (state.q + state.qd) + (reference.q + reference.qd) + reference.qdd;
-        let sum_bits = non_finite_bits(inputs.x + inputs.y + inputs.z);
-        let margin_bits = sign_bits(&[reference.q - limits.lower, limits.upper - reference.q]);
-        if (sum_bits | margin_bits) != 0 {
-            return self.run_exact(law, state, reference, sum_bits == 0);
+        let guard = &guarded.guard;
+        let (lower, upper) = (&guard.limits.lower, &guard.limits.upper);
+        let probe = finiteness_probe(state, reference);
+        let clear = is_finite(probe) && within(&reference.q, lower, upper);
+        if !clear {
+            return guarded.run_exact(state, reference, probe);
         }
-        self.conclude(law.torque(state, reference), state, false)
+        guard.conclude(guarded.law.torque(state, reference), state, false)
     }
 
-    /// The output for the law's `torque`, after the probe after the law: the torque as it
-    /// is if its sum is finite and each `τ_max − |τ|` has a clear sign bit (it needs no
-    /// saturation), else [`Guard::finish`]'s.
+    /// The output for the law's `torque`, after the test after the law: the torque as it
+    /// is if each `|τ| ≤ τ_max` (it is finite and needs no saturation), else
+    /// [`Guard::finish`]'s.
     #[inline(always)]
     fn conclude(
         &self,
@@ -96,9 +108,11 @@ impl<T: Real> Guard<T> {
         state: &JointState<T>,
         reference_clamped: bool,
     ) -> ControlOutput<T> {
-        let margin = self.limits.torque - torque.abs();
-        if (non_finite_bits(torque.x + torque.y + torque.z) | sign_bits(&[margin])) != 0 {
-            return self.finish(torque, state, reference_clamped);
+        let b = &self.torque_bound;
+        // `!(|τ| ≤ b)` is also true for a NaN.
+        if !(torque.x.abs() <= b.x && torque.y.abs() <= b.y && torque.z.abs() <= b.z) {
+            // The torque in registers: the nominal path then needs no stack frame.
+            return self.finish(torque.x, torque.y, torque.z, &state.qd, reference_clamped);
         }
         ControlOutput {
             torque,
@@ -108,39 +122,19 @@ impl<T: Real> Guard<T> {
         }
     }
 
-    /// The step when the probe before the law was not clear: [`Guard::admit`], then the
-    /// law on the clamped reference and [`Guard::finish`]. Out of line, with its own copy
-    /// of the law, so that the nominal path keeps nothing alive across a call.
-    #[cold]
-    #[inline(never)]
-    fn run_exact<L: ControlLaw<T>>(
-        &self,
-        law: &L,
-        state: &JointState<T>,
-        reference: &JointReference<T>,
-        sum_finite: bool,
-    ) -> ControlOutput<T> {
-        match self.admit(state, reference, sum_finite) {
-            Ok((clamped, reference_clamped)) => {
-                self.conclude(law.torque(state, &clamped), state, reference_clamped)
-            }
-            Err(fallback) => fallback,
-        }
-    }
-
-    /// The exact test of the inputs, when the probe before the law was not clear: the
+    /// The exact test of the inputs, when the test before the law was not clear: the
     /// fallback if one is not finite, else the reference with its angles clamped into the
-    /// joint limits and whether that changed them. A finite sum of the inputs (`sum_finite`)
-    /// already proves each of them finite.
+    /// joint limits and whether that changed them. A finite [`finiteness_probe`]
+    /// (`probe_finite`) already proves each input finite.
     #[inline(always)]
     fn admit(
         &self,
         state: &JointState<T>,
         reference: &JointReference<T>,
-        sum_finite: bool,
+        probe_finite: bool,
     ) -> Result<(JointReference<T>, bool), ControlOutput<T>> {
         let limits = &self.limits;
-        let fault = if sum_finite {
+        let fault = if probe_finite {
             None
         } else if !finite(&[state.q, state.qd]) {
             Some(Fault::NonFiniteState)
@@ -150,7 +144,11 @@ impl<T: Real> Guard<T> {
             None
         };
         if let Some(fault) = fault {
-            return Err(fallback(&self.damping, limits, &state.qd, fault));
+            return Err(fallback(self, &state.qd, fault));
+        }
+        if within(&reference.q, &limits.lower, &limits.upper) {
+            // A false alarm of the probe: nothing to clamp.
+            return Ok((*reference, false));
         }
         let clamped_q = clamp(&reference.q, &limits.lower, &limits.upper);
         Ok((
@@ -162,19 +160,22 @@ impl<T: Real> Guard<T> {
         ))
     }
 
-    /// The exact test of the law's torque: the fallback if it is not finite, else the
-    /// torque saturated to `±τ_max`.
+    /// The exact test of the law's torque `(x, y, z)`: the fallback (damping the
+    /// velocities `qd`) if it is not finite, else the torque saturated to `±τ_max`.
     #[cold]
     #[inline(never)]
     fn finish(
         &self,
-        torque: Vector3<T>,
-        state: &JointState<T>,
+        x: T,
+        y: T,
+        z: T,
+        qd: &Vector3<T>,
         reference_clamped: bool,
     ) -> ControlOutput<T> {
         let limits = &self.limits;
+        let torque = Vector3::new(x, y, z);
         if !finite(&[torque]) {
-            return fallback(&self.damping, limits, &state.qd, Fault::NonFiniteTorque);
+            return fallback(self, qd, Fault::NonFiniteTorque);
         }
         let limit = &limits.torque;
         let saturated_torque = clamp(&torque, &(-limit), limit);
@@ -220,43 +221,82 @@ impl<T: Real, L> Guarded<T, L> {
     }
 }
 
+impl<T: Real, L: ControlLaw<T>> Guarded<T, L> {
+    /// The step when the test before the law was not clear: [`Guard::admit`], then the
+    /// law on the clamped reference and [`Guard::conclude`]. Out of line, with its own copy
+    /// of the law, so that the nominal path keeps nothing alive across a call; it takes
+    /// what [`Controller::torque`] takes, in the same registers, and the probe.
+    #[cold]
+    #[inline(never)]
+    fn run_exact(
+        &self,
+        state: &JointState<T>,
+        reference: &JointReference<T>,
+        probe: T,
+    ) -> ControlOutput<T> {
+        match self.guard.admit(state, reference, is_finite(probe)) {
+            Ok((clamped, reference_clamped)) => {
+                let torque = self.law.torque(state, &clamped);
+                self.guard.conclude(torque, state, reference_clamped)
+            }
+            Err(fallback) => fallback,
+        }
+    }
+}
+
 impl<T: Real, L: ControlLaw<T>> Controller<T> for Guarded<T, L> {
     #[inline]
     fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> ControlOutput<T> {
-        self.guard.run(&self.law, state, reference)
+        Guard::run(self, state, reference)
     }
 }
 
-/// Whether every component of `vectors` is finite (exactly): an exponent field of all ones
-/// carries into the sign bit when one is added to its lowest bit, so one OR over the
-/// components and one test decide, with no float comparison.
+/// Whether every component of `vectors` is finite, exactly: the sum of the components,
+/// each scaled by 1/16 (exactly, a power of two), is finite then, since fifteen terms of at
+/// most `MAX/16` cannot overflow, and non-finite when one of them is. One multiply-add per
+/// component and one comparison.
 #[inline(always)]
 fn finite<T: Real, const N: usize>(vectors: &[Vector3<T>; N]) -> bool {
-    let mut carries = 0;
+    const { assert!(N <= 5, "at most fifteen components") };
+    let sixteenth = lit::<T>(0.0625);
+    let mut sum = T::zero();
     for v in vectors {
-        carries |= v.x.exponent_carry() | v.y.exponent_carry() | v.z.exponent_carry();
+        sum = sum + v.x * sixteenth + v.y * sixteenth + v.z * sixteenth;
     }
-    carries & T::SIGN_BIT == 0
+    is_finite(sum)
 }
 
-/// Zero if `x` is finite, else non-zero: `x − x` is `+0` for a finite `x` and NaN
-/// otherwise. (A sum that overflows is not finite either: a conservative probe.)
+/// Whether `x` is finite, as one subtraction and one comparison: `x − x` is 0 exactly when
+/// `x` is finite, NaN otherwise.
 #[inline(always)]
-#[allow(clippy::eq_op)] // x − x is the point: +0 or NaN
-fn non_finite_bits<T: Real>(x: T) -> u64 {
-    (x - x).raw_bits()
+#[allow(clippy::eq_op)] // x − x is the point
+fn is_finite<T: Real>(x: T) -> bool {
+    x - x == T::zero()
 }
 
-/// The OR of the sign bits of every component of `margins`: zero when each is `+0`, positive
-/// or a NaN without its sign (which [`non_finite_bits`] of a sum catches). Gathered by OR,
-/// with no float comparison.
+/// Whether `lower ≤ v ≤ upper` in every component (false for a NaN).
 #[inline(always)]
-fn sign_bits<T: Real, const N: usize>(margins: &[Vector3<T>; N]) -> u64 {
-    let mut signs = 0;
-    for m in margins {
-        signs |= m.x.raw_bits() | m.y.raw_bits() | m.z.raw_bits();
-    }
-    signs & T::SIGN_BIT
+fn within<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> bool {
+    (lower.x <= v.x && v.x <= upper.x)
+        && (lower.y <= v.y && v.y <= upper.y)
+        && (lower.z <= v.z && v.z <= upper.z)
+}
+
+/// A value that is finite when every input is (bar an overflow, a false alarm) and
+/// non-finite when one is not: `Σ ėᵢ q̈_d,i + ¼ Σ eᵢ` with `e = q_d − q`, `ė = q̇_d − q̇`.
+///
+/// A difference is non-finite when either operand is, and a non-finite factor makes its
+/// product non-finite (`0 · ∞` is NaN), as it does a sum: so nine numbers probe all
+/// fifteen inputs, in six multiply-adds. `e` and `ė` are what the feedback laws compute
+/// anyway, so the compiler shares them with the law. The angle errors are scaled rather
+/// than multiplied, so that a huge but finite angle alone is no false alarm.
+#[inline(always)]
+fn finiteness_probe<T: Real>(state: &JointState<T>, reference: &JointReference<T>) -> T {
+    let e = reference.q - state.q;
+    let ed = reference.qd - state.qd;
+    let qdd = &reference.qdd;
+    let quarter = lit::<T>(0.25);
+    ed.x * qdd.x + ed.y * qdd.y + ed.z * qdd.z + e.x * quarter + e.y * quarter + e.z * quarter
 }
 
 /// Clamps each component of `v` to `[lower, upper]`; a NaN stays NaN.
@@ -285,22 +325,20 @@ fn changed<T: Real>(before: &Vector3<T>, after: &Vector3<T>) -> bool {
     d.x.abs() + d.y.abs() + d.z.abs() > T::zero()
 }
 
-/// The safe output of a step with `fault`: pure damping `−b ⊙ q̇` within `±τ_max` for a
-/// finite `q̇`, else zero torque.
+/// The safe output of a step with `fault`: pure damping `−b ⊙ q̇` of `guard` within
+/// `±τ_max` for a finite `q̇`, else zero torque.
 #[cold]
 #[inline(never)]
-fn fallback<T: Real>(
-    damping: &Vector3<T>,
-    limits: &Limits<T>,
-    qd: &Vector3<T>,
-    fault: Fault,
-) -> ControlOutput<T> {
-    let damped = -damping.component_mul(qd);
-    // Pure damping can itself overflow (|b q̇| beyond the float range with no torque limit).
-    let torque = if finite(&[damped]) {
-        let limit = &limits.torque;
+fn fallback<T: Real>(guard: &Guard<T>, qd: &Vector3<T>, fault: Fault) -> ControlOutput<T> {
+    let damped = -guard.damping.component_mul(qd);
+    let bound = &guard.torque_bound;
+    let torque = if within(&damped, &(-bound), bound) {
+        damped
+    } else if finite(&[damped]) {
+        let limit = &guard.limits.torque;
         clamp(&damped, &(-limit), limit)
     } else {
+        // Pure damping can itself overflow (|b q̇| beyond the float range with no limit).
         Vector3::zeros()
     };
     ControlOutput {

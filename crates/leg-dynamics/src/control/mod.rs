@@ -49,9 +49,10 @@
 //!
 //! The inputs are tested before the law runs, so a law only ever sees finite inputs, and a
 //! NaN or infinite input is answered without evaluating it (no trigonometry, no solve): the
-//! faulted step costs less than a nominal one. The nominal path is the law and two
-//! branch-on-bits tests, one on the inputs' sum and the reference's margins to its limits,
-//! one on the torque's sum and its margins to `τ_max`.
+//! faulted step costs less than a nominal one. The nominal path is the law and two tests,
+//! each one branch: before the law, a probe of every input (finite exactly when they are,
+//! bar an overflow, which an exact test sorts out) and `lower ≤ q_d ≤ upper`; after it,
+//! `|τ| ≤ τ_max` per joint.
 //!
 //! # A law of your own
 //!
