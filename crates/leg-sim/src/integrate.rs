@@ -8,6 +8,8 @@ use leg_dynamics::lanes::{from_lanes, to_lanes};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Lanes, Leg, LegLanes, Model};
 
+use crate::ground::Ground;
+
 /// The leg's state `(q, q̇)` (rad, rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
@@ -57,7 +59,8 @@ impl Default for Integrator {
     }
 }
 
-/// The plant: a leg, the model its dynamics are integrated with, and the force on its foot.
+/// The plant: a leg, the model its dynamics are integrated with, and the forces on its
+/// foot: a schedule and, optionally, the ground's contact force.
 #[derive(Debug, Clone, Copy)]
 pub struct Plant<'a> {
     /// The leg.
@@ -67,6 +70,9 @@ pub struct Plant<'a> {
     /// Piecewise-constant foot force (N, in H): `(t, F)` pairs, each force acting from its
     /// time (s) on, times increasing; before the first, and for an empty slice, none.
     pub foot_force: &'a [(f64, Vector3<f64>)],
+    /// A ground the foot may touch: its contact force (a function of the state, evaluated
+    /// at every stage of the integrator) adds to the scheduled force.
+    pub ground: Option<Ground>,
 }
 
 impl Plant<'_> {
@@ -76,7 +82,33 @@ impl Plant<'_> {
             leg,
             model,
             foot_force: &[],
+            ground: None,
         }
+    }
+
+    /// The ground's force on the foot at `state` (N, in H), if there is a ground.
+    pub fn contact_force(&self, state: &State) -> Option<Vector3<f64>> {
+        self.ground
+            .map(|ground| ground.force_on(self.leg, &state.q, &state.qd))
+    }
+
+    /// `q̈` at `(q, q̇)` under the torque `tau` and the scheduled foot force `scheduled`,
+    /// plus the ground's force if there is a ground.
+    fn acceleration(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+        tau: &Vector3<f64>,
+        scheduled: Option<&Vector3<f64>>,
+    ) -> Vector3<f64> {
+        let Some(ground) = &self.ground else {
+            return self.leg.forward_dynamics(q, qd, tau, scheduled, self.model);
+        };
+        // One configuration for the contact's kinematics and the dynamics.
+        let at = self.leg.at(q);
+        let contact = ground.force(&at.forward_kinematics(), &(at.jacobian() * qd));
+        let total = scheduled.map_or(contact, |f| f + contact);
+        at.forward_dynamics(qd, tau, Some(&total), self.model)
     }
 
     /// The foot force acting at time `t` (s), if any.
@@ -88,21 +120,18 @@ impl Plant<'_> {
             .map(|(_, f)| *f)
     }
 
-    /// `(q̇, q̈)` at `state` under the torque `tau` (N m) and the foot force `force`.
+    /// `(q̇, q̈)` at `state` under the torque `tau` (N m) and the scheduled foot force
+    /// `force`, plus the ground's if there is a ground.
     pub fn derivative_with(
         &self,
         state: &State,
         tau: &Vector3<f64>,
         force: Option<&Vector3<f64>>,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        (
-            state.qd,
-            self.leg
-                .forward_dynamics(&state.q, &state.qd, tau, force, self.model),
-        )
+        (state.qd, self.acceleration(&state.q, &state.qd, tau, force))
     }
 
-    /// `(q̇, q̈)` at `state` under the torque `tau` (N m), without foot force.
+    /// `(q̇, q̈)` at `state` under the torque `tau` (N m), without scheduled foot force.
     pub fn derivative(&self, state: &State, tau: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         self.derivative_with(state, tau, None)
     }
@@ -215,12 +244,13 @@ impl Plant<'_> {
         }
     }
 
-    /// One classical RK4 step of length `h` without foot force.
+    /// One classical RK4 step of length `h` without scheduled foot force.
     pub fn rk4_step(&self, s: &State, tau: &Vector3<f64>, h: f64) -> State {
         self.rk4_step_with(s, tau, None, h)
     }
 
-    /// One classical RK4 step of length `h` under the foot force `force`.
+    /// One classical RK4 step of length `h` under the scheduled foot force `force` (and the
+    /// ground's, if there is a ground).
     pub fn rk4_step_with(
         &self,
         s: &State,
@@ -228,9 +258,7 @@ impl Plant<'_> {
         force: Option<&Vector3<f64>>,
         h: f64,
     ) -> State {
-        let (q, qd) = rk4(&s.q, &s.qd, h, |q, qd| {
-            self.leg.forward_dynamics(q, qd, tau, force, self.model)
-        });
+        let (q, qd) = rk4(&s.q, &s.qd, h, |q, qd| self.acceleration(q, qd, tau, force));
         State { q, qd }
     }
 }
@@ -323,8 +351,8 @@ impl<'a, const N: usize> PlantLanes<'a, N> {
     }
 
     /// Advances each `states[i]` by `period` (s) from time `t` under the constant torque
-    /// `torques[i]`, as [`Plant::advance`]; in lockstep for RK4 without foot force, plant by
-    /// plant otherwise.
+    /// `torques[i]`, as [`Plant::advance`]; in lockstep for RK4 without foot force or
+    /// ground, plant by plant otherwise.
     pub fn advance(
         &self,
         states: &[State; N],
@@ -333,7 +361,10 @@ impl<'a, const N: usize> PlantLanes<'a, N> {
         period: f64,
         integrator: Integrator,
     ) -> [State; N] {
-        let loaded = self.plants.iter().any(|p| p.foot_force_at(t).is_some());
+        let loaded = self
+            .plants
+            .iter()
+            .any(|p| p.ground.is_some() || p.foot_force_at(t).is_some());
         let substeps = match integrator {
             Integrator::Rk4 { substeps } if !loaded => substeps,
             _ => {

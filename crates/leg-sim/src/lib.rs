@@ -7,7 +7,7 @@
 //!
 //! Layers, each importing only from those above it in this list:
 //!
-//! 1. **Simulation**: [`integrate`] (the plant between ticks), [`simulate`](mod@simulate) (the loop, its
+//! 1. **Simulation**: [`ground`] (the foot's contact with a ground plane), [`integrate`] (the plant between ticks), [`simulate`](mod@simulate) (the loop, its
 //!    timing and its run length), [`settle`](mod@settle) (the leg brought to rest), [`reference`](mod@reference) (what
 //!    the joints are asked to follow).
 //!    [`forces`] (the ground forces that hold the quadruped: a conic program per pose)
@@ -28,6 +28,7 @@
 
 pub mod control;
 pub mod forces;
+pub mod ground;
 pub mod integrate;
 pub mod model_files;
 pub mod output;
@@ -40,6 +41,7 @@ pub mod timing;
 pub mod workspace;
 
 pub use control::{AnyController, ControllerKind};
+pub use ground::{Ground, GroundError, GroundParams};
 pub use integrate::{Integrator, Plant, State};
 pub use reference::Reference;
 pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};

@@ -41,12 +41,13 @@ enum Command {
         out: PathBuf,
     },
     /// Run one scenario file (TOML: leg, controller, loop, reference, initial state, foot
-    /// force; annotated examples in the repository's scenarios/ folder) and write its
+    /// force, ground; annotated examples in the repository's scenarios/ folder) and write its
     /// trajectory as CSV.
     Simulate {
         /// The scenario file.
         scenario: PathBuf,
-        /// The CSV to write: t, angles (deg), velocities (rad/s), torques (N m), reference (deg).
+        /// The CSV to write: t, angles (deg), velocities (rad/s), torques (N m), reference (deg),
+        /// and with a `[ground]` the ground's force on the foot (N, in H).
         #[arg(long)]
         out: PathBuf,
     },

@@ -200,6 +200,9 @@ pub struct Trajectory {
     pub tau: Vec<Vector3<f64>>,
     /// The reference angles at that tick (rad).
     pub q_des: Vec<Vector3<f64>>,
+    /// The ground's force on the foot at that tick's state (N, in H): one per sample when
+    /// the plant has a ground, empty otherwise.
+    pub contact_force: Vec<Vector3<f64>>,
     /// Why the run ended before its last tick, if it did: the samples stop there.
     pub stopped: Option<Stop>,
 }
@@ -271,6 +274,11 @@ impl Trajectory {
         self.qd.try_reserve_exact(samples)?;
         self.tau.try_reserve_exact(samples)?;
         self.q_des.try_reserve_exact(samples)
+    }
+
+    /// Reserves room for `samples` contact forces, fallibly.
+    fn reserve_contact(&mut self, samples: usize) -> Result<(), std::collections::TryReserveError> {
+        self.contact_force.try_reserve_exact(samples)
     }
 
     /// The state at the last sample.
@@ -363,7 +371,11 @@ fn lanes_until<C: Controller<f64>, const N: usize>(
     let lanes = PlantLanes::new(plants);
     let samples = ticks.saturating_add(1);
     let mut out = [(); N].map(|()| Trajectory::default());
-    if !out.iter_mut().all(|run| run.reserve(samples).is_ok()) {
+    let reserved = out.iter_mut().zip(&plants).all(|(run, plant)| {
+        run.reserve(samples).is_ok()
+            && (plant.ground.is_none() || run.reserve_contact(samples).is_ok())
+    });
+    if !reserved {
         return [(); N].map(|()| Trajectory {
             stopped: Some(Stop::Memory { samples }),
             ..Trajectory::default()
@@ -380,8 +392,12 @@ fn lanes_until<C: Controller<f64>, const N: usize>(
         let t = k as f64 * period;
         let references = reference(k, t);
         let mut taus = [Vector3::zeros(); N];
-        for (((trajectory, state), r), tau) in
-            out.iter_mut().zip(&states).zip(&references).zip(&mut taus)
+        for ((((trajectory, state), r), tau), plant) in out
+            .iter_mut()
+            .zip(&states)
+            .zip(&references)
+            .zip(&mut taus)
+            .zip(&plants)
         {
             if trajectory.stopped.is_some() {
                 continue;
@@ -404,6 +420,9 @@ fn lanes_until<C: Controller<f64>, const N: usize>(
             trajectory.qd.push(state.qd);
             trajectory.tau.push(*tau);
             trajectory.q_des.push(r.q);
+            if let Some(force) = plant.contact_force(state) {
+                trajectory.contact_force.push(force);
+            }
         }
         if out.iter().all(|run| run.stopped.is_some()) {
             break;

@@ -237,6 +237,12 @@ fn every_invalid_value_names_its_key_path() {
         (with("[controller]\nkind = \"pid\""), "controller.kind"),
         (with("[controller]\nmodel = \"approx\""), "controller.model"),
         (MINIMAL.replace("duration = 0.05", "duration = \"long\""), "duration"),
+        (with("[ground]\ndepth = 0.1\nstiffness = -1.0"), "ground.stiffness"),
+        (with("[ground]\ndepth = nan"), "ground.depth"),
+        (with("[ground]\ndepth = 0.1\nnormal = [0.0, 0.0, 0.0]"), "ground.normal"),
+        (with("[ground]\ndepth = 0.1\nslip_speed = 0.0"), "ground.slip_speed"),
+        (with("[ground]\ndepth = 0.1\nmu = 0.5"), "ground.mu"),
+        (with("[ground]\nstiffness = 1e5"), "ground"),
     ];
     for (text, key) in cases {
         let (found, err) = error_key(&text);
@@ -283,4 +289,44 @@ fn computed_torque_defaults_to_its_own_gains() {
     .unwrap();
     assert_eq!(s.controller.kind(), leg_sim::ControllerKind::ComputedTorque);
     assert_eq!(s.run().unwrap().t.len(), 51);
+}
+
+/// A `[ground]` section puts a plane under the foot: the run records its contact force, and
+/// a leg stepped down onto it ends pressing on it with the spring's force.
+#[test]
+fn ground_section_puts_a_plane_under_the_foot() {
+    let text = r#"
+duration = 1.0
+[controller]
+kind = "pd_gravity"
+[initial]
+q_deg = [0.0, 20.0, 90.0]
+[reference]
+kind = "step"
+q_deg = [0.0, 30.0, 60.0]
+[ground]
+depth = 0.165
+stiffness = 5e4
+"#;
+    let s = parse(text).unwrap();
+    let ground = s.ground.expect("a ground");
+    assert_eq!(ground.params().stiffness, 5e4);
+    assert_eq!(ground.params().damping, leg_sim::Ground::DEFAULT_DAMPING);
+    let run = s.run().unwrap();
+    assert_eq!(run.contact_force.len(), run.t.len());
+    // In the air at first, pressing at the end.
+    assert_eq!(
+        run.contact_force[0],
+        leg_dynamics::nalgebra::Vector3::zeros()
+    );
+    let last = *run.contact_force.last().unwrap();
+    let foot = s.leg.forward_kinematics(run.q.last().unwrap());
+    let sink = ground.penetration(&foot);
+    assert!(
+        sink > 0.0 && (-last.z - 5e4 * sink).abs() < 1e-2 * -last.z,
+        "{last} at {sink} m"
+    );
+    // Without the section, no ground and no contact column.
+    let air = parse(MINIMAL).unwrap();
+    assert!(air.ground.is_none() && air.run().unwrap().contact_force.is_empty());
 }

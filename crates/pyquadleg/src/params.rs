@@ -89,6 +89,30 @@ fn between_fields(e: &LegError, given: &Bound<'_, PyAny>) -> Option<PyErr> {
     Some(argument_error_text(field, format!("{path}: {e}")))
 }
 
+/// The serde schema `T` read from the mapping passed as the argument `argument` (a dict of
+/// floats, lists and numpy values): a field that is unknown, missing, of the wrong type or
+/// not real is an `ArgumentError` naming `argument`, its message leading with the field's
+/// path (`ground.stiffness: …`).
+pub fn read_mapping<T: serde::de::DeserializeOwned>(
+    argument: &str,
+    value: &Bound<'_, PyAny>,
+) -> PyResult<T> {
+    let fields = &plain_values(value)?;
+    refuse_non_real(fields).map_err(|e| {
+        argument_error_text(argument, format!("{argument}.{}", e.value(value.py())))
+    })?;
+    serde_path_to_error::deserialize(&mut Depythonizer::from_object(fields)).map_err(|e| {
+        let path = e.path().to_string();
+        let why = PyErr::from(e.into_inner()).value(value.py()).to_string();
+        let at = if path == "." {
+            argument.to_string()
+        } else {
+            format!("{argument}.{path}")
+        };
+        argument_error_text(argument, format!("{at}: {why}"))
+    })
+}
+
 /// A field that cannot be read (unknown, of the wrong type or length) as an
 /// `ArgumentError` naming it: `argument` is the field, the message leads with its path
 /// (`inertia1[1]`) and gives Python's reason.

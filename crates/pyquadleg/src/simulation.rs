@@ -3,14 +3,17 @@
 
 use leg_dynamics::Model;
 use leg_dynamics::nalgebra::Vector3;
-use leg_sim::{ControllerKind, Integrator, LoopConfig, LoopError, Plant, Reference, State};
+use leg_sim::{
+    ControllerKind, Ground, GroundParams, Integrator, LoopConfig, LoopError, Plant, Reference,
+    State,
+};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{float, instance};
 use crate::arrays::{Rows, array, row_count, rows_out, vector};
-use crate::errors::{argument_error, leg_error, memory_error, parse};
+use crate::errors::{argument_error, argument_error_text, leg_error, memory_error, parse};
 use crate::leg::Leg;
 
 /// The Python argument a loop error is about.
@@ -88,11 +91,19 @@ fn reference(
     .map_err(|e| argument_error("q_des", format!("is not a valid reference: {e}")))
 }
 
+/// The `ground` argument: a mapping of the ground's fields (`depth` required), validated.
+fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
+    let params: GroundParams = crate::params::read_mapping("ground", value)?;
+    Ground::new(params).map_err(|e| argument_error_text("ground", format!("ground.{e}")))
+}
+
 /// The closed loop of leg-sim: returns a dict of `t` (M,) and `q`, `qd`, `tau`, `q_des`
-/// (M, 3), sampled at every control tick including t = 0 (M = round(duration · rate) + 1).
+/// (M, 3), sampled at every control tick including t = 0 (M = round(duration · rate) + 1),
+/// and with a `ground` its force on the foot, `contact_force` (M, 3).
 #[pyfunction]
 #[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd_des=None, qdd_des=None, qd0=None,
-    model="full", controller="pd", internal_model="full", rate=1000.0, substeps=10))]
+    model="full", controller="pd", internal_model="full", rate=1000.0, substeps=10,
+    ground=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
     py: Python<'py>,
@@ -110,7 +121,9 @@ pub fn simulate_raw<'py>(
     #[pyo3(from_py_with = crate::args::internal_model)] internal_model: &str,
     #[pyo3(from_py_with = crate::args::rate)] rate: f64,
     #[pyo3(from_py_with = crate::args::substeps)] substeps: u32,
+    ground: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let ground = ground.map(self::ground).transpose()?;
     let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
     let duration = float("duration", duration)?;
     let plant_model: Model = parse("model", model)?;
@@ -132,7 +145,10 @@ pub fn simulate_raw<'py>(
     let reference = reference(q_des, qd_des, qdd_des, ticks, rate)?;
     // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
     let run = crate::interrupt::run_interruptibly(py, |cancel| {
-        let plant = Plant::unloaded(leg, plant_model);
+        let plant = Plant {
+            ground,
+            ..Plant::unloaded(leg, plant_model)
+        };
         leg_sim::simulate_until(
             &plant,
             &law,
@@ -159,5 +175,11 @@ pub fn simulate_raw<'py>(
     out.set_item("qd", rows_out(py, "duration", run.qd)?)?;
     out.set_item("tau", rows_out(py, "duration", run.tau)?)?;
     out.set_item("q_des", rows_out(py, "duration", run.q_des)?)?;
+    if ground.is_some() {
+        out.set_item(
+            "contact_force",
+            rows_out(py, "duration", run.contact_force)?,
+        )?;
+    }
     Ok(out)
 }

@@ -74,7 +74,7 @@ pub fn write_step_csv(path: &Path, step: &StepResult) -> Result<(), WriteError> 
 /// # Errors
 /// The CSV or I/O error, with the file.
 pub fn write_trajectory_csv(path: &Path, run: &Trajectory) -> Result<(), WriteError> {
-    let header = [
+    let mut header = vec![
         "t_s",
         "q1_deg",
         "q2_deg",
@@ -89,12 +89,20 @@ pub fn write_trajectory_csv(path: &Path, run: &Trajectory) -> Result<(), WriteEr
         "q2_des_deg",
         "q3_des_deg",
     ];
+    // The ground's force, for a run with a ground.
+    let contact = !run.contact_force.is_empty();
+    if contact {
+        header.extend(["fx_contact_n", "fy_contact_n", "fz_contact_n"]);
+    }
     let rows = (0..run.t.len()).map(|i| {
         let mut row = vec![run.t[i]];
         row.extend(deg(&run.q[i]));
         row.extend(run.qd[i].iter());
         row.extend(run.tau[i].iter());
         row.extend(deg(&run.q_des[i]));
+        if contact {
+            row.extend(run.contact_force[i].iter());
+        }
         row
     });
     write_rows(path, &header, rows)

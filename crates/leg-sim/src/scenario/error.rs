@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use leg_dynamics::LegError;
 
 use super::waypoints::WaypointsError;
+use crate::ground::GroundError;
 use crate::simulate::LoopError;
 
 /// Why a scenario is rejected. Every variant but [`ScenarioError::Read`] names the key path
@@ -109,6 +110,13 @@ pub enum ScenarioError {
         /// The reason.
         error: LoopError,
     },
+    /// A `[ground]` value that no ground has.
+    Ground {
+        /// The key: `ground.depth`, `ground.stiffness`, `ground.normal`, …
+        key: String,
+        /// The reason.
+        error: GroundError,
+    },
     /// The waypoint file of `reference.file` is unreadable or invalid.
     Waypoints {
         /// The file, as found.
@@ -136,7 +144,16 @@ impl ScenarioError {
             | Self::NotIncreasing { key, .. }
             | Self::Leg { key, .. }
             | Self::Gains { key, .. }
-            | Self::Loop { key, .. } => key,
+            | Self::Loop { key, .. }
+            | Self::Ground { key, .. } => key,
+        }
+    }
+
+    /// A [`GroundError`] of the `[ground]` section, at the key of its field.
+    pub(super) fn ground(error: GroundError) -> Self {
+        Self::Ground {
+            key: format!("ground.{}", error.field()),
+            error,
         }
     }
 
@@ -221,6 +238,7 @@ impl fmt::Display for ScenarioError {
             }
             Self::Leg { error, .. } | Self::Gains { error, .. } => write!(f, "{error}"),
             Self::Loop { error, .. } => write!(f, "{error}"),
+            Self::Ground { error, .. } => write!(f, "{error}"),
             Self::Waypoints { file, error } => write!(f, "{}: {error}", file.display()),
         }
     }

@@ -33,6 +33,12 @@
 //! [[foot_force]]                 # piecewise constant, N in H
 //! t = 0.5
 //! force = [0.0, 0.0, -20.0]
+//!
+//! [ground]                       # optional: a plane the foot touches (docs/model.md §22)
+//! depth = 0.16                   # m below the hip, along the normal (required)
+//! # normal = [0.0, 0.0, 1.0]     # into the ground, in H
+//! # stiffness = 1e5              # N/m;  damping = 400.0 N s/m
+//! # friction = 0.5               # μ;    slip_speed = 0.01 m/s
 //! ```
 //!
 //! An unknown key, a wrong type or an invalid value is a [`ScenarioError`] that names its key
@@ -57,6 +63,7 @@ use self::schema::{
 };
 pub use self::waypoints::{WAYPOINT_HEADER, WaypointsError, waypoints_from_csv};
 use crate::control::AnyController;
+use crate::ground::Ground;
 use crate::integrate::{Integrator, Plant, State};
 use crate::reference::Reference;
 use crate::settle::MAX_SETTLE_DURATION;
@@ -84,6 +91,8 @@ pub struct Scenario {
     pub ticks: usize,
     /// Piecewise-constant foot force: `(t, F)` pairs (s, N in H), times increasing.
     pub foot_force: Vec<(f64, Vector3<f64>)>,
+    /// The ground the foot may touch, if any.
+    pub ground: Option<Ground>,
 }
 
 impl Scenario {
@@ -130,10 +139,15 @@ impl Scenario {
             leg: &self.leg,
             model: self.plant_model,
             foot_force: &self.foot_force,
+            ground: self.ground,
         };
         let initial = self.initial.unwrap_or_else(|| {
             let q0 = self.reference.at(0.0).q;
-            let unloaded = Plant::unloaded(&self.leg, self.plant_model);
+            // Settled on the ground, if there is one, before any scheduled force.
+            let unloaded = Plant {
+                foot_force: &[],
+                ..plant
+            };
             settle(&unloaded, &self.controller, &q0, &q0, self.config)
         });
         let run = simulate(
@@ -265,6 +279,11 @@ fn build(file: ScenarioFile, base: &Path) -> Result<Scenario, ScenarioError> {
         duration: file.duration,
         ticks,
         foot_force: foot_force(&file.foot_force)?,
+        ground: file
+            .ground
+            .map(Ground::new)
+            .transpose()
+            .map_err(ScenarioError::ground)?,
     })
 }
 

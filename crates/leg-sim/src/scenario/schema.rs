@@ -7,6 +7,7 @@ use leg_dynamics::{LegParams, Model};
 use serde::Deserialize;
 
 use crate::control::ControllerKind;
+use crate::ground::GroundParams;
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -27,6 +28,8 @@ pub(super) struct ScenarioFile {
     pub reference: ReferenceSection,
     #[serde(default)]
     pub foot_force: Vec<ForceSection>,
+    /// The ground's own schema (`GroundParams`): `depth` required, the rest defaulted.
+    pub ground: Option<GroundParams>,
 }
 
 #[derive(Debug, Default, Deserialize)]

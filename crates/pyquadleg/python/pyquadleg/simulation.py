@@ -4,7 +4,7 @@ hold, RK4 with substeps) on one leg."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Any, Mapping, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -17,13 +17,15 @@ _Array = npt.NDArray[np.float64]
 @dataclass(frozen=True)
 class SimulationResult:
     """Samples at every control tick including t = 0: ``t`` (M,) in s; ``q``, ``qd``,
-    ``tau``, ``q_des`` (M, 3) in rad, rad/s, N m, rad."""
+    ``tau``, ``q_des`` (M, 3) in rad, rad/s, N m, rad; with a ground, ``contact_force``
+    (M, 3): the ground's force on the foot (N, in the hip frame H), else None."""
 
     t: _Array
     q: _Array
     qd: _Array
     tau: _Array
     q_des: _Array
+    contact_force: Optional[_Array] = None
 
 
 def simulate(
@@ -42,6 +44,7 @@ def simulate(
     internal_model: str = "full",
     rate: float = 1000.0,
     substeps: int = 10,
+    ground: Optional[Mapping[str, Any]] = None,
 ) -> SimulationResult:
     """Simulates ``leg`` from ``(q0, qd0)`` for ``duration`` s under ``controller``
     ("pd" | "pd_gravity" | "feedforward" | "computed_torque") with gains ``kp``, ``kd`` and
@@ -54,11 +57,19 @@ def simulate(
     and acceleration. Gains are N m/rad and N m s/rad, but for "computed_torque" they act on
     accelerations: 1/s² and 1/s.
 
+    ``ground`` puts a plane under the foot (docs/model.md §22): a mapping with ``depth`` (m
+    below the hip along the normal, required) and optionally ``normal`` (into the ground, in
+    H; default (0, 0, 1)), ``stiffness`` (N/m, 1e5), ``damping`` (N s/m, 400), ``friction``
+    (μ, 0.5) and ``slip_speed`` (m/s, 0.01). Its contact force, a spring-damper along the
+    normal that never pulls and regularised Coulomb friction, acts on the foot at every
+    stage of the integrator and is returned as ``contact_force``.
+
     Bad input raises :class:`~pyquadleg.ArgumentError` (a ValueError) or
     :class:`~pyquadleg.ArgumentTypeError` (a TypeError) whose message begins with the
-    argument's name. The run itself is in leg-sim and cannot yet be interrupted with Ctrl-C
-    (leg-sim has no cancellation hook): its length is bounded by leg-sim's limit on ticks."""
+    argument's name. Ctrl-C stops the run at the next tick (``KeyboardInterrupt``); its
+    length is bounded by leg-sim's limit on ticks."""
     run = simulate_raw(
         leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
-        controller=controller, internal_model=internal_model, rate=rate, substeps=substeps)
+        controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
+        ground=ground)
     return SimulationResult(**run)
