@@ -11,6 +11,7 @@ use leg_sim::output::workspace::{self as ws_out, Settings, WorkspaceRun, Workspa
 use leg_sim::output::{self, markdown};
 use leg_sim::scenario::Scenario;
 use leg_sim::study::controllers::compare_controllers;
+use leg_sim::study::force::{ForceSettings, force_study};
 use leg_sim::study::montecarlo::{self, Spread};
 use leg_sim::study::paper::measure_forward_dynamics;
 use leg_sim::workspace::{self, kinematic, requirements, statics};
@@ -37,6 +38,16 @@ enum Command {
     /// measured cost of forward dynamics in timing.json.
     Reproduce {
         /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Force control at the foot (docs/model.md §23): a Cartesian impedance controller with
+    /// the full and the simplified internal model, in stance under Table 1's loads, in swing
+    /// along the 0.10 m lift, and the simplified model's validity envelope over the leg's
+    /// sagittal plane and joint speeds (5 % of 4.5 g N, 1 mm). Writes force.json,
+    /// envelope.csv and force.md.
+    Force {
+        /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
     },
@@ -162,6 +173,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
             output::write_controllers(&out, &comparison, Some(&timing))
                 .map_err(|e| Run(e.to_string()))?;
             print!("{}", markdown::controllers(&comparison, Some(&timing)));
+            eprintln!("wrote {}", out.display());
+        }
+        Command::Force { out } => {
+            drop(output::Staging::new(&out).map_err(|e| Run(e.to_string()))?);
+            eprintln!("force control at the foot: stance, swing and the validity envelope ...");
+            let study = force_study(&leg, &ForceSettings::default(), config)
+                .map_err(|e| Run(e.to_string()))?;
+            output::write_force(&out, &study).map_err(|e| Run(e.to_string()))?;
+            print!("{}", markdown::force(&study));
             eprintln!("wrote {}", out.display());
         }
         Command::Simulate { scenario, out } => {

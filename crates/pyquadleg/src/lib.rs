@@ -43,5 +43,6 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::simulate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::monte_carlo_raw, m)?)?;
     m.add_function(wrap_pyfunction!(studies::controllers_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::force_study_raw, m)?)?;
     Ok(())
 }

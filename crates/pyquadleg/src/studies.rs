@@ -1,16 +1,18 @@
 //! The studies of leg-sim from Python: their results as Python objects (through the core's
 //! serde types), runs as numpy arrays, measured times apart from results.
 
-use leg_sim::study::{controllers, montecarlo, paper};
+use leg_sim::study::{controllers, force, montecarlo, paper};
 use leg_sim::{LoopConfig, output};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::pythonize;
 
+use crate::args::instance;
 use crate::args::integer;
 use crate::arrays::rows_out;
-use crate::errors::{argument_error, value_error};
+use crate::errors::{argument_error, leg_error, value_error};
+use crate::leg::Leg;
 
 /// What a run of the paper's study is called in an error (it has no argument to blame).
 const STUDY: &str = "the paper's study";
@@ -125,5 +127,32 @@ pub fn controllers_raw(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         "markdown",
         output::markdown::controllers(&comparison, Some(&timing)),
     )?;
+    Ok(out)
+}
+
+/// leg-sim's `force` on `leg` (the paper's if None): a dict with `study` (the `force.json`
+/// document: settings, stance, swing, envelope) and `markdown` (`force.md`).
+#[pyfunction]
+#[pyo3(signature = (leg=None))]
+pub fn force_study_raw<'py>(
+    py: Python<'py>,
+    leg: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let leg = match leg {
+        Some(leg) => instance::<Leg>("leg", "Leg", leg)?.get().inner,
+        None => leg_dynamics::Leg::paper_default(),
+    };
+    let study = py
+        .detach(|| {
+            force::force_study(
+                &leg,
+                &force::ForceSettings::default(),
+                LoopConfig::default(),
+            )
+        })
+        .map_err(|e| leg_error(&e, "leg"))?;
+    let out = PyDict::new(py);
+    out.set_item("study", pythonize(py, &study).map_err(value_error)?)?;
+    out.set_item("markdown", output::markdown::force(&study))?;
     Ok(out)
 }

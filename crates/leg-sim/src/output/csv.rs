@@ -6,6 +6,7 @@ use leg_dynamics::nalgebra::Vector3;
 
 use super::WriteError;
 use crate::simulate::Trajectory;
+use crate::study::force::EnvelopePoint;
 use crate::study::paper::StepResult;
 
 /// Writes `header` and then each row of `rows`, every number as `{:.9e}`.
@@ -104,6 +105,34 @@ pub fn write_trajectory_csv(path: &Path, run: &Trajectory) -> Result<(), WriteEr
             row.extend(run.contact_force[i].iter());
         }
         row
+    });
+    write_rows(path, &header, rows)
+}
+
+/// Writes the force study's envelope: foot position (m), the simplified model's force (%)
+/// and position (mm) errors at rest, and the largest valid joint speed (rad/s) with the
+/// simplified model and with a model that drops only C (NaN where not valid even at rest).
+///
+/// # Errors
+/// The CSV or I/O error, with the file.
+pub fn write_envelope_csv(path: &Path, envelope: &[EnvelopePoint]) -> Result<(), WriteError> {
+    let header = [
+        "x_m",
+        "z_m",
+        "force_error_at_rest_pct",
+        "position_error_at_rest_mm",
+        "max_speed_rad_s",
+        "max_speed_without_coriolis_rad_s",
+    ];
+    let rows = envelope.iter().map(|p| {
+        vec![
+            p.x,
+            p.z,
+            p.force_error_at_rest_pct,
+            p.position_error_at_rest_mm,
+            p.max_speed_rad_s.unwrap_or(f64::NAN),
+            p.max_speed_without_coriolis_rad_s.unwrap_or(f64::NAN),
+        ]
     });
     write_rows(path, &header, rows)
 }

@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 
 use super::workspace::{KinematicSummary, WorkspaceSummary, describe_cone};
 use crate::study::controllers::{Comparison, ComparisonTiming};
+use crate::study::force::ForceStudy;
 use crate::study::montecarlo::{Distribution3, MonteCarloSummary};
 use crate::study::paper::{StudySummary, Timing};
 
@@ -299,5 +300,83 @@ pub fn workspace(s: &WorkspaceSummary) -> String {
             }
         );
     }
+    md
+}
+
+/// The `force.md` summary of the force-control study.
+pub fn force(study: &ForceStudy) -> String {
+    let st = &study.settings;
+    let mut md = format!(
+        "# Force control at the foot: full against simplified internal model\n\n\
+         Cartesian impedance, K_c = {} N/m, B_c = {} N s/m.\n\n\
+         ## Stance: Table 1's loads at q = ({:.0}, {:.0}, {:.0}) deg, gravity compensation\n\n\
+         The ground force that holds the leg at rest on its reference, against the one asked for.\n\n\
+         | load | F_d (N) | full: error (%) | simplified: F (N) | simplified: error (%) | predicted J⁻ᵀG (N) |\n\
+         |---|---|---:|---|---:|---|\n",
+        per_joint(&st.stiffness),
+        per_joint(&st.damping),
+        st.stance_q[0].to_degrees(),
+        st.stance_q[1].to_degrees(),
+        st.stance_q[2].to_degrees(),
+    );
+    // Rounded to the table's 0.01 N, with no "-0.00" for a rounding residue.
+    let n = |x: f64| if x.abs() < 0.005 { 0.0 } else { x };
+    let v = |f: &[f64; 3]| format!("({:.2}, {:.2}, {:.2})", n(f[0]), n(f[1]), n(f[2]));
+    for r in &study.stance {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.2} | {} | {:.1} | {} |",
+            r.load,
+            v(&r.demand_n),
+            r.full_error_pct,
+            v(&r.simplified_n),
+            r.simplified_error_pct,
+            v(&r.predicted_error_n)
+        );
+    }
+    md.push_str(
+        "\n## Swing: the gait path's 0.10 m lift, inverse-dynamics feed-forward\n\n\
+         | internal model | RMS foot error (mm) | peak foot error (mm) |\n|---|---:|---:|\n",
+    );
+    for r in &study.swing {
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.3} |",
+            r.model, r.rms_error_mm, r.peak_error_mm
+        );
+    }
+    let n = study.envelope.len();
+    let valid_without_c: Vec<f64> = study
+        .envelope
+        .iter()
+        .filter_map(|p| p.max_speed_without_coriolis_rad_s)
+        .collect();
+    let mut force: Vec<f64> = study
+        .envelope
+        .iter()
+        .map(|p| p.force_error_at_rest_pct)
+        .collect();
+    force.sort_by(f64::total_cmp);
+    let median = |v: &[f64]| v.get(v.len() / 2).copied().unwrap_or(f64::NAN);
+    let mut speeds = valid_without_c.clone();
+    speeds.sort_by(f64::total_cmp);
+    let _ = write!(
+        md,
+        "\n## Validity envelope: {n} foot positions of the sagittal plane, joint speeds to {:.2} rad/s\n\n\
+         Within {:.0} % of 4.5 g N in force and {:.1} mm in position, in every direction of q̇:\n\n\
+         - the simplified model (no C, no G): at {:.1} % of the positions even at rest; its force error at rest is \
+         {:.1} % at the median position (from {:.1} % to {:.1} %);\n\
+         - a model without C only: at rest everywhere, and up to a median of {:.2} rad/s (from {:.2} to {:.2}).\n",
+        st.max_speed,
+        100.0 * st.force_tolerance,
+        1e3 * st.position_tolerance,
+        100.0 * study.share_valid_at_rest(),
+        median(&force),
+        force.first().copied().unwrap_or(f64::NAN),
+        force.last().copied().unwrap_or(f64::NAN),
+        median(&speeds),
+        speeds.first().copied().unwrap_or(f64::NAN),
+        speeds.last().copied().unwrap_or(f64::NAN),
+    );
     md
 }

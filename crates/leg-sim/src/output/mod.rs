@@ -23,6 +23,7 @@ use serde::Serialize;
 pub use self::csv::{write_step_csv, write_trajectory_csv};
 pub use self::workspace::write_workspace;
 use crate::study::controllers::{Comparison, ComparisonTiming};
+use crate::study::force::ForceStudy;
 use crate::study::montecarlo::MonteCarlo;
 use crate::study::paper::{Study, Timing};
 
@@ -212,6 +213,19 @@ pub fn write_monte_carlo(dir: &Path, mc: &MonteCarlo) -> Result<(), WriteError> 
     let summary = mc.summary();
     write_json(&out.path("montecarlo.json"), &summary)?;
     write_text(&out.path("montecarlo.md"), &markdown::monte_carlo(&summary))?;
+    out.commit()
+}
+
+/// Writes the force study: `force.json` (the [`ForceStudy`]), `envelope.csv` and
+/// `force.md`, all or none.
+///
+/// # Errors
+/// The first file or folder that could not be written.
+pub fn write_force(dir: &Path, study: &ForceStudy) -> Result<(), WriteError> {
+    let out = Staging::new(dir)?;
+    write_json(&out.path("force.json"), study)?;
+    csv::write_envelope_csv(&out.path("envelope.csv"), &study.envelope)?;
+    write_text(&out.path("force.md"), &markdown::force(study))?;
     out.commit()
 }
 

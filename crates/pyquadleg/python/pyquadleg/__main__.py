@@ -1,5 +1,6 @@
 """``python -m pyquadleg reproduce --out DIR``: the paper's study with its figures, and the
-quadruped's workspaces (Figs. 3 and 4), a force polytope and the actuator sizing."""
+quadruped's workspaces (Figs. 3 and 4), a force polytope, the actuator sizing and the
+force-control study."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import sys
 from pathlib import Path
 
 from ._pyquadleg import QuadrupedParams, paper_study_raw
-from .study import StepRun, controller_costs
+from .study import StepRun, controller_costs, force_study
 from .workspace import table1_requirements
 
 
@@ -18,7 +19,7 @@ def main(argv: "list[str] | None" = None) -> int:
     commands = parser.add_subparsers(dest="command", required=True)
     reproduce = commands.add_parser(
         "reproduce", help="the paper's study: Figs. 5-10, differences, summaries, the controllers comparison, "
-        "and the quadruped's Figs. 3-4, force polytope and actuator sizing")
+        "the quadruped's Figs. 3-4, force polytope and actuator sizing, and the force-control study")
     reproduce.add_argument("--out", type=Path, required=True, help="folder to write into (created if missing)")
     args = parser.parse_args(argv)
     try:
@@ -44,6 +45,13 @@ def main(argv: "list[str] | None" = None) -> int:
         paths.append(args.out / "controllers.png")
         print("computing the quadruped's workspaces, static workspace and Table 1 ...", file=sys.stderr)
         paths += plotting.write_quadruped_figures(args.out)
+        print("force control at the foot: stance, swing and the validity envelope ...", file=sys.stderr)
+        force, force_md = force_study()
+        (args.out / "force.json").write_text(json.dumps(force, indent=2) + "\n")
+        (args.out / "force.md").write_text(force_md)
+        figure = plotting.plot_force_study(force)
+        figure.savefig(args.out / "force_control.png", dpi=110)
+        paths.append(args.out / "force_control.png")
         report = table1_requirements(QuadrupedParams.preset())
         (args.out / "table1.json").write_text(json.dumps(
             {"requirements": report.requirements, "sizing": report.sizing.tolist(),
@@ -53,7 +61,8 @@ def main(argv: "list[str] | None" = None) -> int:
         print(f"pyquadleg: cannot write {args.out}: {e}", file=sys.stderr)
         return 2
     print(markdown)
-    print(f"wrote {len(paths)} figures, summary.json, summary.md and table1.json to {args.out}", file=sys.stderr)
+    print(f"wrote {len(paths)} figures, summary.json, summary.md, table1.json and force.json to {args.out}",
+          file=sys.stderr)
     return 0
 
 

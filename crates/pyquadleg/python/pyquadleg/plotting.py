@@ -415,3 +415,56 @@ def write_quadruped_figures(out: Path) -> List[Path]:
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def plot_force_study(study: Dict[str, Any]) -> Any:
+    """The force-control study (``force_study()``'s dict) in three panels: the simplified
+    model's foot-force error at rest over the sagittal plane (% of 4.5 g N, with the 5 %
+    contour), the largest joint speed at which a model without C stays within 5 % and 1 mm,
+    and the stance forces asked for and held with each internal model. Returns the figure."""
+    plt = _pyplot()
+    points = study["envelope"]
+    x = np.array([p["x"] for p in points])
+    z = np.array([p["z"] for p in points])
+    force = np.array([p["force_error_at_rest_pct"] for p in points])
+    speed = np.array([np.nan if p["max_speed_without_coriolis_rad_s"] is None
+                      else p["max_speed_without_coriolis_rad_s"] for p in points])
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5))
+    ax = axes[0]
+    m = ax.scatter(x, z, c=np.minimum(force, 60.0), cmap="magma_r", s=60, marker="s", vmin=0, vmax=60)
+    if len(np.unique(x)) > 2 and len(np.unique(z)) > 2:
+        ax.tricontour(x, z, force, levels=[5.0], colors="k", linewidths=1.0)
+    fig.colorbar(m, ax=ax, label="force error at rest (% of 4.5 g N, clipped at 60)")
+    ax.set_title(f"Simplified model (no C, no G): |J⁻ᵀG| / load\nmedian {np.median(force):.1f} %, "
+                 f"min {force.min():.1f} %")
+    ax = axes[1]
+    m = ax.scatter(x, z, c=speed, cmap="viridis", s=60, marker="s", vmin=0,
+                   vmax=study["settings"]["max_speed"])
+    fig.colorbar(m, ax=ax, label="largest joint speed within 5 % and 1 mm (rad/s)")
+    ax.set_title("Without C only (G compensated): where speed breaks it")
+    pad = study["settings"]["grid_step"]
+    for ax in axes[:2]:
+        ax.set_xlim(x.min() - pad, x.max() + pad)
+        ax.set_ylim(z.max() + pad, z.min() - pad)  # z down
+        ax.set_aspect("equal")
+        ax.set_xlabel("x_H (m)")
+        ax.set_ylabel("z_H (m, down)")
+    ax = axes[2]
+    stance = study["stance"]
+    labels = [s["load"].replace("supporting", "sup.") for s in stance]
+    positions = np.arange(len(stance))
+    demand = [-s["demand_n"][2] for s in stance]
+    full = [-s["full_n"][2] for s in stance]
+    simplified = [-s["simplified_n"][2] for s in stance]
+    ax.bar(positions - 0.25, demand, 0.25, label="asked for, F_d")
+    ax.bar(positions, full, 0.25, label="held, full model")
+    ax.bar(positions + 0.25, simplified, 0.25, label="held, simplified model")
+    ax.set_xticks(positions, labels, rotation=20, ha="right")
+    ax.set_ylabel("normal ground force (N)")
+    swing = {s["model"]: s for s in study["swing"]}
+    ax.set_title(f"Stance: the simplified model errs by J⁻ᵀG\nswing RMS foot error: full "
+                 f"{swing['full']['rms_error_mm']:.2f} mm, simplified {swing['simplified']['rms_error_mm']:.1f} mm")
+    ax.legend(loc="lower right")
+    fig.suptitle("Force control at the foot: Cartesian impedance, full against simplified internal model")
+    fig.tight_layout()
+    return fig

@@ -4,12 +4,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Dict, List, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
 
-from ._pyquadleg import controllers_raw, monte_carlo_raw, paper_study_raw
+from ._pyquadleg import Leg, controllers_raw, force_study_raw, monte_carlo_raw, paper_study_raw
 
 _Array = npt.NDArray[np.float64]
 
@@ -76,3 +76,20 @@ def controller_costs() -> Tuple[Dict[str, Any], Dict[str, Any], str]:
     (``controllers_timing.json``) and the ``controllers.md`` table with both."""
     run = controllers_raw()
     return run["comparison"], run["timing"], run["markdown"]
+
+
+def force_study(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], str]:
+    """leg-sim's ``force`` on ``leg`` (the paper's by default; docs/model.md §23): a
+    Cartesian impedance controller with the full and the simplified internal model. Returns
+    the ``force.json`` dict and the ``force.md`` summary.
+
+    The dict has ``settings``; ``stance``, per Table 1 load, the ground force asked for
+    (``demand_n``), the one holding the leg at rest with each model (``full_n``,
+    ``simplified_n``, N in H) and the SPEC's prediction of the simplified error
+    (``predicted_error_n``, ``J⁻ᵀ G``); ``swing``, per model, the foot's RMS and peak error
+    (mm) along the 0.10 m lift; ``envelope``, per foot position ``(x, z)`` of the sagittal
+    plane, the simplified model's force (% of 4.5 g N) and position (mm) errors at rest and
+    the largest joint speed (rad/s) within 5 % and 1 mm, for the simplified model and for a
+    model that drops only C (None where not even at rest)."""
+    run = force_study_raw(leg)
+    return run["study"], run["markdown"]
