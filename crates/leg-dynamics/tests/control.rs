@@ -623,6 +623,25 @@ fn inputs_at_the_float_range_are_finite_inputs() {
         assert_eq!(out.fault, None, "sign {sign}");
         assert_eq!(out.torque, Vector3::new(0.1, -0.2, 0.3));
         assert!(out.reference_clamped && !out.saturated);
+        // The reference opposite to the state: `q_d − q` overflows, so the probe does too,
+        // and the exact test of fifteen components at the range must still find them finite.
+        let opposite = JointReference {
+            q: -big,
+            qd: -big,
+            qdd: big,
+        };
+        let out = law.torque(&state, &opposite);
+        assert_eq!(out.fault, None, "sign {sign}, opposite");
+        assert_eq!(out.torque, Vector3::new(0.1, -0.2, 0.3));
+        // And a NaN among them is still found, in the state or in the reference.
+        let mut bad_state = state;
+        bad_state.qd.z = f64::NAN;
+        let out = law.torque(&bad_state, &opposite);
+        assert_eq!(out.fault, Some(Fault::NonFiniteState), "sign {sign}");
+        let mut bad_reference = opposite;
+        bad_reference.qdd.y = f64::INFINITY;
+        let out = law.torque(&state, &bad_reference);
+        assert_eq!(out.fault, Some(Fault::NonFiniteReference), "sign {sign}");
     }
 }
 
