@@ -7,6 +7,7 @@
 
 mod args;
 mod arrays;
+mod controllers;
 mod errors;
 mod forces;
 mod interrupt;
@@ -26,6 +27,8 @@ use pyo3::prelude::*;
 fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::LegParams>()?;
     m.add_class::<leg::Leg>()?;
+    m.add_class::<controllers::Controller>()?;
+    m.add_class::<controllers::StepOutput>()?;
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
     m.add_class::<statics::ForcePolytope>()?;

@@ -5,7 +5,7 @@ from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple,
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
+__all__ = ["__version__", "ControlOutput", "Controller", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
            "controllers_raw", "force_study_raw", "force_polytope", "monte_carlo_raw", "paper_study_raw", "simulate_raw", "table1_monte_carlo_raw",
            "table1_requirements_raw", "to_mjcf", "to_urdf"]
 
@@ -93,6 +93,53 @@ class LegParams:
     def joint_lower(self) -> _Vec3: ...
     @property
     def joint_upper(self) -> _Vec3: ...
+
+@final
+class ControlOutput:
+    """One guarded step's outputs, or a batch's row by row: ``torque`` (3,) or (N, 3) in N m;
+    ``fault`` None or "non_finite_state" | "non_finite_reference" | "non_finite_torque" (a list
+    for a batch); ``saturated`` and ``reference_clamped``, booleans or boolean arrays (N,)."""
+    @property
+    def torque(self) -> _Array: ...
+    @property
+    def fault(self) -> Union[Optional[str], List[Optional[str]]]: ...
+    @property
+    def saturated(self) -> Union[bool, npt.NDArray[np.bool_]]: ...
+    @property
+    def reference_clamped(self) -> Union[bool, npt.NDArray[np.bool_]]: ...
+
+@final
+class Controller:
+    """A controller of a leg in its guard: a joint law ("pd", "pd_gravity", "feedforward",
+    "computed_torque") or, with :meth:`impedance`, the Cartesian impedance at the foot."""
+    def __new__(
+        cls,
+        leg: Leg,
+        kind: Literal["pd", "pd_gravity", "feedforward", "computed_torque"] = "pd",
+        *,
+        model: _Model = "full",
+        kp: Optional[_ArrayLike] = None,
+        kd: Optional[_ArrayLike] = None,
+    ) -> Controller: ...
+    @staticmethod
+    def impedance(
+        leg: Leg,
+        stiffness: _ArrayLike,
+        damping: _ArrayLike,
+        *,
+        model: _Model = "full",
+        feedforward: Literal["gravity", "inverse_dynamics"] = "gravity",
+        foot_force: Optional[_ArrayLike] = None,
+        fallback_damping: Optional[_ArrayLike] = None,
+    ) -> Controller: ...
+    def torque(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        q_des: _ArrayLike,
+        qd_des: Optional[_ArrayLike] = None,
+        qdd_des: Optional[_ArrayLike] = None,
+    ) -> ControlOutput: ...
 
 @final
 class Leg:
