@@ -326,6 +326,27 @@ stiffness = 5e4
         sink > 0.0 && (-last.z - 5e4 * sink).abs() < 1e-2 * -last.z,
         "{last} at {sink} m"
     );
+    // A section with the depth alone takes every documented default.
+    let defaults = parse(&format!("{MINIMAL}\n[ground]\ndepth = 0.2\n")).unwrap();
+    assert_eq!(
+        *defaults.ground.unwrap().params(),
+        leg_sim::GroundParams {
+            depth: 0.2,
+            normal: [0.0, 0.0, 1.0],
+            stiffness: leg_sim::Ground::DEFAULT_STIFFNESS,
+            damping: leg_sim::Ground::DEFAULT_DAMPING,
+            friction: leg_sim::Ground::DEFAULT_FRICTION,
+            slip_speed: leg_sim::Ground::DEFAULT_SLIP_SPEED,
+        }
+    );
+    assert_eq!(
+        (leg_sim::Ground::DEFAULT_STIFFNESS, leg_sim::Ground::DEFAULT_DAMPING),
+        (1e5, 400.0)
+    );
+    assert_eq!(
+        (leg_sim::Ground::DEFAULT_FRICTION, leg_sim::Ground::DEFAULT_SLIP_SPEED),
+        (0.5, 0.01)
+    );
     // Without the section, no ground and no contact column.
     let air = parse(MINIMAL).unwrap();
     assert!(air.ground.is_none() && air.run().unwrap().contact_force.is_empty());
