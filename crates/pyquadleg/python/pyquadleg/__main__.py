@@ -15,7 +15,7 @@ from .workspace import table1_requirements
 
 
 def main(argv: "list[str] | None" = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pyquadleg", description=__doc__)
+    parser = argparse.ArgumentParser(prog="pyquadleg", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
     reproduce = commands.add_parser(
         "reproduce", help="the paper's study: Figs. 5-10, differences, summaries, the controllers comparison, "
