@@ -105,6 +105,10 @@ OPERATIONS = [
     ("computed_torque_full", "`ComputedTorque` step, full"),
     ("computed_torque_full_law_unguarded", "`ComputedTorqueLaw` alone, full (no guard)"),
     ("computed_torque_simplified", "`ComputedTorque` step, simplified"),
+    ("impedance_full", "`Impedance` step, full (gravity compensation, a stance force)"),
+    ("impedance_simplified", "`Impedance` step, simplified"),
+    ("inverse_kinematics_of_fk", "`forward_kinematics` then `inverse_kinematics` (knee positive)"),
+    ("static_foot_force", "`static_foot_force`, `J⁻ᵀ (G − u)`"),
 ]
 NON_FINITE_INJECTIONS = [
     "q_nan", "q_inf", "q_neg_inf", "qd_nan", "qd_inf", "u_nan", "ref_q_nan", "ref_qd_inf",

@@ -340,11 +340,17 @@ stiffness = 5e4
         }
     );
     assert_eq!(
-        (leg_sim::Ground::DEFAULT_STIFFNESS, leg_sim::Ground::DEFAULT_DAMPING),
+        (
+            leg_sim::Ground::DEFAULT_STIFFNESS,
+            leg_sim::Ground::DEFAULT_DAMPING
+        ),
         (1e5, 400.0)
     );
     assert_eq!(
-        (leg_sim::Ground::DEFAULT_FRICTION, leg_sim::Ground::DEFAULT_SLIP_SPEED),
+        (
+            leg_sim::Ground::DEFAULT_FRICTION,
+            leg_sim::Ground::DEFAULT_SLIP_SPEED
+        ),
         (0.5, 0.01)
     );
     // Without the section, no ground and no contact column.

@@ -31,10 +31,11 @@ use cortex_m::peripheral::{DWT, Peripherals, SYST};
 use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::{debug, hprintln};
 use leg_dynamics::control::{
-    ControlLaw, ControlOutput, Controller, Fault, JointReference, JointState,
+    ControlLaw, ControlOutput, Controller, Fault, Impedance, ImpedanceFeedforward, ImpedanceGains,
+    JointReference, JointState,
 };
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
-use leg_dynamics::{Leg, LegParams, Model};
+use leg_dynamics::{KneeBend, Leg, LegError, LegParams, Model};
 use quadleg_firmware::clock::{self, INSTRUCTIONS_PER_COUNT};
 use quadleg_firmware::controllers::{AnyController, Kind};
 use quadleg_firmware::plant::{Plant, RATE_HZ, SUBSTEPS, State};
@@ -732,6 +733,33 @@ fn inverse_dynamics_simplified(leg: &Leg<f32>, s: &Sample) -> Vector3<f32> {
     leg.inverse_dynamics(&s.state.q, &s.state.qd, &s.u, None, Model::Simplified)
 }
 
+/// Inverse kinematics of the foot at `q` (forward kinematics first: what the count
+/// measures beyond `forward_kinematics` is inverse kinematics).
+#[inline(never)]
+fn inverse_kinematics_of_fk(leg: &Leg<f32>, s: &Sample) -> Result<Vector3<f32>, LegError> {
+    leg.inverse_kinematics(&leg.forward_kinematics(&s.state.q), KneeBend::Positive)
+}
+
+/// Statics: the ground force that holds the leg at rest at `q` under the torque `u`.
+#[inline(never)]
+fn static_foot_force(leg: &Leg<f32>, s: &Sample) -> Result<Vector3<f32>, LegError> {
+    leg.at(&s.state.q).static_foot_force(&s.u)
+}
+
+/// Cartesian impedance with gravity compensation and a stance force, as the force study
+/// runs it.
+fn impedance(leg: &Leg<f32>, model: Model) -> Option<Impedance<f32>> {
+    let gains = ImpedanceGains::new(
+        black_box(Vector3::repeat(2000.0)),
+        black_box(Vector3::repeat(50.0)),
+        ImpedanceFeedforward::Gravity,
+        black_box(Vector3::new(0.7, 0.7, 0.12)),
+    )
+    .and_then(|g| g.with_foot_force(black_box(Vector3::new(0.0, 0.0, 44.1))))
+    .ok()?;
+    Some(Impedance::new(leg, model, gains))
+}
+
 #[inline(never)]
 fn step<C: Controller<f32>>(controller: &C, s: &Sample) -> ControlOutput<f32> {
     controller.torque(&s.state, &s.reference)
@@ -806,6 +834,19 @@ fn counts(leg: &Leg<f32>) -> bool {
     });
     for kind in Kind::ALL {
         measure_controller(kind, leg, base);
+    }
+    measure("inverse_kinematics_of_fk", base, |s| {
+        inverse_kinematics_of_fk(leg, s)
+    });
+    measure("static_foot_force", base, |s| static_foot_force(leg, s));
+    for (name, model) in [
+        ("impedance_full", Model::Full),
+        ("impedance_simplified", Model::Simplified),
+    ] {
+        let Some(c) = impedance(leg, model) else {
+            return false;
+        };
+        measure(name, base, |s| step(&c, s));
     }
     true
 }
