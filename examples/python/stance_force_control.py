@@ -41,6 +41,7 @@ def main() -> None:
     q0, q_des = np.radians([0.0, 20.0, 90.0]), np.radians([0.0, 30.0, 60.0])
     run = ql.simulate(leg, q0, q_des, 1.0, [30, 30, 10], [0.7, 0.7, 0.12], controller="pd_gravity",
                       ground={"depth": float(leg.forward_kinematics(q_des)[2]) - 0.005})
+    assert run.contact_force is not None  # a run with a ground has its contact force
     normal = -run.contact_force[:, 2]
     print(f"PD + gravity asking for 5 mm into the ground: {normal[-1]:.2f} N at rest, "
           f"{normal.max():.2f} N at the landing")

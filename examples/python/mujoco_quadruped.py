@@ -1,0 +1,208 @@
+"""Co-simulation of the preset quadruped in MuJoCo: every 1 ms quadleg plans the ground
+forces (``Quadruped.distribute_forces``, docs/model.md §18) and their joint torques for the
+measured pose, and MuJoCo integrates the 18-DoF robot on its floating base with real
+contacts (the MJCF of ``ql.to_mjcf``, docs/model.md §20).
+
+    .venv/bin/python examples/python/mujoco_quadruped.py [--scenario stand|shift|tripod] [--out forces.png]
+
+The controller, per tick: the body's path gives the force that accelerates it, and its
+position and velocity errors a corrective force (a PD, N/m and N s/m); both go to the
+distribution as a load at the centre of mass; the
+distribution's torques are each stance leg's statics `G − Jᵀ F`; a joint PD toward the
+stance angles of the desired pose holds the body's attitude (the distribution balances
+forces and moments but has no attitude of its own to return to). A swing leg gets its
+gravity torque (the body about level) and the same PD toward its lifted foot.
+
+Scenarios: ``stand`` on four feet (2 s); ``shift`` the body through its static workspace
+along a figure of eight of ±3 cm (4 s); ``tripod``: shift the body over the triangle of
+three feet, then lift the fourth 3 cm (2.5 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any, Callable, Dict, Tuple
+
+import numpy as np
+
+import pyquadleg as ql
+
+FOOT_RADIUS = 0.005  # the MJCF's foot spheres: their surface, not their centre, touches
+BODY_GAINS = (8000.0, 300.0)  # N/m, N s/m
+JOINT_GAINS = (5.0, 0.2)  # N m/rad, N m s/rad
+
+
+def _rpy(quat: np.ndarray) -> np.ndarray:
+    """Roll, pitch, yaw (rad) of MuJoCo's (w, x, y, z) quaternion."""
+    w, x, y, z = quat
+    return np.array([np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+                     np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0)),
+                     np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
+
+
+def _model(quad: Any) -> Any:
+    import mujoco  # type: ignore[import-untyped]
+
+    xml = ql.to_mjcf(quad)
+    # The ground lowered by the foot's radius, so that the foot point is on it at the
+    # nominal stance; stiff contacts with μ = 0.5 and the no-slip solver (soft friction
+    # creeps under a sustained tangential load otherwise).
+    xml = xml.replace('<geom name="ground" type="plane" size="0 0 1" zaxis="0 0 -1"/>', (
+        f'<geom name="ground" type="plane" size="0 0 1" zaxis="0 0 -1" pos="0 0 {FOOT_RADIUS}" '
+        f'friction="{quad.params.mu}" solref="0.002 1" solimp="0.99 0.999 0.001"/>'))
+    xml = xml.replace('timestep="0.001"', 'timestep="0.0005" noslip_iterations="10"')
+    return mujoco.MjModel.from_xml_string(xml)
+
+
+Plan = Callable[[float], Tuple[np.ndarray, Tuple[bool, bool, bool, bool], np.ndarray]]
+
+
+def _scenario(name: str, body0: np.ndarray, feet0: np.ndarray) -> Tuple[float, Plan]:
+    """The scenario's duration (s) and its plan: at time t, the desired body position (W),
+    which feet are down, and the feet's targets (W; a swing foot's is where it goes)."""
+    down = (True, True, True, True)
+    if name == "stand":
+        return 2.0, lambda t: (body0, down, feet0)
+    if name == "shift":
+        def shift(t: float) -> Tuple[np.ndarray, Tuple[bool, bool, bool, bool], np.ndarray]:
+            w = 2 * np.pi / 4.0
+            return body0 + [0.03 * np.sin(w * t), 0.03 * np.sin(2 * w * t), 0.0], down, feet0
+        return 4.0, shift
+    if name == "tripod":
+        lifted = 1  # FL
+        support = [i for i in range(4) if i != lifted]
+        # Half way to the support triangle's centroid, over 1 s (minimum jerk).
+        target = body0 + 0.5 * (feet0[support].mean(axis=0) - body0) * [1, 1, 0]
+
+        def tripod(t: float) -> Tuple[np.ndarray, Tuple[bool, bool, bool, bool], np.ndarray]:
+            s = np.clip(t / 1.0, 0.0, 1.0)
+            body = body0 + (target - body0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+            if t < 1.2:
+                return body, down, feet0
+            r = np.clip((t - 1.2) / 0.3, 0.0, 1.0)
+            feet = feet0.copy()
+            # Up 3 cm (z is down in W) and 3 cm in towards the body, within the leg's reach.
+            lift = 10 * r**3 - 15 * r**4 + 6 * r**5
+            inward = (body - feet0[lifted]) * [1, 1, 0]
+            feet[lifted] += lift * (0.03 * inward / np.linalg.norm(inward) - [0.0, 0.0, 0.03])
+            stance = tuple(i != lifted for i in range(4))
+            return body, stance, feet  # type: ignore[return-value]
+        return 2.5, tripod
+    raise ValueError(f"scenario: unknown {name!r}: stand, shift or tripod")
+
+
+def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
+    """Runs ``scenario`` at 1 kHz. Returns ``t`` (M,), the body's ``position`` and its
+    ``desired`` position (M, 3, W), the ``planned`` and ``measured`` ground forces on each
+    foot (M, 4, 3, W), the ``stance`` (M, 4), whether each tick's plan was ``feasible`` (M,)
+    and the ``wall`` time (s) of the loop."""
+    import mujoco  # type: ignore[import-untyped]
+
+    quad = ql.Quadruped(ql.QuadrupedParams.preset())
+    names = quad.leg_names()
+    model = _model(quad)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("stance").id)
+    mujoco.mj_forward(model, data)
+    feet_geoms = [model.geom(f"{n}_foot").id for n in names]
+    mass = float(np.sum(model.body_mass))
+    body0 = data.qpos[:3].copy()
+    feet0 = np.array([data.site(f"{n}_foot").xpos for n in names])
+    duration, plan = _scenario(scenario, body0, feet0)
+    (kp_b, kd_b), (kp_j, kd_j) = BODY_GAINS, JOINT_GAINS
+    substeps = round(1e-3 / model.opt.timestep)
+    ticks = round(duration * 1000)
+    log: Dict[str, Any] = {k: [] for k in ("t", "position", "desired", "planned", "measured", "stance",
+                                           "feasible")}
+    contact = np.zeros(6)
+    start = time.perf_counter()
+    for tick in range(ticks):
+        t = tick / 1000.0
+        desired, stance, targets = plan(t)
+        position, velocity = data.qpos[:3].copy(), data.qvel[:3].copy()
+        rpy = _rpy(data.qpos[3:7])
+        feet = np.array([data.site(f"{n}_foot").xpos for n in names])
+        # The force that accelerates the body along its path (the plan's second difference)
+        # and the corrective force enter as a load beside the weight: Σ F = −(weight + load).
+        h = 1e-3
+        acceleration = (plan(t + h)[0] - 2 * desired + plan(max(t - h, 0.0))[0]) / h**2 if t > 0 else 0.0
+        desired_velocity = (plan(t + h)[0] - plan(max(t - h, 0.0))[0]) / (2 * h)
+        correction = mass * acceleration + kp_b * (desired - position) + kd_b * (desired_velocity - velocity)
+        placed = np.where(np.array(stance)[:, None], feet, targets)
+        plan_now = quad.distribute_forces(position, rpy, placed, stance=stance, load=-correction)
+        angles = quad.stance_ik(desired, np.zeros(3), targets).ravel()
+        q, qd = data.qpos[7:], data.qvel[6:]
+        torques = plan_now.torques.copy()
+        for k in range(4):
+            if not stance[k]:
+                # A swing leg carries itself: its gravity torque (the body about level).
+                torques[k] = quad.leg.gravity_torque(q[3 * k:3 * k + 3])
+        data.ctrl[:] = torques.ravel() + kp_j * (angles - q) - kd_j * qd
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+        measured = np.zeros((4, 3))
+        for i in range(data.ncon):
+            c = data.contact[i]
+            for k, geom in enumerate(feet_geoms):
+                if geom in (c.geom1, c.geom2):
+                    mujoco.mj_contactForce(model, data, i, contact)
+                    force = c.frame.reshape(3, 3).T @ contact[:3]  # geom1 on geom2, W
+                    measured[k] += force if c.geom2 == geom else -force
+        log["feasible"].append(plan_now.feasible)
+        for key, value in (("t", t), ("position", position), ("desired", desired),
+                           ("planned", plan_now.forces), ("measured", measured), ("stance", stance)):
+            log[key].append(np.array(value, dtype=float))
+    wall = time.perf_counter() - start
+    out: Dict[str, Any] = {k: np.array(v) for k, v in log.items()}
+    out["wall"] = wall
+    out["names"] = names
+    return out
+
+
+def force_error(run: Dict[str, Any]) -> np.ndarray:
+    """Each foot's |measured − planned| ground force per tick, as a share of the load a foot
+    carries standing on four (the robot's weight over four)."""
+    share = -run["planned"][0, :, 2].sum() / 4.0
+    return np.linalg.norm(run["measured"] - run["planned"], axis=2) / share
+
+
+def plot(run: Dict[str, Any], path: str) -> None:
+    """Planned (dashed) against measured (solid) normal force on each foot over time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for k, name in enumerate(run["names"]):
+        line, = ax.plot(run["t"], -run["measured"][:, k, 2], label=f"{name} measured")
+        ax.plot(run["t"], -run["planned"][:, k, 2], "--", color=line.get_color(), label=f"{name} planned")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("normal ground force (N)")
+    ax.set_title("MuJoCo co-simulation: the planned force distribution against the measured contact forces")
+    ax.legend(ncol=4, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="stand", choices=("stand", "shift", "tripod"))
+    parser.add_argument("--out", default=None, help="write the planned and measured forces here")
+    args = parser.parse_args()
+    run = cosimulate(args.scenario)
+    error = np.abs(run["position"] - run["desired"]).max(axis=1)
+    down = run["stance"].astype(bool)
+    relative = force_error(run)
+    settled = run["t"] >= 0.5
+    print(f"{args.scenario}: {run['t'][-1] + 1e-3:.1f} s simulated in {run['wall']:.2f} s; body within "
+          f"{1e3 * error[settled].max():.2f} mm of its target; stance forces within "
+          f"{100 * relative[settled][down[settled]].max():.2f} % of a foot's standing load of the plan")
+    if args.out:
+        plot(run, args.out)
+        print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
