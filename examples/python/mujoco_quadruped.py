@@ -3,7 +3,7 @@ forces (``Quadruped.distribute_forces``, docs/model.md §18) and their joint tor
 measured pose, and MuJoCo integrates the 18-DoF robot on its floating base with real
 contacts (the MJCF of ``ql.to_mjcf``, docs/model.md §20).
 
-    .venv/bin/python examples/python/mujoco_quadruped.py [--scenario stand|shift|tripod] [--out forces.png]
+    .venv/bin/python examples/python/mujoco_quadruped.py [--scenario stand|shift|tripod|step] [--out forces.png]
 
 The controller, per tick: the body's path gives the force that accelerates it, and its
 position and velocity errors a corrective force (a PD, N/m and N s/m); both go to the
@@ -15,7 +15,8 @@ gravity torque (the body about level) and the same PD toward its lifted foot.
 
 Scenarios: ``stand`` on four feet (2 s); ``shift`` the body through its static workspace
 along a figure of eight of ±3 cm (4 s); ``tripod``: shift the body over the triangle of
-three feet, then lift the fourth 3 cm (2.5 s).
+three feet, then lift the fourth 3 cm (2.5 s); ``step`` in place: each leg in turn (FL, HR,
+FR, HL), the body shifted over the other three, the foot lifted 3 cm and put down (6.4 s).
 """
 
 from __future__ import annotations
@@ -89,7 +90,31 @@ def _scenario(name: str, body0: np.ndarray, feet0: np.ndarray) -> Tuple[float, P
             stance = tuple(i != lifted for i in range(4))
             return body, stance, feet  # type: ignore[return-value]
         return 2.5, tripod
-    raise ValueError(f"scenario: unknown {name!r}: stand, shift or tripod")
+    if name == "step":
+        order = [1, 2, 0, 3]  # FL, HR, FR, HL: each diagonal in turn
+        cycle = 1.6  # s per leg: shift 0.6, hold 0.1, swing 0.6, settle 0.3
+        centres = [body0 + 0.5 * (feet0[[i for i in range(4) if i != leg]].mean(axis=0) - body0) * [1, 1, 0]
+                   for leg in order]
+
+        def step(t: float) -> Tuple[np.ndarray, Tuple[bool, bool, bool, bool], np.ndarray]:
+            k = min(int(t // cycle), 3)
+            phase = t - k * cycle
+            before = body0 if k == 0 else centres[k - 1]
+            s = np.clip(phase / 0.6, 0.0, 1.0)
+            body = before + (centres[k] - before) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+            leg = order[k]
+            if not 0.7 <= phase < 1.3:
+                return body, down, feet0
+            r = (phase - 0.7) / 0.6
+            feet = feet0.copy()
+            # Up and down again, 3 cm at the top, drawn in towards the body.
+            height = (1 - np.cos(2 * np.pi * r)) / 2
+            inward = (body - feet0[leg]) * [1, 1, 0]
+            feet[leg] += height * (0.03 * inward / np.linalg.norm(inward) - [0.0, 0.0, 0.03])
+            stance = tuple(i != leg for i in range(4))
+            return body, stance, feet  # type: ignore[return-value]
+        return 4 * cycle, step
+    raise ValueError(f"scenario: unknown {name!r}: stand, shift, tripod or step")
 
 
 def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
@@ -188,7 +213,7 @@ def plot(run: Dict[str, Any], path: str) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="stand", choices=("stand", "shift", "tripod"))
+    parser.add_argument("--scenario", default="stand", choices=("stand", "shift", "tripod", "step"))
     parser.add_argument("--out", default=None, help="write the planned and measured forces here")
     args = parser.parse_args()
     run = cosimulate(args.scenario)

@@ -66,6 +66,19 @@ def test_a_tripod_lifts_the_fourth_foot(cosim):
     assert error[window(run, 0.2)].max() < 5e-3
 
 
+def test_stepping_in_place_lifts_each_leg_in_turn(cosim):
+    run = cosim.cosimulate("step")
+    assert run["feasible"].all()
+    error = np.abs(run["position"] - run["desired"]).max(axis=1)
+    assert error[window(run, 0.2)].max() < 5e-3
+    # FL, HR, FR, HL: each one's foot off the ground in the middle of its swing, and only then.
+    for k, leg in enumerate([1, 2, 0, 3]):
+        swing = window(run, 1.6 * k + 0.85, 1.6 * k + 1.15)
+        assert np.abs(run["measured"][swing, leg]).max() == 0.0, leg
+        others = [i for i in range(4) if i != leg]
+        assert (-run["measured"][swing][:, others, 2] > 5.0).all(), leg
+
+
 def test_the_figure_is_drawn(cosim, tmp_path):
     pytest.importorskip("matplotlib")
     run = cosim.cosimulate("stand")
