@@ -22,19 +22,26 @@ const STUDY: &str = "the paper's study";
 /// `q_simplified`, `q_des` (M, 3) in rad, `tau_full`, `tau_simplified` (M, 3) in N m),
 /// `markdown` (the `summary.md` table) and, if `measure`, `timing` (the measured cost of
 /// forward dynamics, `timing.json`; else None).
+/// The study runs on `leg` (the paper's if None) under PD gains `kp`, `kd` (N m/rad,
+/// N m s/rad; the paper's where not given).
 #[pyfunction]
-#[pyo3(signature = (*, measure=false))]
-pub fn paper_study_raw(
-    py: Python<'_>,
+#[pyo3(signature = (leg=None, *, kp=None, kd=None, measure=false))]
+pub fn paper_study_raw<'py>(
+    py: Python<'py>,
+    leg: Option<&Bound<'py, PyAny>>,
+    kp: Option<&Bound<'py, PyAny>>,
+    kd: Option<&Bound<'py, PyAny>>,
     #[pyo3(from_py_with = crate::args::measure)] measure: bool,
-) -> PyResult<Bound<'_, PyDict>> {
-    let leg = leg_dynamics::Leg::paper_default();
+) -> PyResult<Bound<'py, PyDict>> {
+    let leg = leg_or_paper(leg)?;
+    let paper = leg_dynamics::control::PdGains::<f64>::paper_default();
+    let gains = leg_dynamics::control::PdGains::new(
+        kp.map_or(Ok(*paper.kp()), |v| crate::arrays::vector("kp", v))?,
+        kd.map_or(Ok(*paper.kd()), |v| crate::arrays::vector("kd", v))?,
+    )
+    .map_err(|e| leg_error(&e, "kp"))?;
     let (study, timing) = py.detach(|| {
-        let study = paper::paper_study(
-            &leg,
-            &leg_dynamics::control::PdGains::paper_default(),
-            LoopConfig::default(),
-        );
+        let study = paper::paper_study(&leg, &gains, LoopConfig::default());
         (
             study,
             measure.then(|| paper::measure_forward_dynamics(&leg)),
@@ -69,14 +76,17 @@ pub fn paper_study_raw(
 }
 
 /// Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the `montecarlo.json`
-/// document as a dict.
+/// document as a dict; with `with_samples`, a dict of it (`summary`), every sample's metrics
+/// (`samples`, per sample the six steps' metrics) and the legs drawn (`legs`, each a
+/// `LegParams`), in sample order.
 #[pyfunction]
-#[pyo3(signature = (samples, seed, *, normal=false))]
+#[pyo3(signature = (samples, seed, *, normal=false, with_samples=false))]
 pub fn monte_carlo_raw<'py>(
     py: Python<'py>,
     samples: &Bound<'py, PyAny>,
     seed: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = crate::args::normal)] normal: bool,
+    with_samples: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     // leg-sim's limit, the CLI's too: each sample runs the whole study.
     let samples: usize = integer("samples", samples, 1, montecarlo::MAX_SAMPLES)?;
@@ -101,22 +111,46 @@ pub fn monte_carlo_raw<'py>(
     })?
     .map_err(|(i, e)| argument_error("seed", format!("drew an invalid leg at sample {i}: {e}")))?
     .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("monte_carlo cancelled"))?;
-    pythonize(py, &mc.summary()).map_err(value_error)
+    let summary = pythonize(py, &mc.summary()).map_err(value_error)?;
+    if !with_samples {
+        return Ok(summary);
+    }
+    let legs = (0..mc.samples.len() as u64)
+        .map(|i| {
+            let params = montecarlo::sample_params(seed, i, spread).map_err(|e| {
+                argument_error("seed", format!("drew an invalid leg at sample {i}: {e}"))
+            })?;
+            Ok(crate::params::LegParams { inner: params })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let out = PyDict::new(py);
+    out.set_item("summary", summary)?;
+    out.set_item("samples", pythonize(py, &mc.samples).map_err(value_error)?)?;
+    out.set_item("legs", legs)?;
+    Ok(out.into_any())
 }
 
-/// leg-sim's `controllers` comparison on the paper's leg: a dict with `comparison` (the
-/// `controllers.json` document), `timing` (each controller's measured cost per tick,
-/// `controllers_timing.json`) and `markdown` (`controllers.md`).
+/// `leg` (a `Leg`), or the paper's for None.
+fn leg_or_paper(leg: Option<&Bound<'_, PyAny>>) -> PyResult<leg_dynamics::Leg<f64>> {
+    Ok(match leg {
+        Some(leg) => instance::<Leg>("leg", "Leg", leg)?.get().inner,
+        None => leg_dynamics::Leg::paper_default(),
+    })
+}
+
+/// leg-sim's `controllers` comparison on `leg` (the paper's if None): a dict with
+/// `comparison` (the `controllers.json` document), `timing` (each controller's measured
+/// cost per tick, `controllers_timing.json`) and `markdown` (`controllers.md`).
 #[pyfunction]
-pub fn controllers_raw(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+#[pyo3(signature = (leg=None))]
+pub fn controllers_raw<'py>(
+    py: Python<'py>,
+    leg: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let leg = leg_or_paper(leg)?;
     let (comparison, timing) = py
-        .detach(|| {
-            controllers::compare_controllers(
-                &leg_dynamics::Leg::paper_default(),
-                LoopConfig::default(),
-            )
-        })
-        .map_err(value_error)?;
+        .detach(|| controllers::compare_controllers(&leg, LoopConfig::default()))
+        .map_err(|e| argument_error("leg", format!("cannot run the comparison: {e}")))?;
     let out = PyDict::new(py);
     out.set_item(
         "comparison",
@@ -138,10 +172,7 @@ pub fn force_study_raw<'py>(
     py: Python<'py>,
     leg: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let leg = match leg {
-        Some(leg) => instance::<Leg>("leg", "Leg", leg)?.get().inner,
-        None => leg_dynamics::Leg::paper_default(),
-    };
+    let leg = leg_or_paper(leg)?;
     let study = py
         .detach(|| {
             force::force_study(

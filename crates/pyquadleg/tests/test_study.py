@@ -154,3 +154,43 @@ def test_controllers_comparison_from_python():
     assert len(comparison["results"]) == 28
     gait = {(r["controller"], r["internal_model"]): r["rms_error_deg"] for r in comparison["results"] if r["task"] == "gait"}
     assert gait[("feedforward", "full")] < 0.1 * gait[("feedforward", "simplified")]
+
+
+def test_the_studies_take_any_leg_and_gains():
+    heavy = ql.Leg(ql.LegParams(m2=1.8, m3=1.0))
+    paper = ql.paper_study()
+    heavier = ql.paper_study(heavy)
+    stiffer = ql.paper_study(kp=[60.0, 60.0, 20.0])
+    pitch = lambda study: study["steps"][2]["steady_state_diff_deg"][1]  # manoeuvre 2, step 1
+    # The full model sags under gravity by about G / K_p: twice the mass, about twice the
+    # sag; twice the stiffness, about half. Each against the study's own equilibrium solve.
+    assert 1.7 < pitch(heavier) / pitch(paper) < 2.3
+    assert 0.4 < pitch(stiffer) / pitch(paper) < 0.6
+    for study in (heavier, stiffer):
+        step = study["steps"][2]
+        assert step["steady_state_diff_deg"][1] == pytest.approx(step["predicted_steady_state_diff_deg"][1], rel=0.02)
+    assert heavier["params"]["m2"] == 1.8 and tuple(stiffer["kp"]) == (60.0, 60.0, 20.0)
+    with pytest.raises(ValueError, match="kp"):
+        ql.paper_study(kp=[30.0, 0.0, 10.0])
+    with pytest.raises(TypeError, match="leg"):
+        ql.paper_study("paper")
+    comparison = ql.compare_controllers(heavy)
+    gravity = {(r["controller"], r["internal_model"], r["task"]): r["rms_error_deg"] for r in comparison["results"]}
+    assert gravity[("pd_gravity", "full", "gait")] < gravity[("pd_gravity", "simplified", "gait")]
+
+
+def test_monte_carlo_returns_its_samples_and_legs():
+    summary, legs, metrics = ql.monte_carlo(6, seed=3, return_samples=True)
+    assert summary == ql.monte_carlo(6, seed=3)
+    assert len(legs) == len(metrics) == 6 and all(len(m) == 6 for m in metrics)
+    paper = ql.LegParams.paper_default()
+    for leg in legs:
+        assert isinstance(leg, ql.LegParams)
+        for field in ("a2", "a3", "m2", "m3"):
+            assert abs(getattr(leg, field) / getattr(paper, field) - 1) <= 0.1 + 1e-12
+    # The summary is the samples' statistics: its mean is their mean.
+    values = np.array([m[2]["steady_state_diff_deg"][1] for m in metrics])
+    assert summary["steps"][2]["steady_state_diff_deg"][1]["mean"] == pytest.approx(values.mean(), rel=1e-12)
+    # Each drawn leg's own study gives that sample's metrics.
+    again = ql.paper_study(ql.Leg(legs[4]))
+    assert again["steps"][2]["steady_state_diff_deg"][1] == pytest.approx(values[4], rel=1e-12)

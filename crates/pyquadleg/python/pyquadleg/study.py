@@ -28,16 +28,22 @@ class StepRun:
     tau_simplified: _Array
 
 
-def paper_study() -> Dict[str, Any]:
+def paper_study(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
+                kd: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:
     """The ``summary.json`` document of ``leg-sim reproduce``, as a dict (no measured times:
-    the same numbers on every run)."""
-    return paper_study_raw()["summary"]
+    the same numbers on every run), for ``leg`` (the paper's by default) under PD gains
+    ``kp``, ``kd`` (N m/rad, N m s/rad; the paper's where not given)."""
+    summary: Dict[str, Any] = paper_study_raw(leg, kp=kp, kd=kd)["summary"]
+    return summary
 
 
-def paper_study_runs(*, measure: bool = False) -> Tuple[Dict[str, Any], str, List[StepRun]]:
-    """The summary dict, the ``summary.md`` table and the six steps' trajectories. With
-    ``measure``, the table also gives the forward dynamics' measured cost."""
-    study = paper_study_raw(measure=measure)
+def paper_study_runs(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
+                     kd: Optional[npt.ArrayLike] = None,
+                     measure: bool = False) -> Tuple[Dict[str, Any], str, List[StepRun]]:
+    """The summary dict, the ``summary.md`` table and the six steps' trajectories, for
+    ``leg`` and the gains as :func:`paper_study`. With ``measure``, the table also gives the
+    forward dynamics' measured cost."""
+    study = paper_study_raw(leg, kp=kp, kd=kd, measure=measure)
     return study["summary"], study["markdown"], [StepRun(**run) for run in study["runs"]]
 
 
@@ -48,33 +54,42 @@ def forward_dynamics_timing() -> Dict[str, float]:
     return timing
 
 
-def monte_carlo(samples: int, seed: int, *, normal: bool = False) -> Dict[str, Any]:
+def monte_carlo(samples: int, seed: int, *, normal: bool = False,
+                return_samples: bool = False) -> Any:
     """leg-sim's ``montecarlo``: the paper's study on ``samples`` legs drawn within Table 1's
     ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as the ``montecarlo.json``
     dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
     gives the same numbers, bit for bit.
 
+    With ``return_samples``, returns ``(summary, legs, metrics)``: the dict, the
+    :class:`~pyquadleg.LegParams` drawn, and each sample's metrics of the six steps (lists
+    of dicts as in ``summary.json``'s ``steps``), in sample order.
+
     ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1. A
     bad argument raises :class:`~pyquadleg.ArgumentError` or
-    :class:`~pyquadleg.ArgumentTypeError` naming it. The run cannot yet be interrupted with
-    Ctrl-C (leg-sim has no cancellation hook)."""
-    result: Dict[str, Any] = monte_carlo_raw(samples, seed, normal=normal)
-    return result
+    :class:`~pyquadleg.ArgumentTypeError` naming it. Ctrl-C stops it
+    (``KeyboardInterrupt``)."""
+    if not return_samples:
+        result: Dict[str, Any] = monte_carlo_raw(samples, seed, normal=normal)
+        return result
+    run = monte_carlo_raw(samples, seed, normal=normal, with_samples=True)
+    return run["summary"], run["legs"], run["samples"]
 
 
-def compare_controllers() -> Dict[str, Any]:
+def compare_controllers(leg: Optional[Leg] = None) -> Dict[str, Any]:
     """leg-sim's ``controllers``: every controller with each internal model on the full plant
-    of the paper's leg, on the manoeuvres and a gait path, as the ``controllers.json`` dict
-    (RMS and peak tracking error in degrees). The measured cost per tick is apart, in
-    :func:`controller_costs`."""
-    comparison: Dict[str, Any] = controllers_raw()["comparison"]
+    of ``leg`` (the paper's by default), on the manoeuvres and a gait path, as the
+    ``controllers.json`` dict (RMS and peak tracking error in degrees). The measured cost
+    per tick is apart, in :func:`controller_costs`."""
+    comparison: Dict[str, Any] = controllers_raw(leg)["comparison"]
     return comparison
 
 
-def controller_costs() -> Tuple[Dict[str, Any], Dict[str, Any], str]:
-    """The comparison, each controller's measured cost per tick on this machine
-    (``controllers_timing.json``) and the ``controllers.md`` table with both."""
-    run = controllers_raw()
+def controller_costs(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], Dict[str, Any], str]:
+    """The comparison on ``leg`` (the paper's by default), each controller's measured cost
+    per tick on this machine (``controllers_timing.json``) and the ``controllers.md`` table
+    with both."""
+    run = controllers_raw(leg)
     return run["comparison"], run["timing"], run["markdown"]
 
 
