@@ -194,3 +194,28 @@ def test_monte_carlo_returns_its_samples_and_legs():
     # Each drawn leg's own study gives that sample's metrics.
     again = ql.paper_study(ql.Leg(legs[4]))
     assert again["steps"][2]["steady_state_diff_deg"][1] == pytest.approx(values[4], rel=1e-12)
+
+
+def test_plotting_leaves_the_backend_and_draws_into_given_axes(tmp_path):
+    pytest.importorskip("matplotlib")
+    import subprocess
+    import sys
+
+    # Importing the plotting module, and plotting, keeps the backend the user chose.
+    code = ("import matplotlib; matplotlib.use('svg'); import pyquadleg as ql; from pyquadleg import plotting; "
+            "_, _, runs = ql.paper_study_runs(); plotting.plot_step(runs[0]); print(matplotlib.get_backend())")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
+    assert out.strip() == "svg"
+    import matplotlib.pyplot as plt
+    from pyquadleg import plotting
+
+    _, _, runs = ql.paper_study_runs()
+    fig, axes = plt.subplots(3, 1)
+    returned = plotting.plot_step(runs[2], axes=axes)
+    assert returned is fig and all(len(ax.lines) == 3 for ax in axes)
+    fig2, ax = plt.subplots()
+    assert plotting.plot_controllers(ql.compare_controllers(), ax=ax) is fig2 and len(ax.patches) > 0
+    path = tmp_path / "difference.png"
+    plotting.plot_difference(runs, path)
+    assert path.stat().st_size > 10_000
+    plt.close("all")

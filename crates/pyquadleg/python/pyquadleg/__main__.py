@@ -23,6 +23,9 @@ def main(argv: "list[str] | None" = None) -> int:
     reproduce.add_argument("--out", type=Path, required=True, help="folder to write into (created if missing)")
     args = parser.parse_args(argv)
     try:
+        import matplotlib
+
+        matplotlib.use("Agg")  # the command line writes files; it needs no display
         from . import plotting
     except ImportError as e:  # pragma: no cover - depends on the environment
         print(f"pyquadleg: plotting needs matplotlib (pip install 'pyquadleg[plot]'): {e}", file=sys.stderr)

@@ -20,12 +20,18 @@ JOINTS = ("θ1 (hip yaw)", "θ2 (hip pitch)", "θ3 (knee)")
 
 
 def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    # The user's backend stays theirs: only the command line (``__main__``) chooses Agg.
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _finish(fig: Any, path: "Path | None") -> Any:
+    """Saves ``fig`` to ``path`` and closes it, if a path is given; returns ``fig``."""
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        _pyplot().close(fig)
+    return fig
 
 
 def figure_number(run: StepRun) -> int:
@@ -33,10 +39,15 @@ def figure_number(run: StepRun) -> int:
     return 5 + 2 * (run.manoeuvre - 1) + (run.step - 1)
 
 
-def plot_step(run: StepRun, path: Path) -> None:
-    """One figure of the paper: a panel per joint, angle (deg) against time (s)."""
+def plot_step(run: StepRun, path: "Path | None" = None, axes: Any = None) -> Any:
+    """One figure of the paper: a panel per joint, angle (deg) against time (s). Draws into
+    ``axes`` (three axes) if given, else a new figure; saves it to ``path`` (and closes it)
+    if given. Returns the figure."""
     plt = _pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    if axes is None:
+        fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    else:
+        fig = axes[0].figure
     for j, ax in enumerate(axes):
         ax.plot(run.t, np.degrees(run.q_full[:, j]), "-", color="C0", label="complete model")
         ax.plot(run.t, np.degrees(run.q_simplified[:, j]), "--", color="C3", label="simplified model")
@@ -47,14 +58,17 @@ def plot_step(run: StepRun, path: Path) -> None:
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(f"Fig. {figure_number(run)}: manoeuvre {run.manoeuvre}, step {run.step}")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return _finish(fig, path)
 
 
-def plot_difference(runs: List[StepRun], path: Path) -> None:
-    """The difference q_full − q_simplified (deg) of every step, a panel per joint."""
+def plot_difference(runs: List[StepRun], path: "Path | None" = None, axes: Any = None) -> Any:
+    """The difference q_full − q_simplified (deg) of every step, a panel per joint; into
+    ``axes`` (three) if given, saved to ``path`` if given. Returns the figure."""
     plt = _pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    if axes is None:
+        fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    else:
+        fig = axes[0].figure
     for run in runs:
         diff = np.degrees(run.q_full - run.q_simplified)
         for j, ax in enumerate(axes):
@@ -66,18 +80,21 @@ def plot_difference(runs: List[StepRun], path: Path) -> None:
     axes[-1].set_xlabel("time (s)")
     fig.suptitle("Full minus simplified model")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return _finish(fig, path)
 
 
-def plot_controllers(comparison: Dict[str, Any], path: Path) -> None:
-    """RMS tracking error (deg, log scale) of every controller and internal model, per task."""
+def plot_controllers(comparison: Dict[str, Any], path: "Path | None" = None, ax: Any = None) -> Any:
+    """RMS tracking error (deg, log scale) of every controller and internal model, per task;
+    into ``ax`` if given, saved to ``path`` if given. Returns the figure."""
     plt = _pyplot()
     results = comparison["results"]
     tasks = list(dict.fromkeys(r["task"] for r in results))
     laws = list(dict.fromkeys((r["controller"], r["internal_model"]) for r in results))
     width = 0.8 / len(laws)
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+    else:
+        fig = ax.figure
     for k, (controller, model) in enumerate(laws):
         values = [next(r["rms_error_deg"] for r in results if r["task"] == task and r["controller"] == controller
                        and r["internal_model"] == model) for task in tasks]
@@ -91,8 +108,7 @@ def plot_controllers(comparison: Dict[str, Any], path: Path) -> None:
     ax.grid(axis="y", alpha=0.3, which="both")
     ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.1))
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return _finish(fig, path)
 
 
 def write_figures(runs: List[StepRun], out: Path) -> List[Path]:
