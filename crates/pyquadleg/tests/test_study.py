@@ -219,3 +219,31 @@ def test_plotting_leaves_the_backend_and_draws_into_given_axes(tmp_path):
     plotting.plot_difference(runs, path)
     assert path.stat().st_size > 10_000
     plt.close("all")
+
+
+def test_results_convert_to_dicts_and_tables():
+    leg = ql.Leg(ql.LegParams.paper_default())
+    run = ql.simulate(leg, [0.0, 0.0, 1.5], [0.2, 0.1, 1.4], 0.05, [30, 30, 10], [0.7, 0.7, 0.12],
+                      ground={"depth": 0.3})
+    d = run.to_dict()
+    assert set(d) == {"t", "q", "qd", "tau", "q_des", "contact_force"}
+    again = ql.SimulationResult(**d)
+    assert all(np.array_equal(getattr(again, k), v) for k, v in d.items())
+    assert "contact_force" not in ql.simulate(leg, [0.0, 0.0, 1.5], [0.2, 0.1, 1.4], 0.05,
+                                               [30, 30, 10], [0.7, 0.7, 0.12]).to_dict()
+    from pyquadleg.simulation import columns
+
+    table = columns(d)
+    assert list(table)[:4] == ["t", "q1", "q2", "q3"] and np.array_equal(table["tau2"], run.tau[:, 1])
+    _, _, runs = ql.paper_study_runs()
+    step = runs[0].to_dict()
+    assert ql.StepRun(**step).manoeuvre == 1 and step["q_full"].shape[1] == 3
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="pandas"):
+            run.to_dataframe()
+    else:
+        frame = run.to_dataframe()
+        assert frame.shape == (len(run.t), 1 + 5 * 3) and np.array_equal(frame["q3"], run.q[:, 2])
+        assert runs[0].to_dataframe().shape[0] == len(runs[0].t)

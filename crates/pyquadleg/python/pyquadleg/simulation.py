@@ -3,8 +3,8 @@ hold, RK4 with substeps) on one leg."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Mapping, Optional
+from dataclasses import dataclass, fields
+from typing import Any, Dict, Mapping, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -26,6 +26,40 @@ class SimulationResult:
     tau: _Array
     q_des: _Array
     contact_force: Optional[_Array] = None
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The fields by name (``contact_force`` only with a ground); ``SimulationResult(**d)``
+        gives the result back."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame, one row per tick: ``t``, then ``q1`` … ``q3``, ``qd1`` …,
+        ``tau1`` …, ``q_des1`` … and with a ground ``contact_force1`` … (SI units, rad).
+        Needs pandas."""
+        return to_dataframe(self.to_dict())
+
+
+def columns(arrays: Mapping[str, Any]) -> Dict[str, Any]:
+    """``arrays`` as columns: an (M,) array as it is, an (M, 3) one as ``name1`` … ``name3``."""
+    out: Dict[str, Any] = {}
+    for name, value in arrays.items():
+        value = np.asarray(value)
+        if value.ndim == 1:
+            out[name] = value
+        else:
+            for j in range(value.shape[1]):
+                out[f"{name}{j + 1}"] = value[:, j]
+    return out
+
+
+def to_dataframe(arrays: Mapping[str, Any]) -> Any:
+    """A pandas DataFrame of :func:`columns` of ``arrays``; an ImportError naming pandas if it
+    is not installed."""
+    try:
+        import pandas  # type: ignore  # optional, and without stubs
+    except ImportError as e:
+        raise ImportError("to_dataframe needs pandas (pip install pandas)") from e
+    return pandas.DataFrame(columns(arrays))
 
 
 def simulate(

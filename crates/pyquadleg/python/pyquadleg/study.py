@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -26,6 +26,17 @@ class StepRun:
     q_des: _Array
     tau_full: _Array
     tau_simplified: _Array
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The fields by name; ``StepRun(**d)`` gives the run back."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame, one row per sample: ``t``, ``q_full1`` … ``tau_simplified3``
+        (the manoeuvre and step left out). Needs pandas."""
+        from .simulation import to_dataframe
+
+        return to_dataframe({k: v for k, v in self.to_dict().items() if k not in ("manoeuvre", "step")})
 
 
 def paper_study(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
