@@ -108,9 +108,7 @@ impl<T: Real> Guard<T> {
         state: &JointState<T>,
         reference_clamped: bool,
     ) -> ControlOutput<T> {
-        let b = &self.torque_bound;
-        // `!(|τ| ≤ b)` is also true for a NaN.
-        if !(torque.x.abs() <= b.x && torque.y.abs() <= b.y && torque.z.abs() <= b.z) {
+        if !within_bound(&torque, &self.torque_bound) {
             // The torque in registers: the nominal path then needs no stack frame.
             return self.finish(torque.x, torque.y, torque.z, &state.qd, reference_clamped);
         }
@@ -282,6 +280,13 @@ fn within<T: Real>(v: &Vector3<T>, lower: &Vector3<T>, upper: &Vector3<T>) -> bo
         && (lower.z <= v.z && v.z <= upper.z)
 }
 
+/// Whether `|v| ≤ bound` in every component (false for a NaN): one absolute value and one
+/// comparison each.
+#[inline(always)]
+fn within_bound<T: Real>(v: &Vector3<T>, bound: &Vector3<T>) -> bool {
+    v.x.abs() <= bound.x && v.y.abs() <= bound.y && v.z.abs() <= bound.z
+}
+
 /// A value that is finite when every input is (bar an overflow, a false alarm) and
 /// non-finite when one is not: `Σ ėᵢ q̈_d,i + ¼ Σ eᵢ` with `e = q_d − q`, `ė = q̇_d − q̇`.
 ///
@@ -331,8 +336,7 @@ fn changed<T: Real>(before: &Vector3<T>, after: &Vector3<T>) -> bool {
 #[inline(never)]
 fn fallback<T: Real>(guard: &Guard<T>, qd: &Vector3<T>, fault: Fault) -> ControlOutput<T> {
     let damped = -guard.damping.component_mul(qd);
-    let bound = &guard.torque_bound;
-    let torque = if within(&damped, &(-bound), bound) {
+    let torque = if within_bound(&damped, &guard.torque_bound) {
         damped
     } else if finite(&[damped]) {
         let limit = &guard.limits.torque;
