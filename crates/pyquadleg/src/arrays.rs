@@ -208,6 +208,49 @@ pub fn row_count(args: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
     Ok((n.map_or(1, |(m, _)| m), batch))
 }
 
+/// The named arguments read as arrays (their dtype checked, their values not read).
+pub fn arrays<'n, 'py>(
+    args: &[(&'n str, &Bound<'py, PyAny>)],
+) -> PyResult<Vec<(&'n str, Array<'py>)>> {
+    args.iter()
+        .map(|(name, a)| Ok((*name, array(name, a)?)))
+        .collect()
+}
+
+/// Arguments of shape `(3,)` or `(N, 3)` taken together, as the batch methods take them.
+pub struct Batch<'n, 'a> {
+    /// Each argument's rows, in the order given.
+    pub rows: Vec<(&'n str, Rows<'a>)>,
+    /// The common row count ([`row_count`]).
+    pub n: usize,
+    /// Whether any argument is a batch.
+    pub batch: bool,
+    /// The argument a whole batch's errors name: the first batch, else the first argument.
+    pub batch_argument: &'n str,
+}
+
+/// Checks the shapes of `arrays` (see [`Rows::shaped`]; values unread) and their row
+/// counts against each other.
+pub fn batch<'n, 'a>(arrays: &'a [(&'n str, Array<'_>)]) -> PyResult<Batch<'n, 'a>> {
+    let rows: Vec<(&'n str, Rows<'a>)> = arrays
+        .iter()
+        .map(|(name, a)| Ok((*name, Rows::shaped(name, a)?)))
+        .collect::<PyResult<_>>()?;
+    let refs: Vec<(&str, &Rows<'_>)> = rows.iter().map(|(n, r)| (*n, r)).collect();
+    let (n, batch) = row_count(&refs)?;
+    let batch_argument = rows
+        .iter()
+        .find(|(_, r)| r.batch)
+        .or(rows.first())
+        .map_or("", |(name, _)| name);
+    Ok(Batch {
+        rows,
+        n,
+        batch,
+        batch_argument,
+    })
+}
+
 /// A `(3,)` argument: one finite vector.
 pub fn vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
     let array = array(name, obj)?;

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 
 use crate::args::{instance, text};
-use crate::arrays::{Array, Rows, array, array_out, reserve, row_count, vector};
+use crate::arrays::{self, Batch, array_out, arrays, reserve, vector};
 use crate::errors::{argument_error, leg_error, parse};
 use crate::leg::Leg;
 
@@ -210,23 +210,17 @@ impl Controller {
         let mut given = vec![("q", q), ("qd", qd), ("q_des", q_des)];
         given.extend(qd_des.map(|v| ("qd_des", v)));
         given.extend(qdd_des.map(|v| ("qdd_des", v)));
-        let arrays: Vec<(&str, Array<'_>)> = given
-            .iter()
-            .map(|(name, a)| Ok((*name, array(name, a)?)))
-            .collect::<PyResult<_>>()?;
-        let rows: Vec<(&str, Rows<'_>)> = arrays
-            .iter()
-            .map(|(name, a)| Ok((*name, Rows::shaped(name, a)?)))
-            .collect::<PyResult<_>>()?;
-        let refs: Vec<(&str, &Rows<'_>)> = rows.iter().map(|(n, r)| (*n, r)).collect();
-        let (n, batch) = row_count(&refs)?;
+        // Not checked for finite values: a NaN is the guard's to answer.
+        let inputs = arrays(&given)?;
+        let Batch {
+            rows,
+            n,
+            batch,
+            batch_argument,
+        } = arrays::batch(&inputs)?;
         let find = |name: &str| rows.iter().find(|(n, _)| *n == name).map(|(_, r)| r);
         let (q, qd, q_des) = (&rows[0].1, &rows[1].1, &rows[2].1);
         let (qd_des, qdd_des) = (find("qd_des"), find("qdd_des"));
-        let batch_argument = rows
-            .iter()
-            .find(|(_, r)| r.batch)
-            .map_or("q", |(name, _)| name);
         let mut torque = reserve(batch_argument, n, 3)?;
         let mut flags: Vec<(Option<Fault>, bool, bool)> = Vec::new();
         flags

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PySlice;
 
 use crate::args::instance;
-use crate::arrays::{Array, Rows, array, array_out, matrix_row, reserve, row_count, vector_row};
+use crate::arrays::{self, Batch, Rows, array, array_out, arrays, matrix_row, reserve, vector_row};
 use crate::errors::{params_error, parse};
 use crate::params::LegParams;
 
@@ -41,23 +41,16 @@ impl Leg {
         args: &[(&str, &Bound<'_, PyAny>)],
         f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
     ) -> PyResult<(Vec<f64>, bool)> {
-        let arrays: Vec<(&str, Array<'_>)> = args
-            .iter()
-            .map(|(name, a)| Ok((*name, array(name, a)?)))
-            .collect::<PyResult<_>>()?;
-        let parsed: Vec<(&str, Rows<'_>)> = arrays
-            .iter()
-            .map(|(name, a)| Ok((*name, Rows::shaped(name, a)?)))
-            .collect::<PyResult<_>>()?;
-        let refs: Vec<(&str, &Rows<'_>)> = parsed.iter().map(|(n, r)| (*n, r)).collect();
-        let (n, batch) = row_count(&refs)?;
+        let inputs = arrays(args)?;
+        let Batch {
+            rows: parsed,
+            n,
+            batch,
+            batch_argument,
+        } = arrays::batch(&inputs)?;
         for (name, r) in parsed.iter().filter(|(_, r)| !r.batch) {
             r.check_finite(name, 0..1)?;
         }
-        let batch_argument = parsed
-            .iter()
-            .find(|(_, r)| r.batch)
-            .map_or(parsed[0].0, |(name, _)| name);
         let mut out = reserve(batch_argument, n, W)?;
         let leg = &self.inner;
         let eval = |i: usize, out: &mut [f64]| {
