@@ -151,8 +151,9 @@ def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
         # The force that accelerates the body along its path (the plan's second difference)
         # and the corrective force enter as a load beside the weight: Σ F = −(weight + load).
         h = 1e-3
-        acceleration = (plan(t + h)[0] - 2 * desired + plan(max(t - h, 0.0))[0]) / h**2 if t > 0 else 0.0
-        desired_velocity = (plan(t + h)[0] - plan(max(t - h, 0.0))[0]) / (2 * h)
+        ahead, behind = plan(t + h)[0], plan(max(t - h, 0.0))[0]
+        acceleration = (ahead - 2 * desired + behind) / h**2 if t > 0 else 0.0
+        desired_velocity = (ahead - behind) / (2 * h)
         correction = mass * acceleration + kp_b * (desired - position) + kd_b * (desired_velocity - velocity)
         placed = np.where(np.array(stance)[:, None], feet, targets)
         plan_now = quad.distribute_forces(position, rpy, placed, stance=stance, load=-correction)

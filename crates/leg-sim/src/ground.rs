@@ -18,8 +18,8 @@
 
 use core::fmt;
 
-use leg_dynamics::Leg;
 use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{Configuration, Leg};
 use serde::{Deserialize, Serialize};
 
 /// The ground's parameters as written (scenario `[ground]` sections, Python dicts): the depth
@@ -245,7 +245,12 @@ impl Ground {
     /// The force on the foot of `leg` at `(q, q̇)` (rad, rad/s): [`Ground::force`] at the
     /// foot's position `FK(q)` and velocity `J(q) q̇`.
     pub fn force_on(&self, leg: &Leg<f64>, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
-        let at = leg.at(q);
+        self.force_at(&leg.at(q), qd)
+    }
+
+    /// [`Ground::force_on`] for a leg already at its configuration `at`, moving at `qd`
+    /// (rad/s): for a caller that evaluates more of the model there.
+    pub fn force_at(&self, at: &Configuration<'_, f64>, qd: &Vector3<f64>) -> Vector3<f64> {
         self.force(&at.forward_kinematics(), &(at.jacobian() * qd))
     }
 }

@@ -106,7 +106,7 @@ impl Plant<'_> {
         };
         // One configuration for the contact's kinematics and the dynamics.
         let at = self.leg.at(q);
-        let contact = ground.force(&at.forward_kinematics(), &(at.jacobian() * qd));
+        let contact = ground.force_at(&at, qd);
         let total = scheduled.map_or(contact, |f| f + contact);
         at.forward_dynamics(qd, tau, Some(&total), self.model)
     }
