@@ -11,7 +11,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use indicatif::ProgressBar;
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, KneeBend, Quadruped};
-use leg_sim::forces::{ConeModel, distribute, load_margin, stance_problem};
+use leg_sim::forces::{ConeModel, Load, distribute, load_margin, stance_problem};
 use leg_sim::workspace::kinematic::robot_workspace;
 use leg_sim::workspace::statics::static_workspace;
 use leg_sim::workspace::{Grid, nominal_pose};
@@ -67,10 +67,10 @@ fn forces(c: &mut Criterion) {
         .stance_ik(&pose, &feet, KneeBend::Positive)
         .expect("the pose is reachable");
     let problem =
-        stance_problem(&quad, &pose, &q, [true; 4], Vector3::zeros()).expect("the pose is finite");
+        stance_problem(&quad, &pose, &q, [true; 4], Load::NONE).expect("the pose is finite");
     let mut group = c.benchmark_group("forces");
     group.bench_function("stance_problem", |b| {
-        b.iter(|| stance_problem(&quad, black_box(&pose), &q, [true; 4], Vector3::zeros()))
+        b.iter(|| stance_problem(&quad, black_box(&pose), &q, [true; 4], Load::NONE))
     });
     for (name, cone) in [
         ("exact", ConeModel::Exact),
@@ -81,8 +81,14 @@ fn forces(c: &mut Criterion) {
         });
     }
     // A side load at which torques and friction bind: no closed form, the solver's path.
-    let side = stance_problem(&quad, &pose, &q, [true; 4], Vector3::new(44.0, -26.4, 0.0))
-        .expect("the pose is finite");
+    let side = stance_problem(
+        &quad,
+        &pose,
+        &q,
+        [true; 4],
+        Load::force(Vector3::new(44.0, -26.4, 0.0)),
+    )
+    .expect("the pose is finite");
     for (name, cone) in [
         ("exact", ConeModel::Exact),
         ("pyramid4", ConeModel::Pyramid(4)),

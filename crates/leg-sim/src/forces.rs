@@ -60,6 +60,34 @@ pub struct ForceProblem {
     pub moment: Vector3<f64>,
 }
 
+/// An external wrench on a quadruped beside its weight: a force at the centre of mass and a
+/// moment about it (both in W). A body controller's output, for example: the force that
+/// accelerates the body and corrects its position, and the moment that holds its attitude.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Load {
+    /// Force at the centre of mass (N, W).
+    pub force: Vector3<f64>,
+    /// Moment about the centre of mass (N m, W).
+    pub moment: Vector3<f64>,
+}
+
+impl Load {
+    /// No load beyond the weight.
+    pub const NONE: Self = Self {
+        force: Vector3::new(0.0, 0.0, 0.0),
+        moment: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A force (N, W) at the centre of mass and no moment.
+    #[must_use]
+    pub const fn force(force: Vector3<f64>) -> Self {
+        Self {
+            force,
+            moment: Vector3::new(0.0, 0.0, 0.0),
+        }
+    }
+}
+
 /// A constraint of the problem, as named in reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Constraint {
@@ -760,7 +788,8 @@ thread_local! {
 
 /// The legs of a quadruped's stance as a [`ForceProblem`]: body pose `pose`, joint angles
 /// `q` of the four legs (rad, [`LegId::ALL`] order), `stance[i]` whether leg i's foot is on
-/// the ground, and an extra force `load` (N, W) at the centre of mass beside the weight.
+/// the ground, and an extra wrench `load` beside the weight (its force at the centre of
+/// mass, its moment about it).
 ///
 /// The robot's weight is its total mass (body and legs) times the quadruped's gravity in W,
 /// at the centre of mass of the body (at the platform's centre) and every link; each stance
@@ -774,7 +803,7 @@ pub fn stance_problem(
     pose: &BodyPose<f64>,
     q: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
 ) -> Result<ForceProblem, LegError> {
     let r_wb = pose.rotation();
     let to_world = |leg: LegId, p_h: &Vector3<f64>| {
@@ -808,8 +837,8 @@ pub fn stance_problem(
     Ok(ForceProblem {
         feet,
         contact: FrictionCone::new(params.mu, params.normal_min, params.normal_max)?,
-        force: params.gravity * mass + load,
-        moment: Vector3::zeros(),
+        force: params.gravity * mass + load.force,
+        moment: load.moment,
     })
 }
 
@@ -910,7 +939,7 @@ impl std::error::Error for StanceError {}
 
 /// The force distribution of `quad` standing with its body at `pose` on the feet `feet`
 /// (m, W, [`LegId::ALL`] order; a swing foot's entry places its leg), `stance[i]` whether
-/// foot i is on the ground, with an extra force `load` (N, W) at the centre of mass:
+/// foot i is on the ground, with an extra wrench `load` about the centre of mass:
 /// stance inverse kinematics (the preset's knee branch), [`stance_problem`], [`distribute`].
 ///
 /// # Errors
@@ -921,7 +950,7 @@ pub fn distribute_stance(
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
     cone: ConeModel,
 ) -> Result<StanceForces, StanceError> {
     let (q, problem) = stance_program(quad, pose, feet, stance, load)?;
@@ -944,7 +973,7 @@ pub fn margin_stance(
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
     cone: ConeModel,
 ) -> Result<LoadMargin, StanceError> {
     let (_, problem) = stance_program(quad, pose, feet, stance, load)?;
@@ -952,21 +981,23 @@ pub fn margin_stance(
 }
 
 /// Stance inverse kinematics (the preset's knee branch) and the [`stance_problem`] of a
-/// stance on `feet` (W) with `load` (N, W).
+/// stance on `feet` (W) with `load`.
 fn stance_program(
     quad: &Quadruped<f64>,
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
 ) -> Result<([Vector3<f64>; 4], ForceProblem), StanceError> {
     let q = quad
         .stance_ik(pose, feet, leg_dynamics::KneeBend::Positive)
         .map_err(StanceError::Leg)?;
-    if !load.iter().all(|x| x.is_finite()) {
-        return Err(StanceError::Force(ForceError::NotFinite {
-            what: "load".into(),
-        }));
+    for (what, part) in [("load", load.force), ("moment", load.moment)] {
+        if !part.iter().all(|x| x.is_finite()) {
+            return Err(StanceError::Force(ForceError::NotFinite {
+                what: what.into(),
+            }));
+        }
     }
     let problem = stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
     Ok((q, problem))

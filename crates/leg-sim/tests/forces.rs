@@ -6,7 +6,7 @@
 use leg_dynamics::FrictionCone;
 use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use leg_sim::forces::{
-    ConeModel, Constraint, ForceError, ForceProblem, StanceFoot, distribute, load_margin,
+    ConeModel, Constraint, ForceError, ForceProblem, Load, StanceFoot, distribute, load_margin,
 };
 
 const WEIGHT: f64 = 13.0 * 9.81;
@@ -274,7 +274,7 @@ fn the_preset_standing_level_carries_its_13_kg_equally_on_four_vertical_feet() {
     use leg_sim::forces::stance_problem;
     let pose = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
     let (quad, q) = stance(&pose);
-    let p = stance_problem(&quad, &pose, &q, [true; 4], Vector3::zeros()).unwrap();
+    let p = stance_problem(&quad, &pose, &q, [true; 4], Load::NONE).unwrap();
     assert!((p.force.z - WEIGHT).abs() < 1e-9, "{}", p.force);
     let d = distribute(&p, ConeModel::Exact).unwrap();
     assert!(d.feasible);
@@ -292,6 +292,52 @@ fn the_preset_standing_level_carries_its_13_kg_equally_on_four_vertical_feet() {
 }
 
 #[test]
+fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
+    use leg_dynamics::BodyPose;
+    use leg_sim::forces::{StanceError, distribute_stance};
+    // Level and centred, the feet sit at the corners of a square about the centre of mass's
+    // vertical. A moment M about z_W is held by four equal tangential forces, each at right
+    // angles to its foot's radius r in the ground's plane, |F| = M / (4 r): the least Σ‖F‖²
+    // of all sets with that moment. The normal forces stay a quarter of the weight each.
+    let pose = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
+    let quad = leg_dynamics::Quadruped::preset().unwrap();
+    let feet = quad.nominal_feet(&pose);
+    let moment = 2.0;
+    let load = Load {
+        force: Vector3::zeros(),
+        moment: Vector3::new(0.0, 0.0, moment),
+    };
+    let s = distribute_stance(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap();
+    assert!(s.distribution.feasible);
+    for (foot, f) in feet.iter().zip(s.forces()) {
+        let r = (foot - pose.position).xy();
+        let tangent = Vector3::new(-r.y, r.x, 0.0) / r.norm();
+        // Ground on foot opposes the load: its moment about z_W is −M.
+        let expected = -tangent * moment / (4.0 * r.norm()) + Vector3::z() * (-WEIGHT / 4.0);
+        assert!((f - expected).norm() < 1e-6, "{f} against {expected}");
+    }
+    // The same moment with the force of a body controller beside it still balances.
+    let both = Load {
+        force: Vector3::new(3.0, -1.0, 0.5),
+        moment: Vector3::new(0.4, -0.3, moment),
+    };
+    let s = distribute_stance(&quad, &pose, &feet, [true; 4], both, ConeModel::Exact).unwrap();
+    let (rf, rm) = residual(&s.problem, &s.distribution.forces);
+    assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
+    assert_eq!(s.problem.moment, both.moment);
+    // A moment that is not finite is named.
+    let bad = Load {
+        force: Vector3::zeros(),
+        moment: Vector3::new(0.0, f64::NAN, 0.0),
+    };
+    let err = distribute_stance(&quad, &pose, &feet, [true; 4], bad, ConeModel::Exact).unwrap_err();
+    assert!(
+        matches!(&err, StanceError::Force(ForceError::NotFinite { what }) if what == "moment"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_tripod_needs_the_body_over_its_support_triangle() {
     use leg_dynamics::BodyPose;
     use leg_sim::forces::stance_problem;
@@ -300,12 +346,12 @@ fn a_tripod_needs_the_body_over_its_support_triangle() {
     // below its 1 N floor.
     let centred = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
     let (quad, q) = stance(&centred);
-    let p = stance_problem(&quad, &centred, &q, tripod, Vector3::zeros()).unwrap();
+    let p = stance_problem(&quad, &centred, &q, tripod, Load::NONE).unwrap();
     assert!(!distribute(&p, ConeModel::Exact).unwrap().feasible);
     // Shifted 3 cm toward FR, it stands, in equilibrium to 1e-9, within every limit.
     let shifted = BodyPose::level(Vector3::new(0.03, 0.03, -0.11));
     let (quad, q) = stance(&shifted);
-    let p = stance_problem(&quad, &shifted, &q, tripod, Vector3::zeros()).unwrap();
+    let p = stance_problem(&quad, &shifted, &q, tripod, Load::NONE).unwrap();
     let d = distribute(&p, ConeModel::Exact).unwrap();
     assert!(d.feasible);
     let (rf, rm) = residual(&p, &d.forces);
@@ -327,15 +373,7 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
     let feet = quad.nominal_feet(&BodyPose::level(Vector3::new(0.0, 0.0, -0.11)));
     let pose = BodyPose::level(Vector3::new(0.03, 0.03, -0.11));
     let stance = [true, true, true, false];
-    let s = distribute_stance(
-        &quad,
-        &pose,
-        &feet,
-        stance,
-        Vector3::zeros(),
-        ConeModel::Exact,
-    )
-    .unwrap();
+    let s = distribute_stance(&quad, &pose, &feet, stance, Load::NONE, ConeModel::Exact).unwrap();
     assert!(s.distribution.feasible);
     let per_leg = s.forces();
     assert_eq!(per_leg[3], Vector3::zeros());
@@ -348,15 +386,8 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
     // A foot out of reach names its leg.
     let mut far = feet;
     far[1].y -= 0.5;
-    let err = distribute_stance(
-        &quad,
-        &pose,
-        &far,
-        stance,
-        Vector3::zeros(),
-        ConeModel::Exact,
-    )
-    .unwrap_err();
+    let err =
+        distribute_stance(&quad, &pose, &far, stance, Load::NONE, ConeModel::Exact).unwrap_err();
     assert!(
         matches!(
             err,

@@ -3,7 +3,7 @@
 
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, LegError};
-use leg_sim::forces::{self, ConeModel, ForceError, StanceError, StanceForces};
+use leg_sim::forces::{self, ConeModel, ForceError, Load, StanceError, StanceForces};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -72,8 +72,8 @@ pub fn force_error(e: &ForceError) -> PyErr {
     match e {
         ForceError::NoStanceFeet => argument_error("stance", format_args!("has no foot down: {e}")),
         ForceError::TooFewFaces { .. } => argument_error("faces", format_args!("invalid: {e}")),
-        ForceError::NotFinite { what } if what == "load" => {
-            argument_error("load", "contains NaN or infinite values")
+        ForceError::NotFinite { what } if what == "load" || what == "moment" => {
+            argument_error(what, "contains NaN or infinite values")
         }
         _ => value_error(e),
     }
@@ -110,7 +110,7 @@ pub fn distribute(
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
     cone: ConeModel,
 ) -> PyResult<ForceDistribution> {
     let inner = py
@@ -125,9 +125,9 @@ pub type Bindings = Vec<(String, String)>;
 /// A load margin and its binding constraints: `(factor or None, binding)`.
 pub type Margin = (Option<f64>, Bindings);
 
-/// The arguments of a stance's forces: the body pose, the feet (W), the load (N, W) and the
-/// friction model.
-pub type StanceArgs = (BodyPose<f64>, [Vector3<f64>; 4], Vector3<f64>, ConeModel);
+/// The arguments of a stance's forces: the body pose, the feet (W), the load (N and N m, W)
+/// and the friction model.
+pub type StanceArgs = (BodyPose<f64>, [Vector3<f64>; 4], Load, ConeModel);
 
 /// The load margin of a quadruped's stance, the core's `margin_stance` (no GIL held). `(factor or None, binding)`.
 pub fn margin(
@@ -136,7 +136,7 @@ pub fn margin(
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
     stance: [bool; 4],
-    load: Vector3<f64>,
+    load: Load,
     cone: ConeModel,
 ) -> PyResult<Margin> {
     let margin = py

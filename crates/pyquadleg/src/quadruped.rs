@@ -11,6 +11,7 @@ use crate::arrays::{Rows, array, array_out, vector, vector_row};
 use crate::errors::{argument_error, argument_error_text, params_error, value_error};
 use crate::leg::Leg;
 use crate::params::LegParams;
+use leg_sim::forces::Load;
 
 /// `knee`: a string; its value is read by [`knee_bend`].
 pub fn knee<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
@@ -419,13 +420,13 @@ impl Quadruped {
     /// The ground forces (N, W) that hold the robot with its body at the pose and its feet
     /// at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
     /// feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
-    /// mass beside the weight, of least Σ‖F‖² within every foot's torque limits, normal
+    /// mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every foot's torque limits, normal
     /// force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
     /// cone) or "pyramid" (the inscribed pyramid of `faces` faces). Angles from stance
     /// inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
     /// raises an ArgumentError naming `feet`, the leg and the joint.
-    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4),
-           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4)")]
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
     fn distribute_forces(
         &self,
@@ -437,9 +438,10 @@ impl Quadruped {
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
         #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::ForceDistribution> {
         let (pose, feet, load, cone) =
-            self.force_args(body_position, body_rpy, feet, load, cone, faces)?;
+            self.force_args(body_position, body_rpy, feet, (load, moment), cone, faces)?;
         crate::forces::distribute(py, &self.inner, &pose, &feet, stance, load, cone)
     }
 
@@ -448,8 +450,8 @@ impl Quadruped {
     /// constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
     /// be held (the centre of mass outside the support polygon, a normal-force floor that
     /// cannot be met). Arguments as `distribute_forces`.
-    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4),
-           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4)")]
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
     fn load_margin(
         &self,
@@ -461,9 +463,10 @@ impl Quadruped {
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
         #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::Margin> {
         let (pose, feet, load, cone) =
-            self.force_args(body_position, body_rpy, feet, load, cone, faces)?;
+            self.force_args(body_position, body_rpy, feet, (load, moment), cone, faces)?;
         crate::forces::margin(py, &self.inner, &pose, &feet, stance, load, cone)
     }
 
@@ -535,13 +538,19 @@ impl Quadruped {
         body_position: &Bound<'_, PyAny>,
         body_rpy: &Bound<'_, PyAny>,
         feet: &Bound<'_, PyAny>,
-        load: Option<&Bound<'_, PyAny>>,
+        (load, moment): (Option<&Bound<'_, PyAny>>, Option<&Bound<'_, PyAny>>),
         cone: &str,
         faces: usize,
     ) -> PyResult<crate::forces::StanceArgs> {
         let pose = pose(body_position, body_rpy)?;
         let feet = four_rows("feet", feet)?;
-        let load = load.map_or(Ok(Vector3::zeros()), |l| vector("load", l))?;
+        let optional = |name, v: Option<&Bound<'_, PyAny>>| {
+            v.map_or(Ok(Vector3::zeros()), |v| vector(name, v))
+        };
+        let load = Load {
+            force: optional("load", load)?,
+            moment: optional("moment", moment)?,
+        };
         let cone = crate::forces::cone_model(cone, faces)?;
         Ok((pose, feet, load, cone))
     }

@@ -168,6 +168,31 @@ def test_against_cvxpy_on_random_poses_stances_and_loads(cone):
     assert paths == {True, False}, paths
 
 
+@pytest.mark.parametrize("cone", ["exact", "pyramid"])
+def test_a_moment_beside_the_load_against_cvxpy(cone):
+    """A body controller's wrench: the force at the centre of mass and a moment about it
+    (an attitude correction), held by the feet as the independent solver holds it."""
+    rng = np.random.default_rng(7)
+    feasible = 0
+    for position, rpy, stance, load in CASES[:16]:
+        moment = rng.uniform(-3.0, 3.0, 3)
+        res = QUAD.distribute_forces(position, rpy, FEET, stance=stance, load=load, cone=cone, moment=moment)
+        assert np.array_equal(res.problem["moment"], moment)
+        ref = solve_cvxpy(res.problem, cone)
+        assert res.feasible == (ref is not None), (position, rpy, stance, load, moment)
+        if not res.feasible:
+            continue
+        feasible += 1
+        assert res.objective == pytest.approx(ref[0], rel=1e-6, abs=1e-9)
+        for what, violation in residuals(res, cone).items():
+            assert violation <= TOL, (what, violation, stance)
+    assert feasible >= 8, feasible
+    with pytest.raises(ql.ArgumentError, match="moment"):
+        QUAD.distribute_forces(NOMINAL, np.zeros(3), FEET, moment=(0.0, math.nan, 0.0))
+    with pytest.raises(ql.ArgumentError, match="moment"):
+        QUAD.load_margin(NOMINAL, np.zeros(3), FEET, moment=(0.0, 1.0))
+
+
 def test_pyramids_of_more_faces_against_cvxpy():
     for position, rpy, stance, load in CASES[:8]:
         for faces in (3, 6, 8):

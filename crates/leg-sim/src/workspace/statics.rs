@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::Grid;
 use super::kinematic::leg_stance;
-use crate::forces::{ConeModel, load_margin, stance_problem};
+use crate::forces::{ConeModel, Load, load_margin, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
 /// lifted).
@@ -70,7 +70,7 @@ pub fn static_workspace(
             let (margins, binding) = STANCES
                 .iter()
                 .map(|(_, stance)| {
-                    stance_problem(quad, &pose, &q, *stance, Vector3::zeros())
+                    stance_problem(quad, &pose, &q, *stance, Load::NONE)
                         .ok()
                         .and_then(|problem| load_margin(&problem, cone).ok())
                         .map_or((None, Vec::new()), |m| {

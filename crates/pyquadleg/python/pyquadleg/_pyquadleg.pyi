@@ -239,6 +239,7 @@ class Quadruped:
         load: _ArrayLike = (0.0, 0.0, 0.0),
         cone: _Cone = "exact",
         faces: int = 4,
+        moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> ForceDistribution: ...
     def load_margin(
         self,
@@ -249,6 +250,7 @@ class Quadruped:
         load: _ArrayLike = (0.0, 0.0, 0.0),
         cone: _Cone = "exact",
         faces: int = 4,
+        moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> Tuple[Optional[float], _Binding]: ...
     def kinematic_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
