@@ -6,12 +6,11 @@ contacts (the MJCF of ``ql.to_mjcf``, docs/model.md §20).
     .venv/bin/python examples/python/mujoco_quadruped.py [--scenario stand|shift|tripod|step] [--out forces.png]
 
 The controller, per tick: the body's path gives the force that accelerates it, and its
-position and velocity errors a corrective force (a PD, N/m and N s/m); both go to the
-distribution as a load at the centre of mass; the
-distribution's torques are each stance leg's statics `G − Jᵀ F`; a joint PD toward the
-stance angles of the desired pose holds the body's attitude (the distribution balances
-forces and moments but has no attitude of its own to return to). A swing leg gets its
-gravity torque (the body about level) and the same PD toward its lifted foot.
+position and velocity errors a corrective force (a PD, N/m and N s/m); its tilt and turning
+rate a corrective moment (a PD, N m/rad and N m s/rad). Both go to the distribution as the
+load at the centre of mass; the distribution's torques are each stance leg's statics
+`G − Jᵀ F`, nothing added, so that the feet push with the planned forces. A swing leg gets
+its gravity torque (the body about level) and a joint PD toward its lifted foot.
 
 Scenarios: ``stand`` on four feet (2 s); ``shift`` the body through its static workspace
 along a figure of eight of ±3 cm (4 s); ``tripod``: shift the body over the triangle of
@@ -31,7 +30,8 @@ import pyquadleg as ql
 
 FOOT_RADIUS = 0.005  # the MJCF's foot spheres: their surface, not their centre, touches
 BODY_GAINS = (8000.0, 300.0)  # N/m, N s/m
-JOINT_GAINS = (5.0, 0.2)  # N m/rad, N m s/rad
+ATTITUDE_GAINS = (400.0, 20.0)  # N m/rad, N m s/rad
+JOINT_GAINS = (5.0, 0.2)  # N m/rad, N m s/rad: the swing legs only
 
 
 def _rpy(quat: np.ndarray) -> np.ndarray:
@@ -40,6 +40,24 @@ def _rpy(quat: np.ndarray) -> np.ndarray:
     return np.array([np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
                      np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0)),
                      np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))])
+
+
+def _rotation_vector(quat: np.ndarray) -> np.ndarray:
+    """The rotation vector (axis times angle, rad, W) of MuJoCo's (w, x, y, z) quaternion."""
+    w, v = quat[0], quat[1:]
+    if w < 0:
+        w, v = -w, -v
+    s = np.linalg.norm(v)
+    return np.zeros(3) if s == 0.0 else v * (2.0 * np.arctan2(s, w) / s)
+
+
+def _world_rate(quat: np.ndarray, body_rate: np.ndarray) -> np.ndarray:
+    """A free joint's angular velocity (MuJoCo gives it in the body's frame) in W."""
+    import mujoco  # type: ignore[import-untyped]
+
+    rotation = np.zeros(9)
+    mujoco.mju_quat2Mat(rotation, quat)
+    return rotation.reshape(3, 3) @ body_rate
 
 
 def _model(quad: Any) -> Any:
@@ -119,7 +137,7 @@ def _scenario(name: str, body0: np.ndarray, feet0: np.ndarray) -> Tuple[float, P
 
 def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
     """Runs ``scenario`` at 1 kHz. Returns ``t`` (M,), the body's ``position`` and its
-    ``desired`` position (M, 3, W), the ``planned`` and ``measured`` ground forces on each
+    ``desired`` position (M, 3, W), its attitude ``rpy`` (M, 3, rad), the ``planned`` and ``measured`` ground forces on each
     foot (M, 4, 3, W), the ``stance`` (M, 4), whether each tick's plan was ``feasible`` (M,)
     and the ``wall`` time (s) of the loop."""
     import mujoco  # type: ignore[import-untyped]
@@ -135,11 +153,11 @@ def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
     body0 = data.qpos[:3].copy()
     feet0 = np.array([data.site(f"{n}_foot").xpos for n in names])
     duration, plan = _scenario(scenario, body0, feet0)
-    (kp_b, kd_b), (kp_j, kd_j) = BODY_GAINS, JOINT_GAINS
+    (kp_b, kd_b), (kp_r, kd_r), (kp_j, kd_j) = BODY_GAINS, ATTITUDE_GAINS, JOINT_GAINS
     substeps = round(1e-3 / model.opt.timestep)
     ticks = round(duration * 1000)
-    log: Dict[str, Any] = {k: [] for k in ("t", "position", "desired", "planned", "measured", "stance",
-                                           "feasible")}
+    log: Dict[str, Any] = {k: [] for k in ("t", "position", "desired", "rpy", "planned", "measured",
+                                           "stance", "feasible")}
     contact = np.zeros(6)
     start = time.perf_counter()
     for tick in range(ticks):
@@ -155,16 +173,21 @@ def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
         acceleration = (ahead - 2 * desired + behind) / h**2 if t > 0 else 0.0
         desired_velocity = (ahead - behind) / (2 * h)
         correction = mass * acceleration + kp_b * (desired - position) + kd_b * (desired_velocity - velocity)
+        # The attitude's PD (level, no yaw) as a moment about the centre of mass.
+        tilt, spin = _rotation_vector(data.qpos[3:7]), _world_rate(data.qpos[3:7], data.qvel[3:6])
+        turn = -kp_r * tilt - kd_r * spin
         placed = np.where(np.array(stance)[:, None], feet, targets)
-        plan_now = quad.distribute_forces(position, rpy, placed, stance=stance, load=-correction)
+        plan_now = quad.distribute_forces(position, rpy, placed, stance=stance, load=-correction, moment=-turn)
         angles = quad.stance_ik(desired, np.zeros(3), targets).ravel()
         q, qd = data.qpos[7:], data.qvel[6:]
         torques = plan_now.torques.copy()
         for k in range(4):
             if not stance[k]:
-                # A swing leg carries itself: its gravity torque (the body about level).
-                torques[k] = quad.leg.gravity_torque(q[3 * k:3 * k + 3])
-        data.ctrl[:] = torques.ravel() + kp_j * (angles - q) - kd_j * qd
+                # A swing leg carries itself (its gravity torque, the body about level) and
+                # tracks its foot's path with a joint PD.
+                j = slice(3 * k, 3 * k + 3)
+                torques[k] = (quad.leg.gravity_torque(q[j]) + kp_j * (angles[j] - q[j]) - kd_j * qd[j])
+        data.ctrl[:] = torques.ravel()
         for _ in range(substeps):
             mujoco.mj_step(model, data)
         measured = np.zeros((4, 3))
@@ -176,7 +199,7 @@ def cosimulate(scenario: str = "stand") -> Dict[str, Any]:
                     force = c.frame.reshape(3, 3).T @ contact[:3]  # geom1 on geom2, W
                     measured[k] += force if c.geom2 == geom else -force
         log["feasible"].append(plan_now.feasible)
-        for key, value in (("t", t), ("position", position), ("desired", desired),
+        for key, value in (("t", t), ("position", position), ("desired", desired), ("rpy", rpy),
                            ("planned", plan_now.forces), ("measured", measured), ("stance", stance)):
             log[key].append(np.array(value, dtype=float))
     wall = time.perf_counter() - start
@@ -191,6 +214,18 @@ def force_error(run: Dict[str, Any]) -> np.ndarray:
     carries standing on four (the robot's weight over four)."""
     share = -run["planned"][0, :, 2].sum() / 4.0
     return np.linalg.norm(run["measured"] - run["planned"], axis=2) / share
+
+
+def steady(run: Dict[str, Any], start: float = 0.2, after: float = 0.05) -> np.ndarray:
+    """The ticks (M,) from ``start`` (s) on that are not within ``after`` (s) of a change of
+    the plan's stance: a foot the plan lifts lets go of its load within a tick of the plan
+    dropping it, and a foot put down lands with the speed its swing tracking leaves it,
+    an impact the static plan does not have."""
+    t, down = run["t"], run["stance"]
+    keep = t >= start
+    for switch in t[1:][np.any(down[1:] != down[:-1], axis=1)]:
+        keep &= ~((t >= switch) & (t < switch + after))
+    return keep
 
 
 def plot(run: Dict[str, Any], path: str) -> None:
@@ -221,10 +256,12 @@ def main() -> None:
     error = np.abs(run["position"] - run["desired"]).max(axis=1)
     down = run["stance"].astype(bool)
     relative = force_error(run)
-    settled = run["t"] >= 0.5
+    settled, calm = run["t"] >= 0.2, steady(run)
     print(f"{args.scenario}: {run['t'][-1] + 1e-3:.1f} s simulated in {run['wall']:.2f} s; body within "
-          f"{1e3 * error[settled].max():.2f} mm of its target; stance forces within "
-          f"{100 * relative[settled][down[settled]].max():.2f} % of a foot's standing load of the plan")
+          f"{1e3 * error[settled].max():.2f} mm of its target and {np.abs(run['rpy'][settled]).max():.1e} rad "
+          f"of level; stance forces within {100 * relative[calm][down[calm]].max():.2f} % of a foot's "
+          f"standing load of the plan ({100 * relative[settled][down[settled]].max():.1f} % with the 50 ms "
+          "after each lift-off and touch-down)")
     if args.out:
         plot(run, args.out)
         print(f"wrote {args.out}")
