@@ -43,7 +43,7 @@ pub mod workspace;
 pub use control::{AnyController, ControllerKind};
 pub use ground::{Ground, GroundError, GroundParams};
 pub use integrate::{Integrator, Plant, State};
-pub use reference::Reference;
+pub use reference::{Reference, ReferenceError};
 pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};
 pub use simulate::{
     LoopConfig, LoopError, MAX_TICKS, Stop, Trajectory, simulate, simulate_lanes, simulate_until,

@@ -178,7 +178,194 @@ fn second_derivative(x: &[Vector3<f64>], period: f64) -> Vec<Vector3<f64>> {
         .collect()
 }
 
+/// A reference that cannot be built: what is wrong, with the offending numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum ReferenceError {
+    /// `what[joint]` (an angle, rad) is NaN or infinite.
+    NotFiniteAngle {
+        /// The argument: `q`, `from` or `to`.
+        what: &'static str,
+        /// The waypoint, for waypoints.
+        waypoint: Option<usize>,
+        /// Joint, 0 to 2.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A time (s) that is NaN or infinite: `start`, or waypoint `index`'s.
+    NotFiniteTime {
+        /// `start` or `t`.
+        what: &'static str,
+        /// The waypoint, for waypoints.
+        waypoint: Option<usize>,
+        /// The value.
+        value: f64,
+    },
+    /// A move's duration (s) that is not positive and finite.
+    Duration {
+        /// The value.
+        value: f64,
+    },
+    /// Waypoint times that do not increase strictly: `t[index] ≤ t[index − 1]`.
+    NotIncreasing {
+        /// The waypoint.
+        index: usize,
+        /// Its time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
+    /// No waypoints.
+    NoWaypoints,
+    /// Unequal numbers of waypoint times and angles.
+    WaypointCounts {
+        /// Times.
+        times: usize,
+        /// Angle triples.
+        angles: usize,
+    },
+}
+
+impl fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NotFiniteAngle {
+                what,
+                waypoint: Some(k),
+                joint,
+                value,
+            } => write!(f, "{what}[{k}][{joint}] must be finite (rad), got {value}"),
+            Self::NotFiniteAngle {
+                what,
+                waypoint: None,
+                joint,
+                value,
+            } => write!(f, "{what}[{joint}] must be finite (rad), got {value}"),
+            Self::NotFiniteTime {
+                what,
+                waypoint: Some(k),
+                value,
+            } => write!(f, "{what}[{k}] must be finite (s), got {value}"),
+            Self::NotFiniteTime {
+                what,
+                waypoint: None,
+                value,
+            } => write!(f, "{what} must be finite (s), got {value}"),
+            Self::Duration { value } => {
+                write!(f, "duration must be positive and finite (s), got {value}")
+            }
+            Self::NotIncreasing { index, t, previous } => write!(
+                f,
+                "t[{index}] = {t} must be after t[{}] = {previous}: waypoint times increase strictly",
+                index - 1
+            ),
+            Self::NoWaypoints => f.write_str("waypoints need at least one (t, q)"),
+            Self::WaypointCounts { times, angles } => write!(
+                f,
+                "waypoints need as many angle triples as times, got {angles} and {times}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ReferenceError {}
+
+fn finite_angles(
+    what: &'static str,
+    waypoint: Option<usize>,
+    q: &Vector3<f64>,
+) -> Result<(), ReferenceError> {
+    match q.iter().position(|v| !v.is_finite()) {
+        Some(joint) => Err(ReferenceError::NotFiniteAngle {
+            what,
+            waypoint,
+            joint,
+            value: q[joint],
+        }),
+        None => Ok(()),
+    }
+}
+
 impl Reference {
+    /// Hold `q` (rad) from t = 0, checked finite.
+    ///
+    /// # Errors
+    /// [`ReferenceError::NotFiniteAngle`].
+    pub fn step(q: Vector3<f64>) -> Result<Self, ReferenceError> {
+        finite_angles("q", None, &q)?;
+        Ok(Self::Step { q })
+    }
+
+    /// The minimum-jerk move from `from` to `to` (rad) starting at `start` (s) and lasting
+    /// `duration` (s), checked: finite angles and start, a positive finite duration.
+    ///
+    /// # Errors
+    /// [`ReferenceError::NotFiniteAngle`], [`ReferenceError::NotFiniteTime`],
+    /// [`ReferenceError::Duration`].
+    pub fn minimum_jerk_move(
+        from: Vector3<f64>,
+        to: Vector3<f64>,
+        start: f64,
+        duration: f64,
+    ) -> Result<Self, ReferenceError> {
+        finite_angles("from", None, &from)?;
+        finite_angles("to", None, &to)?;
+        if !start.is_finite() {
+            return Err(ReferenceError::NotFiniteTime {
+                what: "start",
+                waypoint: None,
+                value: start,
+            });
+        }
+        if !(duration > 0.0 && duration.is_finite()) {
+            return Err(ReferenceError::Duration { value: duration });
+        }
+        Ok(Self::MinimumJerk {
+            from,
+            to,
+            start,
+            duration,
+        })
+    }
+
+    /// Minimum-jerk moves through the waypoints `(t[k], q[k])` (s, rad), checked: at least
+    /// one, as many angles as times, finite, times strictly increasing.
+    ///
+    /// # Errors
+    /// [`ReferenceError::NoWaypoints`], [`ReferenceError::WaypointCounts`],
+    /// [`ReferenceError::NotFiniteTime`], [`ReferenceError::NotFiniteAngle`],
+    /// [`ReferenceError::NotIncreasing`].
+    pub fn waypoints(t: Vec<f64>, q: Vec<Vector3<f64>>) -> Result<Self, ReferenceError> {
+        if t.len() != q.len() {
+            return Err(ReferenceError::WaypointCounts {
+                times: t.len(),
+                angles: q.len(),
+            });
+        }
+        if t.is_empty() {
+            return Err(ReferenceError::NoWaypoints);
+        }
+        for (index, (&time, angles)) in t.iter().zip(&q).enumerate() {
+            if !time.is_finite() {
+                return Err(ReferenceError::NotFiniteTime {
+                    what: "t",
+                    waypoint: Some(index),
+                    value: time,
+                });
+            }
+            finite_angles("q", Some(index), angles)?;
+            if index > 0 && !(time > t[index - 1]) {
+                return Err(ReferenceError::NotIncreasing {
+                    index,
+                    t: time,
+                    previous: t[index - 1],
+                });
+            }
+        }
+        Ok(Self::Waypoints { t, q })
+    }
+
     /// A reference sampled at every control tick of a loop at `rate` (Hz): `q` (rad) per
     /// tick, and optionally `qd` (rad/s) and `qdd` (rad/s²), as many samples each.
     ///

@@ -133,3 +133,68 @@ fn minimum_jerk_profile_is_at_rest_at_both_ends() {
         assert!((numeric - minimum_jerk(tau).1).abs() < 1e-8);
     }
 }
+
+#[test]
+fn checked_constructors_name_what_is_wrong_and_build_what_is_right() {
+    use leg_sim::ReferenceError;
+    let q = Vector3::new(0.1, -0.2, 1.4);
+    assert_eq!(Reference::step(q), Ok(Reference::Step { q }));
+    let nan = Vector3::new(0.0, f64::NAN, 0.0);
+    assert!(matches!(
+        Reference::step(nan),
+        Err(ReferenceError::NotFiniteAngle {
+            what: "q",
+            waypoint: None,
+            joint: 1,
+            ..
+        })
+    ));
+    // A move: the ends held at rest, the middle half way.
+    let to = Vector3::new(0.5, 0.3, 1.0);
+    let m = Reference::minimum_jerk_move(q, to, 0.5, 2.0).unwrap();
+    assert_eq!(m.at(0.0).q, q);
+    assert_eq!(m.at(3.0).q, to);
+    assert!((m.at(1.5).q - (q + to) / 2.0).norm() < 1e-12);
+    for duration in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let err = Reference::minimum_jerk_move(q, to, 0.0, duration).unwrap_err();
+        assert!(matches!(err, ReferenceError::Duration { .. }), "{err}");
+        assert!(err.to_string().contains("duration"), "{err}");
+    }
+    let err = Reference::minimum_jerk_move(q, to, f64::NAN, 1.0).unwrap_err();
+    assert_eq!(err.to_string(), "start must be finite (s), got NaN");
+    let err = Reference::minimum_jerk_move(q, nan, 0.0, 1.0).unwrap_err();
+    assert_eq!(err.to_string(), "to[1] must be finite (rad), got NaN");
+    // Waypoints: through each at its time.
+    let w = Reference::waypoints(vec![0.0, 1.0, 1.5], vec![q, to, q]).unwrap();
+    assert_eq!(w.at(1.0).q, to);
+    assert_eq!(w.at(9.0).q, q);
+    let err = Reference::waypoints(vec![0.0, 1.0, 1.0], vec![q, to, q]).unwrap_err();
+    assert_eq!(
+        err,
+        ReferenceError::NotIncreasing {
+            index: 2,
+            t: 1.0,
+            previous: 1.0
+        }
+    );
+    assert!(
+        err.to_string()
+            .starts_with("t[2] = 1 must be after t[1] = 1"),
+        "{err}"
+    );
+    assert_eq!(
+        Reference::waypoints(vec![0.0], vec![q, to]),
+        Err(ReferenceError::WaypointCounts {
+            times: 1,
+            angles: 2
+        })
+    );
+    assert_eq!(
+        Reference::waypoints(vec![], vec![]),
+        Err(ReferenceError::NoWaypoints)
+    );
+    let err = Reference::waypoints(vec![0.0, f64::INFINITY], vec![q, to]).unwrap_err();
+    assert_eq!(err.to_string(), "t[1] must be finite (s), got inf");
+    let err = Reference::waypoints(vec![0.0, 1.0], vec![q, nan]).unwrap_err();
+    assert_eq!(err.to_string(), "q[1][1] must be finite (rad), got NaN");
+}

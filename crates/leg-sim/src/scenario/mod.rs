@@ -65,7 +65,7 @@ pub use self::waypoints::{WAYPOINT_HEADER, WaypointsError, waypoints_from_csv};
 use crate::control::AnyController;
 use crate::ground::Ground;
 use crate::integrate::{Integrator, Plant, State};
-use crate::reference::Reference;
+use crate::reference::{Reference, ReferenceError};
 use crate::settle::MAX_SETTLE_DURATION;
 use crate::settle::settle;
 use crate::simulate::{LoopConfig, MAX_STATE, Stop, Trajectory, simulate};
@@ -340,32 +340,35 @@ fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioErr
         },
         ReferenceKind::MinimumJerk => {
             let needed_by = "kind = \"minimum_jerk\"";
-            let start = r.start.unwrap_or(0.0);
-            if !start.is_finite() {
-                return Err(ScenarioError::NotFinite {
-                    key: "reference.start".into(),
-                    value: start,
-                });
-            }
             let duration = require(r.duration, "reference.duration", needed_by)?;
-            if !(duration > 0.0 && duration.is_finite()) {
-                return Err(ScenarioError::NotPositive {
-                    key: "reference.duration".into(),
-                    value: duration,
-                });
-            }
-            Reference::MinimumJerk {
-                from: angles(
-                    "reference.from_deg",
-                    require(r.from_deg, "reference.from_deg", needed_by)?,
-                )?,
-                to: angles(
-                    "reference.to_deg",
-                    require(r.to_deg, "reference.to_deg", needed_by)?,
-                )?,
-                start,
-                duration,
-            }
+            let from = angles(
+                "reference.from_deg",
+                require(r.from_deg, "reference.from_deg", needed_by)?,
+            )?;
+            let to = angles(
+                "reference.to_deg",
+                require(r.to_deg, "reference.to_deg", needed_by)?,
+            )?;
+            // The angles are checked by `angles`; the times by the reference.
+            Reference::minimum_jerk_move(from, to, r.start.unwrap_or(0.0), duration).map_err(
+                |e| match e {
+                    ReferenceError::Duration { value } => ScenarioError::NotPositive {
+                        key: "reference.duration".into(),
+                        value,
+                    },
+                    ReferenceError::NotFiniteTime { value, .. } => ScenarioError::NotFinite {
+                        key: "reference.start".into(),
+                        value,
+                    },
+                    other => ScenarioError::NotFinite {
+                        key: "reference".into(),
+                        value: match other {
+                            ReferenceError::NotFiniteAngle { value, .. } => value,
+                            _ => f64::NAN,
+                        },
+                    },
+                },
+            )?
         }
         ReferenceKind::Waypoints => {
             let file: PathBuf = base.join(require(

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use leg_dynamics::nalgebra::Vector3;
 
-use crate::reference::Reference;
+use crate::reference::{Reference, ReferenceError};
 
 /// The header a waypoint file must have: time (s) and the three angles (deg).
 pub const WAYPOINT_HEADER: [&str; 4] = ["t_s", "q1_deg", "q2_deg", "q3_deg"];
@@ -83,11 +83,6 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
             .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
             .collect::<Option<_>>()
             .ok_or(WaypointsError::Row { line })?;
-        if let Some(&previous) = t.last()
-            && !(values[0] > previous)
-        {
-            return Err(WaypointsError::NotIncreasing { line, t: values[0] });
-        }
         t.push(values[0]);
         q.push(Vector3::new(
             values[1].to_radians(),
@@ -95,8 +90,14 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
             values[3].to_radians(),
         ));
     }
-    if t.is_empty() {
-        return Err(WaypointsError::Empty);
-    }
-    Ok(Reference::Waypoints { t, q })
+    // The reference's own checks; the rows are finite already.
+    Reference::waypoints(t, q).map_err(|e| match e {
+        ReferenceError::NotIncreasing { index, t, .. } => {
+            WaypointsError::NotIncreasing { line: index + 2, t }
+        }
+        ReferenceError::NoWaypoints => WaypointsError::Empty,
+        other => WaypointsError::Read {
+            reason: other.to_string(),
+        },
+    })
 }
