@@ -146,6 +146,11 @@ pub fn controller<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
     text("controller", obj)
 }
 
+/// `integrator`: "rk4", "semi_implicit_euler" or "dormand_prince".
+pub fn integrator<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
+    text("integrator", obj)
+}
+
 /// `internal_model`: "full" or "simplified".
 pub fn internal_model<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
     text("internal_model", obj)

@@ -16,6 +16,16 @@ pub fn run_interruptibly<R: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool) -> R + Send,
 ) -> PyResult<R> {
+    run_interruptibly_reporting(py, || Ok(()), work)
+}
+
+/// [`run_interruptibly`], calling `report` (with the GIL) at every poll: a progress
+/// callback. An exception it raises stops the work as Ctrl-C does, and is given.
+pub fn run_interruptibly_reporting<R: Send>(
+    py: Python<'_>,
+    mut report: impl FnMut() -> PyResult<()>,
+    work: impl FnOnce(&AtomicBool) -> R + Send,
+) -> PyResult<R> {
     let cancel = AtomicBool::new(false);
     std::thread::scope(|scope| {
         let worker = scope.spawn(|| work(&cancel));
@@ -23,7 +33,7 @@ pub fn run_interruptibly<R: Send>(
         while !worker.is_finished() {
             py.detach(|| std::thread::sleep(POLL));
             if raised.is_none()
-                && let Err(e) = py.check_signals()
+                && let Err(e) = py.check_signals().and_then(|()| report())
             {
                 cancel.store(true, Ordering::Relaxed);
                 raised = Some(e);

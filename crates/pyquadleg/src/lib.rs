@@ -15,6 +15,7 @@ mod leg;
 mod model_files;
 mod params;
 mod quadruped;
+mod reference;
 mod simulation;
 mod statics;
 mod studies;
@@ -29,6 +30,7 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<leg::Leg>()?;
     m.add_class::<controllers::Controller>()?;
     m.add_class::<controllers::StepOutput>()?;
+    m.add_class::<reference::Reference>()?;
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
     m.add_class::<statics::ForcePolytope>()?;

@@ -7,12 +7,16 @@ use leg_sim::{
     ControllerKind, Ground, GroundParams, Integrator, LoopConfig, LoopError, Plant, Reference,
     State,
 };
+use std::cell::{Cell, RefCell};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use leg_dynamics::control::{ControlLaw, Guard, Guarded, JointReference, JointState, Limits};
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 
 use crate::args::{float, instance};
-use crate::arrays::{Rows, array, row_count, rows_out, vector};
+use crate::arrays::{Rows, array, row_count, rows_out, vector, vector_row};
 use crate::errors::{argument_error, argument_error_text, leg_error, memory_error, parse};
 use crate::leg::Leg;
 
@@ -38,6 +42,18 @@ fn reference(
     ticks: usize,
     rate: f64,
 ) -> PyResult<Reference> {
+    if let Ok(object) = q_des.cast::<crate::reference::Reference>() {
+        if let Some(name) = [("qd_des", qd_des), ("qdd_des", qdd_des)]
+            .iter()
+            .find_map(|(n, v)| v.map(|_| *n))
+        {
+            return Err(argument_error(
+                name,
+                "cannot be given with a Reference, which has its own rates",
+            ));
+        }
+        return Ok(object.get().inner.clone());
+    }
     let q_array = array("q_des", q_des)?;
     let qd_array = qd_des.map(|a| array("qd_des", a)).transpose()?;
     let qdd_array = qdd_des.map(|a| array("qdd_des", a)).transpose()?;
@@ -91,6 +107,80 @@ fn reference(
     .map_err(|e| argument_error("q_des", format!("is not a valid reference: {e}")))
 }
 
+/// The `integrator` argument: "rk4" or "semi_implicit_euler" with `substeps` per period, or
+/// "dormand_prince" (adaptive, leg-sim's default tolerances of a scenario file).
+fn integrator(name: &str, substeps: u32) -> PyResult<Integrator> {
+    Ok(match name {
+        "rk4" => Integrator::Rk4 { substeps },
+        "semi_implicit_euler" => Integrator::SemiImplicitEuler { substeps },
+        "dormand_prince" => Integrator::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+        },
+        _ => {
+            return Err(argument_error(
+                "integrator",
+                format!(
+                    "is not valid (\"rk4\", \"semi_implicit_euler\" or \"dormand_prince\"), got {name:?}"
+                ),
+            ));
+        }
+    })
+}
+
+/// A Python callable as the control law: `controller(t, q, qd, q_des, qd_des, qdd_des)`
+/// (s, rad, rad/s, …; (3,) arrays) returns the torque (N m, (3,)). Called with the GIL held;
+/// the first exception it raises (or a return that is not three real numbers) stops the run
+/// at that tick and is raised by `simulate`, as Ctrl-C is.
+struct PythonLaw<'py> {
+    function: Bound<'py, PyAny>,
+    /// The time of the tick being computed (s), which the law's signature has no place for.
+    t: Cell<f64>,
+    error: RefCell<Option<PyErr>>,
+    cancel: &'py AtomicBool,
+}
+
+impl PythonLaw<'_> {
+    fn call(
+        &self,
+        state: &JointState<f64>,
+        reference: &JointReference<f64>,
+    ) -> PyResult<Vector3<f64>> {
+        let py = self.function.py();
+        py.check_signals()?;
+        let v = |x: Vector3<f64>| PyArray1::from_slice(py, &vector_row(x));
+        let out = self.function.call1((
+            self.t.get(),
+            v(state.q),
+            v(state.qd),
+            v(reference.q),
+            v(reference.qd),
+            v(reference.qdd),
+        ))?;
+        // Shape checked, values not: a non-finite torque is the guard's to answer.
+        let name = "controller's return";
+        let array = array(name, &out)?;
+        let rows = Rows::shaped(name, &array)?;
+        if rows.batch {
+            return Err(argument_error(name, "must have shape (3,)"));
+        }
+        Ok(rows.get(0))
+    }
+}
+
+impl ControlLaw<f64> for PythonLaw<'_> {
+    fn torque(&self, state: &JointState<f64>, reference: &JointReference<f64>) -> Vector3<f64> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Vector3::zeros();
+        }
+        self.call(state, reference).unwrap_or_else(|e| {
+            *self.error.borrow_mut() = Some(e);
+            self.cancel.store(true, Ordering::Relaxed);
+            Vector3::zeros()
+        })
+    }
+}
+
 /// The `ground` argument: a mapping of the ground's fields (`depth` required), validated.
 fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
     let params: GroundParams = crate::params::read_mapping("ground", value)?;
@@ -102,8 +192,8 @@ fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
 /// and with a `ground` its force on the foot, `contact_force` (M, 3).
 #[pyfunction]
 #[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd_des=None, qdd_des=None, qd0=None,
-    model="full", controller="pd", internal_model="full", rate=1000.0, substeps=10,
-    ground=None))]
+    model="full", controller, internal_model="full", rate=1000.0, substeps=10,
+    ground=None, integrator="rk4", progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
     py: Python<'py>,
@@ -117,48 +207,115 @@ pub fn simulate_raw<'py>(
     qdd_des: Option<&Bound<'py, PyAny>>,
     qd0: Option<&Bound<'py, PyAny>>,
     #[pyo3(from_py_with = crate::args::model)] model: &str,
-    #[pyo3(from_py_with = crate::args::controller)] controller: &str,
+    controller: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = crate::args::internal_model)] internal_model: &str,
     #[pyo3(from_py_with = crate::args::rate)] rate: f64,
     #[pyo3(from_py_with = crate::args::substeps)] substeps: u32,
     ground: Option<&Bound<'py, PyAny>>,
+    #[pyo3(from_py_with = crate::args::integrator)] integrator: &str,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let ground = ground.map(self::ground).transpose()?;
     let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
     let duration = float("duration", duration)?;
     let plant_model: Model = parse("model", model)?;
-    let kind: ControllerKind = parse("controller", controller)?;
     let internal: Model = parse("internal_model", internal_model)?;
-    let config = LoopConfig::new(rate, Integrator::Rk4 { substeps }).map_err(loop_error)?;
+    let config =
+        LoopConfig::new(rate, self::integrator(integrator, substeps)?).map_err(loop_error)?;
     let ticks = config.ticks(duration).map_err(loop_error)?;
     let gains = leg_sim::control::Gains {
         kp: vector("kp", kp)?.into(),
         kd: vector("kd", kd)?.into(),
     };
-    let law = kind
-        .build(leg, internal, &gains)
-        .map_err(|e| leg_error(&e, "kp"))?; // names kp[j] or kd[j]
     let start = State {
         q: vector("q0", q0)?,
         qd: qd0.map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
     };
     let reference = reference(q_des, qd_des, qdd_des, ticks, rate)?;
-    // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
-    let run = crate::interrupt::run_interruptibly(py, |cancel| {
-        let plant = Plant {
-            ground,
-            ..Plant::unloaded(leg, plant_model)
+    if let Some(p) = progress
+        && !p.is_callable()
+    {
+        return Err(crate::errors::type_error(
+            "progress",
+            format!(
+                "must be callable as progress(done, total), got {}",
+                crate::args::described(p)
+            ),
+        ));
+    }
+    let plant = Plant {
+        ground,
+        ..Plant::unloaded(leg, plant_model)
+    };
+    let python_law =
+        Some(controller).filter(|c| !c.is_instance_of::<PyString>() && c.is_callable());
+    let run = if let Some(function) = python_law {
+        let cancel = AtomicBool::new(false);
+        let guard = Guard::new(Limits::of(leg), Vector3::from(gains.kd))
+            .map_err(|e| leg_error(&e, "kd"))?;
+        let law = PythonLaw {
+            function: function.clone(),
+            t: Cell::new(0.0),
+            error: RefCell::new(None),
+            cancel: &cancel,
         };
-        leg_sim::simulate_until(
+        let guarded = Guarded::from_parts(law, guard);
+        let every = (ticks / 100).max(1);
+        let run = leg_sim::simulate_until(
             &plant,
-            &law,
-            |_, t| reference.at(t),
+            &guarded,
+            |k, t| {
+                let law = guarded.law();
+                law.t.set(t);
+                if let Some(p) = progress
+                    && k % every == 0
+                    && law.error.borrow().is_none()
+                    && let Err(e) = p.call1((k, ticks))
+                {
+                    *law.error.borrow_mut() = Some(e);
+                    law.cancel.store(true, Ordering::Relaxed);
+                }
+                reference.at(t)
+            },
             start,
             ticks,
             config,
-            cancel,
-        )
-    })?;
+            &cancel,
+        );
+        if let Some(e) = guarded.law().error.take() {
+            return Err(e);
+        }
+        run
+    } else {
+        let kind: ControllerKind = parse("controller", crate::args::controller(controller)?)?;
+        let law = kind
+            .build(leg, internal, &gains)
+            .map_err(|e| leg_error(&e, "kp"))?; // names kp[j] or kd[j]
+        let done = AtomicUsize::new(0);
+        let report = || match progress {
+            Some(p) => p.call1((done.load(Ordering::Relaxed), ticks)).map(drop),
+            None => Ok(()),
+        };
+        // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
+        let run = crate::interrupt::run_interruptibly_reporting(py, report, |cancel| {
+            leg_sim::simulate_until(
+                &plant,
+                &law,
+                |k, t| {
+                    done.store(k, Ordering::Relaxed);
+                    reference.at(t)
+                },
+                start,
+                ticks,
+                config,
+                cancel,
+            )
+        })?;
+        if let Some(p) = progress {
+            p.call1((ticks, ticks))?;
+        }
+        run
+    };
     match run.stopped {
         Some(stop @ leg_sim::simulate::Stop::Memory { .. }) => {
             return Err(memory_error(

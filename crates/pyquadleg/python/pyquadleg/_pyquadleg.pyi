@@ -1,11 +1,11 @@
 """Type stubs of the native module."""
 
-from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Callable, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "ControlOutput", "Controller", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "StaticWorkspace", "Workspace",
+__all__ = ["__version__", "ControlOutput", "Controller", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "Reference", "StaticWorkspace", "Workspace",
            "controllers_raw", "force_study_raw", "force_polytope", "monte_carlo_raw", "paper_study_raw", "simulate_raw", "table1_monte_carlo_raw",
            "table1_requirements_raw", "to_mjcf", "to_urdf"]
 
@@ -107,6 +107,19 @@ class ControlOutput:
     def saturated(self) -> Union[bool, npt.NDArray[np.bool_]]: ...
     @property
     def reference_clamped(self) -> Union[bool, npt.NDArray[np.bool_]]: ...
+
+@final
+class Reference:
+    @staticmethod
+    def step(q: _ArrayLike) -> Reference: ...
+    @staticmethod
+    def minimum_jerk(q_from: _ArrayLike, q_to: _ArrayLike, duration: float, start: float = 0.0) -> Reference: ...
+    @staticmethod
+    def waypoints(t: _ArrayLike, q: _ArrayLike) -> Reference: ...
+    def at(self, t: Union[float, _ArrayLike]) -> Tuple[_Array, _Array, _Array]: ...
+    @property
+    def kind(self) -> Literal["step", "minimum_jerk", "waypoints", "sampled"]: ...
+    def __eq__(self, value: object, /) -> bool: ...
 
 @final
 class Controller:
@@ -350,7 +363,7 @@ def paper_study_raw(
 def simulate_raw(
     leg: Leg,
     q0: _ArrayLike,
-    q_des: _ArrayLike,
+    q_des: Union[_ArrayLike, Reference],
     duration: float,
     kp: _ArrayLike,
     kd: _ArrayLike,
@@ -359,11 +372,13 @@ def simulate_raw(
     qdd_des: Optional[_ArrayLike] = None,
     qd0: Optional[_ArrayLike] = None,
     model: str = "full",
-    controller: str = "pd",
+    controller: Union[str, Callable[..., Any]],
     internal_model: str = "full",
     rate: float = 1000.0,
     substeps: int = 10,
     ground: Optional[Mapping[str, Any]] = None,
+    integrator: str = "rk4",
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, _Array]: ...
 def monte_carlo_raw(samples: int, seed: int, *, normal: bool = False, with_samples: bool = False) -> Dict[str, Any]: ...
 def controllers_raw(leg: Optional[Leg] = None) -> Dict[str, Any]: ...

@@ -4,12 +4,13 @@ hold, RK4 with substeps) on one leg."""
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Dict, Mapping, Optional
+import sys
+from typing import Any, Callable, Dict, Mapping, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
 
-from ._pyquadleg import Leg, simulate_raw
+from ._pyquadleg import Leg, Reference, simulate_raw
 
 _Array = npt.NDArray[np.float64]
 
@@ -62,10 +63,24 @@ def to_dataframe(arrays: Mapping[str, Any]) -> Any:
     return pandas.DataFrame(columns(arrays))
 
 
+#: A control law written in Python: ``law(t, q, qd, q_des, qd_des, qdd_des) -> tau`` (s, rad,
+#: rad/s, rad, rad/s, rad/s²; (3,) arrays in, three torques in N m out).
+PythonLaw = Callable[[float, _Array, _Array, _Array, _Array, _Array], npt.ArrayLike]
+
+
+def _progress_bar(done: int, total: int) -> None:
+    """``progress=True``: a one-line bar on stderr."""
+    width = 30
+    filled = width * done // max(total, 1)
+    end = "\n" if done >= total else ""
+    sys.stderr.write(f"\rsimulate [{'#' * filled}{'.' * (width - filled)}] {done}/{total} ticks{end}")
+    sys.stderr.flush()
+
+
 def simulate(
     leg: Leg,
     q0: npt.ArrayLike,
-    q_des: npt.ArrayLike,
+    q_des: Union[npt.ArrayLike, Reference],
     duration: float,
     kp: npt.ArrayLike,
     kd: npt.ArrayLike,
@@ -74,22 +89,41 @@ def simulate(
     qdd_des: Optional[npt.ArrayLike] = None,
     qd0: Optional[npt.ArrayLike] = None,
     model: str = "full",
-    controller: str = "pd",
+    controller: Union[str, PythonLaw] = "pd",
     internal_model: str = "full",
     rate: float = 1000.0,
     substeps: int = 10,
     ground: Optional[Mapping[str, Any]] = None,
+    integrator: str = "rk4",
+    progress: Union[bool, Callable[[int, int], Any], None] = None,
 ) -> SimulationResult:
     """Simulates ``leg`` from ``(q0, qd0)`` for ``duration`` s under ``controller``
-    ("pd" | "pd_gravity" | "feedforward" | "computed_torque") with gains ``kp``, ``kd`` and
-    the ``internal_model`` ("full" | "simplified"); the plant is ``model``.
+    ("pd" | "pd_gravity" | "feedforward" | "computed_torque", or a Python callable) with
+    gains ``kp``, ``kd`` and the ``internal_model`` ("full" | "simplified"); the plant is
+    ``model``.
 
-    The reference is ``q_des`` held (a (3,) array, as the paper's steps), or a trajectory
-    sampled at every tick: ``q_des`` and optionally ``qd_des``, ``qdd_des``, each (3,) or
-    (M, 3) with M = round(duration · rate) + 1. What is not given is derived from the samples
-    by finite differences, so feed-forward and computed torque get the reference's velocity
-    and acceleration. Gains are N m/rad and N m s/rad, but for "computed_torque" they act on
+    The reference ``q_des`` is a :class:`Reference` (``Reference.step``,
+    ``Reference.minimum_jerk``, ``Reference.waypoints``, each with its own rates), angles
+    held (a (3,) array, as the paper's steps), or a trajectory sampled at every tick:
+    ``q_des`` and optionally ``qd_des``, ``qdd_des``, each (3,) or (M, 3) with
+    M = round(duration · rate) + 1. What is not given is derived from the samples by finite
+    differences, so feed-forward and computed torque get the reference's velocity and
+    acceleration. Gains are N m/rad and N m s/rad, but for "computed_torque" they act on
     accelerations: 1/s² and 1/s.
+
+    A callable ``controller`` is a law for prototyping:
+    ``controller(t, q, qd, q_des, qd_des, qdd_des)`` returns the three joint torques (N m).
+    It runs in the guard every built-in law runs in (docs/model.md §14): torques saturated at
+    the leg's limits, a non-finite torque replaced by the damping ``−kd ⊙ q̇``; ``kp`` is not
+    used. It is called once per control tick with the GIL held, at the cost of a Python
+    call (a few µs a tick against well under 1 µs for a built-in law); an exception it
+    raises stops the run and is raised here.
+
+    ``integrator``: "rk4" (default) or "semi_implicit_euler", each with ``substeps`` per
+    control period, or "dormand_prince" (adaptive, relative and absolute tolerances 1e-10 and
+    1e-12: the reference the fixed-step ones are judged against). ``progress``: True for a
+    bar on stderr, or a callable ``progress(done, total)`` (ticks), called about every
+    20 ms and at the end.
 
     ``ground`` puts a plane under the foot (docs/model.md §22): a mapping with ``depth`` (m
     below the hip along the normal, required) and optionally ``normal`` (into the ground, in
@@ -102,8 +136,9 @@ def simulate(
     :class:`~pyquadleg.ArgumentTypeError` (a TypeError) whose message begins with the
     argument's name. Ctrl-C stops the run at the next tick (``KeyboardInterrupt``); its
     length is bounded by leg-sim's limit on ticks."""
+    report = _progress_bar if progress is True else (progress or None)
     run = simulate_raw(
         leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
         controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
-        ground=ground)
+        ground=ground, integrator=integrator, progress=report)
     return SimulationResult(**run)
