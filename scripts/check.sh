@@ -26,6 +26,10 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 step "cargo test"
 cargo test --workspace
 
+step "examples: a firmware-style control loop, a custom leg from a scenario file"
+cargo run --quiet -p leg-dynamics --example control_loop
+cargo run --quiet -p leg-sim --example custom_leg
+
 step "firmware: the controllers in f32 on an emulated Cortex-M4F (QEMU): loop, faults, counts, sizes"
 command -v qemu-system-arm >/dev/null || (apt-get update -qq && apt-get install -y -qq qemu-system-arm >/dev/null)
 rustup target add thumbv7em-none-eabihf >/dev/null

@@ -184,6 +184,27 @@ impl AnyController {
             Self::ComputedTorque(_) => ControllerKind::ComputedTorque,
         }
     }
+
+    /// Its gains (`kp`, `kd` as [`ControllerKind::build`] takes them), so that the same law
+    /// can be built again on another leg or internal model.
+    pub fn gains(&self) -> Gains {
+        match self {
+            Self::Pd(c) => Gains::from(c.gains()),
+            Self::PdGravity(c) => Gains::from(c.gains()),
+            Self::Feedforward(c) => Gains::from(c.gains()),
+            Self::ComputedTorque(c) => Gains::from(c.gains()),
+        }
+    }
+
+    /// Its internal model (`None` for PD, which has none).
+    pub fn internal_model(&self) -> Option<Model> {
+        match self {
+            Self::Pd(_) => None,
+            Self::PdGravity(c) => Some(c.model()),
+            Self::Feedforward(c) => Some(c.model()),
+            Self::ComputedTorque(c) => Some(c.model()),
+        }
+    }
 }
 
 impl Controller<f64> for AnyController {
