@@ -44,6 +44,8 @@ def main():
 
     per_call = median_seconds(lambda: leg.mass_matrix(q1), repeats=15, number=20_000)
     batch = median_seconds(lambda: leg.forward_dynamics(q, qd, tau), repeats=7)
+    into = np.empty((n, 3))
+    batch_into = median_seconds(lambda: leg.forward_dynamics(q, qd, tau, out=into), repeats=7)
     single_loop_n = 20_000
     ours_loop = median_seconds(
         lambda: [leg.forward_dynamics(q[i], qd[i], tau[i]) for i in range(single_loop_n)], repeats=5)
@@ -56,8 +58,9 @@ def main():
     pin_per_state = pin_loop / single_loop_n
 
     print(f"machine: {platform.machine()}, {platform.processor() or 'unknown CPU'}, Python {platform.python_version()}")
-    print(f"mass_matrix, one state, per call:            {per_call * 1e9:8.0f} ns  (target 1000 ns)")
-    print(f"forward_dynamics, batch of 10^6:              {batch * 1e3:8.1f} ms  (target 40 ms)")
+    print(f"mass_matrix, one state, per call:            {per_call * 1e9:8.0f} ns  (target 500 ns)")
+    print(f"forward_dynamics, batch of 10^6:              {batch * 1e3:8.1f} ms  (target 10 ms)")
+    print(f"forward_dynamics, batch of 10^6, out=:        {batch_into * 1e3:8.1f} ms")
     print(f"forward_dynamics, Python loop, per state:    {ours_loop / single_loop_n * 1e9:8.0f} ns")
     print(f"Pinocchio aba, Python loop, per state:       {pin_per_state * 1e9:8.0f} ns")
     print(f"Pinocchio loop over 10^6 states (scaled):     {pin_per_state * n * 1e3:8.1f} ms"

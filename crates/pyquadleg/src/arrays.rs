@@ -164,6 +164,26 @@ impl<'a> Rows<'a> {
     /// value.
     pub fn first_non_finite(&self, range: Range<usize>) -> Option<usize> {
         let range = if self.broadcast() { 0..1 } else { range };
+        // The common case, every value finite, in one pass without a branch per value, over
+        // the rows' memory if it is contiguous: `0 x` is 0 for a finite x and NaN for NaN
+        // and ±∞, so sums of them in four independent lanes (SIMD) stay 0 exactly when every
+        // value is finite.
+        let all_finite = |values: &[f64]| {
+            let mut sums = [0.0_f64; 4];
+            let mut quads = values.chunks_exact(4);
+            for quad in &mut quads {
+                for (sum, x) in sums.iter_mut().zip(quad) {
+                    *sum += x * 0.0;
+                }
+            }
+            let rest: f64 = quads.remainder().iter().map(|x| x * 0.0).sum();
+            sums.iter().sum::<f64>() + rest == 0.0
+        };
+        if let Some(values) = self.view.as_slice()
+            && all_finite(&values[range.start * 3..range.end * 3])
+        {
+            return None;
+        }
         range
             .into_iter()
             .find(|&i| self.view.row(i).iter().any(|x| !x.is_finite()))

@@ -1,8 +1,9 @@
 //! `Leg`: the model of docs/model.md §5–§11 on numpy arrays, one state `(3,)` or a batch
 //! `(N, 3)`, batches computed with the GIL released.
 
-use leg_dynamics::Model;
+use leg_dynamics::lanes::{from_lanes, to_lanes};
 use leg_dynamics::nalgebra::Vector3;
+use leg_dynamics::{LegLanes, Model};
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
 use pyo3::exceptions::PyValueError;
@@ -11,7 +12,7 @@ use pyo3::types::PySlice;
 
 use crate::args::instance;
 use crate::arrays::{self, Batch, Rows, array, array_out, arrays, matrix_row, reserve, vector_row};
-use crate::errors::{params_error, parse};
+use crate::errors::{argument_error, params_error, parse};
 use crate::params::LegParams;
 
 /// A leg: the closed-form model of `LegParams` (docs/model.md §5–§11).
@@ -29,18 +30,49 @@ const CHUNK_ROWS: usize = 1 << 14;
 /// Below this many rows, threads cost more than they save.
 const PARALLEL_ROWS: usize = 4096;
 
+/// Rows a parallel task evaluates at once: a multiple of [`LANES`], small enough to
+/// balance two threads, large enough that scheduling is negligible.
+const BLOCK_ROWS: usize = 256;
+
+/// States evaluated together in the lockstep lanes of leg-dynamics (`LegLanes`).
+pub const LANES: usize = 4;
+
+/// The rows of one argument for [`LANES`] consecutive states.
+pub type LaneRows = [Vector3<f64>; LANES];
+
 impl Leg {
     /// Checks the named arguments' types and shapes, reserves the result (a `MemoryError`
-    /// if it cannot be had, before any work), then, chunk by chunk, checks the rows are
-    /// finite and evaluates `f` on each with the GIL released, writing its `W` outputs per
-    /// row into the result, and polls for signals between chunks (a `KeyboardInterrupt`
-    /// from Ctrl-C stops the batch there). Returns the result and whether it is a batch.
+    /// if it cannot be had, before any work), then, chunk by chunk, with the GIL released,
+    /// evaluates `f` on each row (or `lanes` on each [`LANES`] rows, where given), writing
+    /// its `W` outputs per row into the result, and checks the rows are finite as it reads
+    /// them; between chunks it polls for signals (a `KeyboardInterrupt` from Ctrl-C stops
+    /// the batch there). A chunk with a NaN or infinite value raises the error naming the
+    /// first such argument and row. Returns the result and whether it is a batch.
     fn rows<const W: usize>(
         &self,
         py: Python<'_>,
         args: &[(&str, &Bound<'_, PyAny>)],
         f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
     ) -> PyResult<(Vec<f64>, bool)> {
+        let none = None::<fn(&[LaneRows]) -> [[f64; W]; LANES]>;
+        let (out, batch) = self.rows_in_lanes(py, args, f, none, None)?;
+        Ok((out.unwrap_or_default(), batch))
+    }
+
+    /// [`Leg::rows`], with `lanes` (if given) evaluating [`LANES`] consecutive rows at once
+    /// (its argument holds, per argument, the rows of those states), and the results written
+    /// into the array `out` if given (then `None` is returned for them).
+    fn rows_in_lanes<const W: usize, L>(
+        &self,
+        py: Python<'_>,
+        args: &[(&str, &Bound<'_, PyAny>)],
+        f: impl Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W] + Send + Sync,
+        lanes: Option<L>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(Option<Vec<f64>>, bool)>
+    where
+        L: Fn(&[LaneRows]) -> [[f64; W]; LANES] + Send + Sync,
+    {
         let inputs = arrays(args)?;
         let Batch {
             rows: parsed,
@@ -51,62 +83,129 @@ impl Leg {
         for (name, r) in parsed.iter().filter(|(_, r)| !r.batch) {
             r.check_finite(name, 0..1)?;
         }
-        let mut out = reserve(batch_argument, n, W)?;
-        let leg = &self.inner;
-        let eval = |i: usize, out: &mut [f64]| {
-            let mut row = [Vector3::zeros(); 4];
-            for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
-                *slot = r.get(i);
+        let mut owned = Vec::new();
+        let mut borrowed = None;
+        let sink: &mut [f64] = match out {
+            Some(obj) => borrowed
+                .insert(writable_out(obj, n, W, batch)?)
+                .as_slice_mut()
+                .map_err(|e| argument_error("out", format_args!("must be C-contiguous: {e}")))?,
+            None => {
+                owned = reserve(batch_argument, n, W)?;
+                owned.resize(n * W, 0.0);
+                &mut owned
             }
-            out.copy_from_slice(&f(leg, &row[..parsed.len()]));
+        };
+        let leg = &self.inner;
+        let lanes = lanes.filter(|_| n >= LANES);
+        // Rows `first..` of the block into `out` (W values a row); false if a value read
+        // was not finite (the block's results are then not used).
+        let block = |first: usize, out: &mut [f64]| -> bool {
+            let count = out.len() / W;
+            if parsed
+                .iter()
+                .any(|(_, r)| r.first_non_finite(first..first + count).is_some())
+            {
+                return false;
+            }
+            let mut done = 0;
+            if let Some(lanes) = &lanes {
+                let mut rows = [[Vector3::zeros(); LANES]; 4];
+                while done + LANES <= count {
+                    for (slot, (_, r)) in rows.iter_mut().zip(&parsed) {
+                        *slot = core::array::from_fn(|k| r.get(first + done + k));
+                    }
+                    let values = lanes(&rows[..parsed.len()]);
+                    for (k, v) in values.iter().enumerate() {
+                        out[(done + k) * W..(done + k + 1) * W].copy_from_slice(v);
+                    }
+                    done += LANES;
+                }
+            }
+            let mut row = [Vector3::zeros(); 4];
+            for i in done..count {
+                for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
+                    *slot = r.get(first + i);
+                }
+                out[i * W..(i + 1) * W].copy_from_slice(&f(leg, &row[..parsed.len()]));
+            }
+            true
         };
         for start in (0..n).step_by(CHUNK_ROWS) {
             let rows = start..n.min(start + CHUNK_ROWS);
-            out.resize(rows.end * W, 0.0);
-            let chunk = &mut out[start * W..];
-            py.detach(|| {
-                // The first argument with a NaN or infinite value in these rows.
-                let bad = parsed
-                    .iter()
-                    .find(|(_, r)| r.first_non_finite(rows.clone()).is_some());
-                if bad.is_some() {
-                    return bad;
-                }
+            let chunk = &mut sink[start * W..rows.end * W];
+            let clean = py.detach(|| {
                 if n >= PARALLEL_ROWS {
                     use rayon::prelude::*;
                     chunk
-                        .par_chunks_mut(W)
+                        .par_chunks_mut(W * BLOCK_ROWS)
                         .enumerate()
-                        .for_each(|(i, o)| eval(start + i, o));
+                        .map(|(b, o)| block(start + b * BLOCK_ROWS, o))
+                        .reduce(|| true, |a, b| a && b)
                 } else {
-                    chunk
-                        .chunks_mut(W)
-                        .enumerate()
-                        .for_each(|(i, o)| eval(start + i, o));
+                    block(start, chunk)
                 }
-                None
-            })
-            .map_or(Ok(()), |(name, r)| r.check_finite(name, rows.clone()))?;
+            });
+            if !clean {
+                // Name the first argument and row that is not finite.
+                for (name, r) in &parsed {
+                    r.check_finite(name, rows.clone())?;
+                }
+            }
             py.check_signals()?;
         }
-        Ok((out, batch))
+        Ok((out.is_none().then_some(owned), batch))
     }
 }
 
-/// The signature shared by forward and inverse dynamics: `(q, q̇, τ or q̈, F_e, model)`.
-type DynamicsFn = fn(
-    &leg_dynamics::Leg<f64>,
-    &Vector3<f64>,
-    &Vector3<f64>,
-    &Vector3<f64>,
-    Option<&Vector3<f64>>,
-    Model,
-) -> Vector3<f64>;
+/// The `out` argument, checked: a writable float64 array of the result's shape, `(N, 3)` or
+/// `(N, 3, 3)` for a batch of N (`(3,)`, `(3, 3)` for one state), that the results replace.
+fn writable_out<'py>(
+    obj: &Bound<'py, PyAny>,
+    n: usize,
+    per_row: usize,
+    batch: bool,
+) -> PyResult<numpy::PyReadwriteArrayDyn<'py, f64>> {
+    let expected: Vec<usize> = match (batch, per_row) {
+        (true, 3) => vec![n, 3],
+        (true, _) => vec![n, 3, 3],
+        (false, 3) => vec![3],
+        (false, _) => vec![3, 3],
+    };
+    let array = obj.cast::<numpy::PyArrayDyn<f64>>().map_err(|_| {
+        crate::errors::type_error(
+            "out",
+            format_args!(
+                "must be a float64 numpy array of shape {expected:?}, got {}",
+                crate::args::described(obj)
+            ),
+        )
+    })?;
+    use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+    let shape = array.shape().to_vec();
+    if shape != expected {
+        return Err(argument_error(
+            "out",
+            format_args!("must have shape {expected:?} (the result's), got {shape:?}"),
+        ));
+    }
+    // Rows are written in C order; a Fortran-ordered array is contiguous too, but not so.
+    if !array.is_c_contiguous() {
+        return Err(argument_error(
+            "out",
+            "must be C-contiguous (rows one after the other), as numpy.empty makes it",
+        ));
+    }
+    array
+        .try_readwrite()
+        .map_err(|e| argument_error("out", format_args!("cannot be written: {e}")))
+}
 
 impl Leg {
-    /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`.
+    /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`: `call` per row,
+    /// or `lanes` per [`LANES`] rows when there is no foot force.
     #[allow(clippy::too_many_arguments)]
-    fn dynamics<'py>(
+    fn dynamics<'py, F, L>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
@@ -114,15 +213,42 @@ impl Leg {
         third: (&str, &Bound<'py, PyAny>),
         f_ext: Option<&Bound<'py, PyAny>>,
         model: &str,
-        call: DynamicsFn,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        call: F,
+        lanes: Option<L>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(
+                &leg_dynamics::Leg<f64>,
+                &Vector3<f64>,
+                &Vector3<f64>,
+                &Vector3<f64>,
+                Option<&Vector3<f64>>,
+                Model,
+            ) -> Vector3<f64>
+            + Send
+            + Sync,
+        L: Fn(&LegLanes<f64, LANES>, &[LaneRows]) -> [Vector3<f64>; LANES] + Send + Sync,
+    {
         let model: Model = parse("model", model)?;
         let mut args = vec![("q", q), ("qd", qd), third];
         args.extend(f_ext.map(|f| ("f_ext", f)));
-        let (v, batch) = self.rows(py, &args, |leg, r| {
-            vector_row(call(leg, &r[0], &r[1], &r[2], r.get(3), model))
-        })?;
-        array_out(py, v, 3, batch)
+        let in_lanes = LegLanes::splat(&self.inner, [model; LANES]);
+        let lanes = lanes
+            .filter(|_| f_ext.is_none())
+            .map(|l| move |rows: &[LaneRows]| l(&in_lanes, rows).map(vector_row));
+        let (v, batch) = self.rows_in_lanes(
+            py,
+            &args,
+            |leg, r| vector_row(call(leg, &r[0], &r[1], &r[2], r.get(3), model)),
+            lanes,
+            out,
+        )?;
+        match (v, out) {
+            (Some(v), _) => array_out(py, v, 3, batch),
+            (None, Some(out)) => Ok(out.clone()),
+            (None, None) => Err(PyValueError::new_err("no result")),
+        }
     }
 }
 
@@ -220,8 +346,13 @@ impl Leg {
     }
 
     /// Joint accelerations q̈ (rad/s²) under torques `tau` (N m) and foot force `f_ext` (N,
-    /// in H): (3,) or (N, 3). `model` is "full" or "simplified".
-    #[pyo3(signature = (q, qd, tau, f_ext=None, model="full"))]
+    /// in H): (3,) or (N, 3). `model` is "full" or "simplified". With `out`, a float64
+    /// array of the result's shape, the result is written into it (and it is returned): a
+    /// loop over batches then allocates nothing. Without a foot force, batches are evaluated
+    /// four states at a time in the lockstep lanes of leg-dynamics, bit for bit the single
+    /// calls' results.
+    #[pyo3(signature = (q, qd, tau, f_ext=None, model="full", out=None))]
+    #[allow(clippy::too_many_arguments)]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -230,6 +361,7 @@ impl Leg {
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
         #[pyo3(from_py_with = crate::args::model)] model: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let third = ("tau", tau);
         self.dynamics(
@@ -240,12 +372,21 @@ impl Leg {
             f_ext,
             model,
             leg_dynamics::Leg::forward_dynamics,
+            Some(|lanes: &LegLanes<f64, LANES>, r: &[LaneRows]| {
+                from_lanes(&lanes.forward_dynamics(
+                    &to_lanes(&r[0]),
+                    &to_lanes(&r[1]),
+                    &to_lanes(&r[2]),
+                ))
+            }),
+            out,
         )
     }
 
     /// Actuator torques u (N m) for accelerations `qdd` (rad/s²) with foot force `f_ext`:
-    /// (3,) or (N, 3). `model` is "full" or "simplified".
-    #[pyo3(signature = (q, qd, qdd, f_ext=None, model="full"))]
+    /// (3,) or (N, 3). `model` is "full" or "simplified". `out` as for `forward_dynamics`.
+    #[pyo3(signature = (q, qd, qdd, f_ext=None, model="full", out=None))]
+    #[allow(clippy::too_many_arguments)]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -254,6 +395,7 @@ impl Leg {
         qdd: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
         #[pyo3(from_py_with = crate::args::model)] model: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let third = ("qdd", qdd);
         self.dynamics(
@@ -264,6 +406,8 @@ impl Leg {
             f_ext,
             model,
             leg_dynamics::Leg::inverse_dynamics,
+            None::<fn(&LegLanes<f64, LANES>, &[LaneRows]) -> [Vector3<f64>; LANES]>,
+            out,
         )
     }
 

@@ -267,7 +267,8 @@ FUNCTIONS = {
        for args in [(args,) if isinstance(args, str) else args]},
     **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {"q": Z, "qd": Z, third: Z, "f_ext": Z, "model": "full"},
               {"q": JUNK_ARRAY, "qd": JUNK_ARRAY, third: JUNK_ARRAY, "f_ext": [a for a in JUNK_ARRAY if a is not None],
-               "model": JUNK_TEXT})
+               "model": JUNK_TEXT,
+               "out": [np.empty(2), np.empty((1, 3)), np.empty(3, dtype=np.float32), [0.0, 0.0, 0.0], "out", 1.0]})
        for name, third in [("forward_dynamics", "tau"), ("inverse_dynamics", "qdd")]},
     "inverse_kinematics": (lambda **kw: LEG.inverse_kinematics(**kw), {"p": [0.12, 0.0, 0.11], "knee": "preset"},
                            {"p": JUNK_ARRAY + [[1.0, 0.0, 0.0]], "knee": JUNK_TEXT}),

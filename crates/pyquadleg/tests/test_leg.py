@@ -137,6 +137,49 @@ def test_batches_equal_single_states():
     assert np.array_equal(leg.forward_dynamics(q, qd, tau[0]), np.array([leg.forward_dynamics(a, b, tau[0]) for a, b in zip(q, qd)]))
 
 
+@pytest.mark.parametrize("model", ["full", "simplified"])
+def test_large_batches_in_lanes_and_threads_equal_single_states(model):
+    """From 4096 rows on, forward dynamics runs four states at a time in leg-dynamics'
+    lanes on rayon's threads: every row is still, bit for bit, the single call's, the rows
+    past the last full block of four included, and a non-finite value anywhere is named."""
+    leg = make_leg(PARAMETER_SETS[5])
+    n = 4096 + 4 * 50 + 3
+    q, qd, tau, _, _ = random_states(np.random.default_rng(3), n)
+    q[::97] *= 1e6  # some angles beyond the fast trigonometry's range
+    batch = leg.forward_dynamics(q, qd, tau, model=model)
+    for i in list(range(0, n, 61)) + list(range(n - 8, n)):
+        assert np.array_equal(batch[i], leg.forward_dynamics(q[i], qd[i], tau[i], model=model)), i
+    # Into a buffer: the same numbers, the buffer returned, nothing else allocated for them.
+    out = np.full((n, 3), np.nan)
+    assert leg.forward_dynamics(q, qd, tau, model=model, out=out) is out
+    assert np.array_equal(out, batch)
+    qdd = leg.inverse_dynamics(q, qd, batch, model=model, out=np.empty((n, 3)))
+    np.testing.assert_allclose(qdd, tau, rtol=1e-9, atol=1e-9 * np.abs(tau).max())
+    for row in (n - 1, 4097, 0):
+        bad = qd.copy()
+        bad[row, 1] = np.nan
+        with pytest.raises(ql.ArgumentError, match=rf"^qd contains NaN or infinite values \(row {row}\)"):
+            leg.forward_dynamics(q, bad, tau, model=model)
+
+
+def test_out_must_be_the_results_array():
+    leg = make_leg(PARAMETER_SETS[0])
+    q = np.zeros((5, 3))
+    for bad, kind, text in [
+        (np.empty((4, 3)), ql.ArgumentError, "shape"), (np.empty((5, 3), dtype=np.float32), ql.ArgumentTypeError, "float64"),
+        (np.empty((3, 5)).T, ql.ArgumentError, "contiguous"), ([[0.0] * 3] * 5, ql.ArgumentTypeError, "float64"),
+        (np.empty(3), ql.ArgumentError, "shape"),
+    ]:
+        with pytest.raises(kind, match=f"^out .*{text}"):
+            leg.forward_dynamics(q, q, q, out=bad)
+    frozen = np.empty((5, 3))
+    frozen.flags.writeable = False
+    with pytest.raises(ql.ArgumentError, match="^out"):
+        leg.inverse_dynamics(q, q, q, out=frozen)
+    one = np.empty(3)
+    assert leg.forward_dynamics(q[0], q[0], q[0], out=one) is one
+
+
 def test_a_one_row_batch_broadcasts_as_numpy_would():
     leg = make_leg(PARAMETER_SETS[2])
     q, qd, tau, qdd, f = random_states(np.random.default_rng(5), 20)

@@ -172,6 +172,7 @@ class Leg:
         tau: _ArrayLike,
         f_ext: Optional[_ArrayLike] = None,
         model: _Model = "full",
+        out: Optional[_Array] = None,
     ) -> _Array: ...
     def inverse_dynamics(
         self,
@@ -180,6 +181,7 @@ class Leg:
         qdd: _ArrayLike,
         f_ext: Optional[_ArrayLike] = None,
         model: _Model = "full",
+        out: Optional[_Array] = None,
     ) -> _Array: ...
     def energy(self, q: _ArrayLike, qd: _ArrayLike) -> Union[Tuple[float, float], Tuple[_Array, _Array]]: ...
     def inverse_kinematics(self, p: _ArrayLike, knee: _Knee = "preset") -> _Array: ...
