@@ -248,3 +248,151 @@ fn friction_that_overflows_the_dynamics_is_refused_naming_the_field() {
     assert!(with(|p| p.viscous = Vector3::repeat(MAX_VISCOUS * 1.01)).is_err());
     assert!(with(|p| p.coulomb = Vector3::repeat(MAX_COULOMB_TORQUE * 1.01)).is_err());
 }
+
+/// The condition limit is `1/(256 ε)` of the scalar the leg is built in, and it is enforced
+/// at that value: a leg whose bound of κ lies between `1/(256 ε)` and `1/ε` is refused, one
+/// just below it accepted. A featherweight shank (10 µg) under a heavy hip yaw (inertia1)
+/// puts κ where it is wanted.
+#[test]
+fn the_condition_limit_is_one_over_256_epsilon() {
+    let shank = |yaw_inertia: f64| {
+        let mut p = LegParams::paper_default();
+        p.m3 = 1e-8;
+        p.inertia3 = Vector3::zeros();
+        p.inertia1 = Vector3::repeat(yaw_inertia);
+        p
+    };
+    let limit = 1.0 / (256.0 * f64::EPSILON);
+    assert_eq!(max_condition::<f64>(), limit);
+    let accepted = Leg::new(shank(10.0)).expect("κ within the limit");
+    let kappa = accepted.dynamics_bounds().condition();
+    assert!(kappa > 1e-3 * limit && kappa <= limit, "{kappa:e}");
+    // A hundred times the yaw inertia: κ a hundred times larger, past the limit, not past 1/ε.
+    match Leg::new(shank(1000.0)) {
+        Err(LegError::IllConditionedMassMatrix {
+            block: "pitch",
+            lambda_min,
+            lambda_max,
+            limit: reported,
+            ..
+        }) => {
+            assert_eq!(reported, limit);
+            let refused = lambda_max / lambda_min;
+            assert!(
+                refused > limit && refused < 1.0 / f64::EPSILON,
+                "{refused:e}"
+            );
+            assert!(
+                lambda_min >= MIN_INERTIA,
+                "refused for its condition, not its size"
+            );
+        }
+        other => panic!("expected the condition to refuse it, got {other:?}"),
+    }
+    // In f32 the limit is 1/(256 ε₃₂) ≈ 3.3·10⁴: the paper's leg (κ ≤ 72) passes, a leg
+    // with a 1 g shank and a heavy yaw does not, which f64 accepts.
+    let limit32 = 1.0 / (256.0 * f32::EPSILON);
+    assert_eq!(max_condition::<f32>(), limit32);
+    let mut heavy = LegParams::<f32>::paper_default();
+    heavy.m3 = 1e-3;
+    heavy.inertia3 = Vector3::zeros();
+    heavy.inertia1 = Vector3::repeat(1.0);
+    match Leg::new(heavy) {
+        Err(LegError::IllConditionedMassMatrix {
+            lambda_min,
+            lambda_max,
+            limit,
+            ..
+        }) => {
+            assert_eq!(limit, f64::from(limit32));
+            let refused = lambda_max / lambda_min;
+            assert!(
+                refused > limit && refused < 1.0 / f64::from(f32::EPSILON),
+                "{refused:e}"
+            );
+        }
+        other => panic!("expected f32 to refuse it, got {other:?}"),
+    }
+    let mut same = LegParams::<f64>::paper_default();
+    same.m3 = 1e-3;
+    same.inertia3 = Vector3::zeros();
+    same.inertia1 = Vector3::repeat(1.0);
+    assert!(
+        Leg::new(same).is_ok(),
+        "f64 keeps 8 bits of this leg's solve"
+    );
+}
+
+/// Extremes of D's eigenvalues over a grid of (q2, q3) (D does not depend on q1).
+fn sampled_eigenvalues(leg: &Leg<f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for i in 0..=120 {
+        for j in 0..=120 {
+            let angle = |k: i32| -std::f64::consts::PI + std::f64::consts::PI * f64::from(k) / 60.0;
+            let e = SymmetricEigen::new(leg.mass_matrix(&Vector3::new(0.0, angle(i), angle(j))))
+                .eigenvalues;
+            lo = lo.min(e.min());
+            hi = hi.max(e.max());
+        }
+    }
+    (lo, hi)
+}
+
+/// Each closed-form bound is attained where the module says it is, on a leg built so that
+/// it is the one that binds; so a bound that is off by a term fails here even where it
+/// stays a valid bound.
+#[test]
+fn each_eigenvalue_bound_is_attained_on_a_leg_where_it_binds() {
+    // The yaw entry's least value: a thigh and a shank flatter across than along
+    // (α2, α3 < 0, so D11 is least with both links level), a 1 mg shank (its m3 ρ3² then
+    // vanishes) and armature on the pitch joints so that the pitch block does not bind.
+    let yaw_min_leg = Leg::new(LegParams {
+        r2: 0.0,
+        inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
+        m3: 1e-6,
+        inertia3: Vector3::new(2e-4, 1e-4, 1e-4),
+        armature: Vector3::new(0.0, 0.01, 0.01),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    let (lo, _) = sampled_eigenvalues(&yaw_min_leg);
+    let b = yaw_min_leg.dynamics_bounds();
+    assert!(
+        b.lambda_min <= lo && b.lambda_min > lo * (1.0 - 1e-4),
+        "{} against {lo}",
+        b.lambda_min
+    );
+    // The yaw entry's largest value: a heavy hip (inertia1), both links level and stretched.
+    let yaw_max_leg = Leg::new(LegParams {
+        inertia1: Vector3::repeat(1.0),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    let (_, hi) = sampled_eigenvalues(&yaw_max_leg);
+    let b = yaw_max_leg.dynamics_bounds();
+    assert!(
+        b.lambda_max >= hi && b.lambda_max < hi * (1.0 + 1e-12),
+        "{} against {hi}",
+        b.lambda_max
+    );
+    // The pitch block with a geared knee (armature on joint 3, so that D33 ≠ D23 at
+    // c3 = 0 and the determinant differs between the stretched and the folded knee): the
+    // bound `min(Δ(1), Δ(−1)) / trace` stays below every sampled eigenvalue and within a
+    // factor of four of the least.
+    for knee in [1e-3, 1e-2, 1e-1] {
+        let leg = Leg::new(LegParams {
+            armature: Vector3::new(0.05, 0.0, knee),
+            m3: 1.0,
+            ..LegParams::paper_default()
+        })
+        .unwrap();
+        let (lo, hi) = sampled_eigenvalues(&leg);
+        let b = leg.dynamics_bounds();
+        assert!(
+            b.lambda_min <= lo && b.lambda_min > 0.25 * lo,
+            "{knee}: {} against {lo}",
+            b.lambda_min
+        );
+        assert!(b.lambda_max >= hi, "{knee}: {} against {hi}", b.lambda_max);
+    }
+}
