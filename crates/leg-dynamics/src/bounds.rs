@@ -23,9 +23,10 @@
 //!   concave in `c3`, so its least value over `c3 ∈ [−1, 1]` is `min(Δ(1), Δ(−1))`; with
 //!   `d33 > 0` the block is then positive definite, its least eigenvalue at least
 //!   `Δ / trace` and its largest at most `trace ≤ d22_0 + 2|h0| + d33`;
-//! - every derivative `∂D_ij/∂q_k` is at most `B = |α2| + |α3| + 2 m3 (a2 + r3)² + 2|h0|`
-//!   in magnitude, so each Christoffel symbol is at most `3B/2` and, summing over the nine
-//!   `q̇_j q̇_k`, `K_C = 27B/2`;
+//! - every derivative `∂D_ij/∂q_k` is at most `B = |α2| + |α3| + 2 m3 (a2 + r3)²` in
+//!   magnitude (those of D11 by its terms; `|∂D22/∂q3| = 2|h0| sin q3` with
+//!   `h0 = m3 a2 r3 ≤ m3 (a2 + r3)²`, and `|∂D23/∂q3|` half that), so each Christoffel
+//!   symbol is at most `3B/2` and, summing over the nine `q̇_j q̇_k`, `K_C = 27B/2`;
 //! - `|Gᵢ| ≤ |g|₁ (m1 + m2 + m3)(d1 + a2 + a3)`: every centre of mass is within the leg's
 //!   length of every joint axis.
 //!
@@ -98,12 +99,13 @@ impl<T: Real> DynamicsBounds<T> {
         let m3_reach2 = k.m3 * reach * reach;
         let yaw_min = k.d11_0 + min(k.alpha2, zero) + min(k.alpha3, zero);
         let yaw_max = k.d11_0 + max(k.alpha2, zero) + max(k.alpha3, zero) + m3_reach2;
-        let det = |c3: T| {
-            let d22 = k.d22_0 + two * k.h0 * c3;
-            let d23 = k.d23_0 + k.h0 * c3;
+        // Δ at c3 = ±1, where D22 = d22_0 ± 2 h0 and D23 = d23_0 ± h0.
+        let det = |h: T| {
+            let d22 = k.d22_0 + two * h;
+            let d23 = k.d23_0 + h;
             d22 * k.d33 - d23 * d23
         };
-        let det_min = min(det(T::one()), det(-T::one()));
+        let det_min = min(det(k.h0), det(-k.h0));
         let trace_max = k.d22_0 + two * k.h0.abs() + k.d33;
         // A block that is not positive definite gets a non-positive bound.
         let pitch_min = if k.d33 > zero {
@@ -111,7 +113,7 @@ impl<T: Real> DynamicsBounds<T> {
         } else {
             min(k.d33, det_min)
         };
-        let b = k.alpha2.abs() + k.alpha3.abs() + two * m3_reach2 + two * k.h0.abs();
+        let b = k.alpha2.abs() + k.alpha3.abs() + two * m3_reach2;
         let g = p.gravity.x.abs() + p.gravity.y.abs() + p.gravity.z.abs();
         Self {
             lambda_min: min(yaw_min, pitch_min),

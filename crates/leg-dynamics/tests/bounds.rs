@@ -396,3 +396,38 @@ fn each_eigenvalue_bound_is_attained_on_a_leg_where_it_binds() {
         assert!(b.lambda_max >= hi, "{knee}: {} against {hi}", b.lambda_max);
     }
 }
+
+/// The Coriolis coefficient's limit is enforced at `K_C = 10⁶ N m s²`: `K_C` grows in
+/// proportion to the shank's mass (all of its terms but the links' own inertias do), so
+/// the mass at which it crosses the limit is found from two legs, and a part per million
+/// on either side of it is accepted or refused.
+#[test]
+fn the_coriolis_limit_is_enforced_at_its_value() {
+    let shank = |m3: f64| LegParams {
+        m3,
+        ..LegParams::paper_default()
+    };
+    let k = |m3: f64| Leg::new(shank(m3)).unwrap().dynamics_bounds().coriolis;
+    let (k1, k2) = (k(1.0), k(2.0));
+    let slope = k2 - k1;
+    let crossing = 1.0 + (MAX_CORIOLIS - k1) / slope;
+    let below = Leg::new(shank(crossing * (1.0 - 1e-6))).expect("K_C just under the limit");
+    assert!(below.dynamics_bounds().coriolis <= MAX_CORIOLIS);
+    assert!(below.dynamics_bounds().coriolis > MAX_CORIOLIS * (1.0 - 1e-5));
+    match Leg::new(shank(crossing * (1.0 + 1e-6))) {
+        Err(LegError::DynamicsOutOfRange {
+            quantity,
+            bound,
+            limit,
+            ..
+        }) => {
+            assert!(quantity.starts_with("Coriolis"), "{quantity}");
+            assert_eq!(limit, MAX_CORIOLIS);
+            assert!(
+                bound > MAX_CORIOLIS && bound < MAX_CORIOLIS * (1.0 + 1e-5),
+                "{bound}"
+            );
+        }
+        other => panic!("expected the Coriolis limit to refuse it, got {other:?}"),
+    }
+}
