@@ -431,3 +431,46 @@ fn the_coriolis_limit_is_enforced_at_its_value() {
         other => panic!("expected the Coriolis limit to refuse it, got {other:?}"),
     }
 }
+
+/// `K_C` is a bound, and not a careless one: within 40 times the largest
+/// `|C(q, q̇) q̇|_∞ / |q̇|²_∞` sampled (20–25 times on these legs: the Christoffel sum
+/// `27B/2` counts every term at its worst at once).
+#[test]
+fn the_coriolis_coefficient_is_within_a_small_factor_of_the_sampled_worst() {
+    let legs = [
+        LegParams::paper_default(),
+        LegParams {
+            m3: 5.0,
+            ..LegParams::paper_default()
+        },
+        LegParams {
+            r2: 0.0,
+            inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
+            ..LegParams::paper_default()
+        },
+    ];
+    // A fixed xorshift stream: the same samples every run.
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut uniform = move |lo: f64, hi: f64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for p in legs {
+        let leg = Leg::new(p).unwrap();
+        let k_c = leg.dynamics_bounds().coriolis;
+        let mut worst = 0.0_f64;
+        for _ in 0..20_000 {
+            let pi = std::f64::consts::PI;
+            let q = Vector3::new(uniform(-pi, pi), uniform(-pi, pi), uniform(-pi, pi));
+            let qd = Vector3::new(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-1.0, 1.0));
+            let c = leg.coriolis_matrix(&q, &qd) * qd;
+            worst = worst.max(c.amax() / (qd.amax() * qd.amax()));
+        }
+        assert!(
+            k_c >= worst && k_c <= 40.0 * worst,
+            "K_C {k_c} against {worst}"
+        );
+    }
+}
