@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use leg_dynamics::control::{
-    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, Impedance, ImpedanceFeedforward,
-    ImpedanceGains, JointReference, JointState, Pd, PdGains, PdGravity,
+    ComputedTorque, ComputedTorqueGains, Controller, Feedforward, FootReference, Impedance,
+    ImpedanceFeedforward, ImpedanceGains, JointReference, JointState, Pd, PdGains, PdGravity,
 };
 use leg_dynamics::lanes::to_lanes;
 use leg_dynamics::nalgebra::Vector3;
@@ -182,13 +182,26 @@ fn controllers<T: Real>(c: &mut Criterion, scalar: &str) {
         )
         .and_then(|g| g.with_foot_force(Vector3::new(T::zero(), T::zero(), T::cast_f64(-30.0))))
         .expect("valid gains");
-        step(
-            &mut group,
-            &format!("impedance_{name}"),
-            &Impedance::new(&leg, model, stance),
-            s,
-            r,
-        );
+        let impedance = Impedance::new(&leg, model, stance);
+        step(&mut group, &format!("impedance_{name}"), &impedance, s, r);
+        // Toward a foot reference given in H: no FK(q_d), no J(q_d) q̇_d.
+        let wanted = leg.at(&r.q);
+        let foot = FootReference {
+            position: wanted.forward_kinematics(),
+            velocity: wanted.jacobian() * r.qd,
+        };
+        group.bench_function(format!("impedance_toward_foot_{name}"), |b| {
+            b.iter(|| impedance.torque_toward_foot(black_box(s), black_box(&foot)))
+        });
+        group.bench_function(format!("impedance_law_unguarded_{name}"), |b| {
+            b.iter(|| {
+                leg_dynamics::control::ControlLaw::torque(
+                    impedance.law(),
+                    black_box(s),
+                    black_box(r),
+                )
+            })
+        });
     }
     group.finish();
 }

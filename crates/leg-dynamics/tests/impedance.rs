@@ -8,8 +8,8 @@ mod common;
 
 use common::*;
 use leg_dynamics::control::{
-    ComputedTorque, ComputedTorqueGains, Controller, Fault, Impedance, ImpedanceFeedforward,
-    ImpedanceGains, JointReference, JointState,
+    ComputedTorque, ComputedTorqueGains, Controller, Fault, FootReference, Impedance,
+    ImpedanceFeedforward, ImpedanceGains, JointReference, JointState,
 };
 use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{Leg, LegError, Model};
@@ -116,6 +116,108 @@ proptest! {
             prop_assert!((ours.torque - ct.torque).norm() <= 1e-9 * (1.0 + ct.torque.norm()));
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Toward a foot reference in H: a spring and a damper at the foot, read off by finite
+    /// differences of the torque in the reference (`∂u/∂p_d = Jᵀ K_c`, `∂u/∂v_d = Jᵀ B_c`),
+    /// and the joint-reference step's torque when the foot reference is that step's foot.
+    #[test]
+    fn toward_a_foot_reference_the_law_is_a_spring_and_a_damper_at_the_foot(
+        leg in leg(), q in angles(), qd in velocities(), q_d in angles(), qd_d in velocities()
+    ) {
+        prop_assume!(regular(&leg, &q));
+        let mut unlimited = *leg.params();
+        unlimited.torque_limit = Vector3::repeat(f64::INFINITY);
+        let leg = Leg::new(unlimited).unwrap();
+        let stiffness = Vector3::new(700.0, 900.0, 1100.0);
+        let damping = Vector3::new(15.0, 20.0, 25.0);
+        for model in [Model::Full, Model::Simplified] {
+            let g = ImpedanceGains::new(stiffness, damping, ImpedanceFeedforward::Gravity, Vector3::repeat(0.5))
+                .and_then(|g| g.with_foot_force(Vector3::new(1.0, -2.0, 30.0)))
+                .unwrap();
+            let c = Impedance::new(&leg, model, g);
+            let state = JointState { q, qd };
+            let wanted = leg.at(&q_d);
+            let foot = FootReference { position: wanted.forward_kinematics(), velocity: wanted.jacobian() * qd_d };
+            let toward = c.torque_toward_foot(&state, &foot);
+            let joint = c.torque(&state, &JointReference { q: q_d, qd: qd_d, qdd: Vector3::zeros() });
+            prop_assert!(toward.fault.is_none());
+            prop_assert_eq!(toward.torque, joint.torque);
+            let j_t = leg.jacobian(&q).transpose();
+            for axis in 0..3 {
+                let h = 1e-6;
+                let mut moved = foot;
+                moved.position[axis] += h;
+                let du = (c.torque_toward_foot(&state, &moved).torque - toward.torque) / h;
+                let expected = j_t.column(axis) * stiffness[axis];
+                prop_assert!((du - expected).norm() <= 1e-5 * (1.0 + expected.norm()), "{du} {expected}");
+                let mut faster = foot;
+                faster.velocity[axis] += h;
+                let du = (c.torque_toward_foot(&state, &faster).torque - toward.torque) / h;
+                let expected = j_t.column(axis) * damping[axis];
+                prop_assert!((du - expected).norm() <= 1e-5 * (1.0 + expected.norm()), "{du} {expected}");
+            }
+        }
+    }
+}
+
+#[test]
+fn toward_a_foot_reference_bad_input_gets_the_safe_output() {
+    let leg = Leg::new(leg_dynamics::LegParams {
+        torque_limit: Vector3::repeat(2.0),
+        ..leg_dynamics::LegParams::paper_default()
+    })
+    .unwrap();
+    let c = Impedance::new(
+        &leg,
+        Model::Full,
+        gains(5000.0, 20.0, ImpedanceFeedforward::InverseDynamics),
+    );
+    let qd = Vector3::new(0.3, -0.2, 0.1);
+    let state = JointState {
+        q: Vector3::new(0.0, -0.5, 1.0),
+        qd,
+    };
+    let here = leg.forward_kinematics(&state.q);
+    let foot =
+        |position: Vector3<f64>, velocity: Vector3<f64>| FootReference { position, velocity };
+    for bad in [
+        foot(Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros()),
+        foot(here, Vector3::new(0.0, f64::INFINITY, 0.0)),
+    ] {
+        let out = c.torque_toward_foot(&state, &bad);
+        assert_eq!(out.fault, Some(Fault::NonFiniteReference));
+        assert_eq!(out.torque, -qd * 0.5);
+    }
+    let lost = JointState {
+        q: state.q,
+        qd: Vector3::new(0.0, f64::NAN, 0.0),
+    };
+    let out = c.torque_toward_foot(&lost, &foot(here, Vector3::zeros()));
+    assert_eq!(out.fault, Some(Fault::NonFiniteState));
+    assert!(out.torque.iter().all(|t| t.is_finite()));
+    // Half a metre away: the spring asks more than τ_max, which is applied.
+    let far = c.torque_toward_foot(
+        &state,
+        &foot(here + Vector3::new(0.5, 0.0, 0.0), Vector3::zeros()),
+    );
+    assert!(far.saturated && far.fault.is_none());
+    assert!(far.torque.iter().all(|t| t.abs() <= 2.0));
+    // At rest on the foot reference: the feed-forward is gravity compensation, G(q) with
+    // the full model, whatever the gains say.
+    let rest = JointState {
+        q: state.q,
+        qd: Vector3::zeros(),
+    };
+    let out = c.torque_toward_foot(&rest, &foot(here, Vector3::zeros()));
+    assert!(
+        (out.torque - leg.gravity_torque(&state.q)).norm() < 1e-12,
+        "{}",
+        out.torque
+    );
 }
 
 #[test]

@@ -4,8 +4,8 @@
 
 use leg_dynamics::Model;
 use leg_dynamics::control::{
-    ControlOutput, Controller as _, Fault, Impedance, ImpedanceFeedforward, ImpedanceGains,
-    JointReference, JointState,
+    ControlOutput, Controller as _, Fault, FootReference, Impedance, ImpedanceFeedforward,
+    ImpedanceGains, JointReference, JointState,
 };
 use leg_dynamics::nalgebra::Vector3;
 use leg_sim::control::Gains;
@@ -210,73 +210,124 @@ impl Controller {
         let mut given = vec![("q", q), ("qd", qd), ("q_des", q_des)];
         given.extend(qd_des.map(|v| ("qd_des", v)));
         given.extend(qdd_des.map(|v| ("qdd_des", v)));
-        // Not checked for finite values: a NaN is the guard's to answer.
-        let inputs = arrays(&given)?;
-        let Batch {
-            rows,
-            n,
-            batch,
-            batch_argument,
-        } = arrays::batch(&inputs)?;
-        let find = |name: &str| rows.iter().find(|(n, _)| *n == name).map(|(_, r)| r);
-        let (q, qd, q_des) = (&rows[0].1, &rows[1].1, &rows[2].1);
-        let (qd_des, qdd_des) = (find("qd_des"), find("qdd_des"));
-        let mut torque = reserve(batch_argument, n, 3)?;
-        let mut flags: Vec<(Option<Fault>, bool, bool)> = Vec::new();
-        flags
-            .try_reserve_exact(n)
-            .map_err(|_| crate::errors::memory_error(batch_argument, "is too large a batch"))?;
-        let zero = Vector3::zeros();
-        let run = |torque: &mut Vec<f64>, flags: &mut Vec<(Option<Fault>, bool, bool)>| {
-            for i in 0..n {
-                let state = JointState {
-                    q: q.get(i),
-                    qd: qd.get(i),
-                };
-                let reference = JointReference {
-                    q: q_des.get(i),
-                    qd: qd_des.map_or(zero, |r| r.get(i)),
-                    qdd: qdd_des.map_or(zero, |r| r.get(i)),
-                };
-                let out = self.law.step(&state, &reference);
-                torque.extend(out.torque.iter());
-                flags.push((out.fault, out.saturated, out.reference_clamped));
-            }
-        };
-        if n >= DETACHED_ROWS {
-            py.detach(|| run(&mut torque, &mut flags));
-        } else {
-            run(&mut torque, &mut flags);
-        }
-        let torque = array_out(py, torque, 3, batch)?.unbind();
-        let fault = |(f, _, _): &(Option<Fault>, bool, bool)| f.map(fault_name);
-        Ok(if batch {
-            StepOutput {
-                torque,
-                fault: PyList::new(py, flags.iter().map(fault))?
-                    .into_any()
-                    .unbind(),
-                saturated: flags
-                    .iter()
-                    .map(|f| f.1)
-                    .collect::<Vec<bool>>()
-                    .into_pyarray(py)
-                    .into_any()
-                    .unbind(),
-                reference_clamped: PyArray1::from_iter(py, flags.iter().map(|f| f.2))
-                    .into_any()
-                    .unbind(),
-            }
-        } else {
-            let (f, saturated, clamped) = flags[0];
-            StepOutput {
-                torque,
-                fault: f.map(fault_name).into_pyobject(py)?.into_any().unbind(),
-                saturated: saturated.into_pyobject(py)?.to_owned().into_any().unbind(),
-                reference_clamped: clamped.into_pyobject(py)?.to_owned().into_any().unbind(),
-            }
+        steps(py, &given, |row, i| {
+            let zero = Vector3::zeros();
+            let state = JointState {
+                q: row("q", i).unwrap_or(zero),
+                qd: row("qd", i).unwrap_or(zero),
+            };
+            let reference = JointReference {
+                q: row("q_des", i).unwrap_or(zero),
+                qd: row("qd_des", i).unwrap_or(zero),
+                qdd: row("qdd_des", i).unwrap_or(zero),
+            };
+            self.law.step(&state, &reference)
         })
     }
+
+    /// For an impedance controller, one guarded step per row toward a foot reference given
+    /// in the hip frame H: the foot position `foot_position` (m) and velocity
+    /// `foot_velocity` (m/s, zero if not given), each (3,) or (N, 3), with `q`, `qd` as for
+    /// `torque`. The law of `torque` without evaluating the leg at `q_des` (so about a third
+    /// cheaper); its feed-forward is the internal model's gravity compensation. Raises an
+    /// ArgumentError naming `foot_position` for a controller that is not an impedance.
+    #[pyo3(signature = (q, qd, foot_position, foot_velocity=None))]
+    fn torque_toward_foot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        foot_position: &Bound<'py, PyAny>,
+        foot_velocity: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<StepOutput> {
+        let Law::Impedance(impedance) = &self.law else {
+            return Err(argument_error(
+                "foot_position",
+                format_args!(
+                    "is for an impedance controller (Controller.impedance), not {}",
+                    self.description
+                ),
+            ));
+        };
+        let mut given = vec![("q", q), ("qd", qd), ("foot_position", foot_position)];
+        given.extend(foot_velocity.map(|v| ("foot_velocity", v)));
+        steps(py, &given, |row, i| {
+            let zero = Vector3::zeros();
+            let state = JointState {
+                q: row("q", i).unwrap_or(zero),
+                qd: row("qd", i).unwrap_or(zero),
+            };
+            let foot = FootReference {
+                position: row("foot_position", i).unwrap_or(zero),
+                velocity: row("foot_velocity", i).unwrap_or(zero),
+            };
+            impedance.torque_toward_foot(&state, &foot)
+        })
+    }
+}
+
+/// The rows of the named arguments `given` ((3,) or (N, 3) each, not checked for finite
+/// values: a NaN is the guard's to answer), stepped by `step(row, i)` (where `row(name, i)`
+/// is argument `name`'s row `i`, or `None` if it was not given) with the GIL released from
+/// [`DETACHED_ROWS`] rows on, as a [`StepOutput`].
+fn steps<'py>(
+    py: Python<'py>,
+    given: &[(&str, &Bound<'py, PyAny>)],
+    step: impl Fn(&dyn Fn(&str, usize) -> Option<Vector3<f64>>, usize) -> ControlOutput<f64> + Sync,
+) -> PyResult<StepOutput> {
+    let inputs = arrays(given)?;
+    let Batch {
+        rows,
+        n,
+        batch,
+        batch_argument,
+    } = arrays::batch(&inputs)?;
+    let row = |name: &str, i: usize| rows.iter().find(|(n, _)| *n == name).map(|(_, r)| r.get(i));
+    let mut torque = reserve(batch_argument, n, 3)?;
+    let mut flags: Vec<(Option<Fault>, bool, bool)> = Vec::new();
+    flags
+        .try_reserve_exact(n)
+        .map_err(|_| crate::errors::memory_error(batch_argument, "is too large a batch"))?;
+    let run = |torque: &mut Vec<f64>, flags: &mut Vec<(Option<Fault>, bool, bool)>| {
+        for i in 0..n {
+            let out = step(&row, i);
+            torque.extend(out.torque.iter());
+            flags.push((out.fault, out.saturated, out.reference_clamped));
+        }
+    };
+    if n >= DETACHED_ROWS {
+        py.detach(|| run(&mut torque, &mut flags));
+    } else {
+        run(&mut torque, &mut flags);
+    }
+    let torque = array_out(py, torque, 3, batch)?.unbind();
+    let fault = |(f, _, _): &(Option<Fault>, bool, bool)| f.map(fault_name);
+    Ok(if batch {
+        StepOutput {
+            torque,
+            fault: PyList::new(py, flags.iter().map(fault))?
+                .into_any()
+                .unbind(),
+            saturated: flags
+                .iter()
+                .map(|f| f.1)
+                .collect::<Vec<bool>>()
+                .into_pyarray(py)
+                .into_any()
+                .unbind(),
+            reference_clamped: PyArray1::from_iter(py, flags.iter().map(|f| f.2))
+                .into_any()
+                .unbind(),
+        }
+    } else {
+        let (f, saturated, clamped) = flags[0];
+        StepOutput {
+            torque,
+            fault: f.map(fault_name).into_pyobject(py)?.into_any().unbind(),
+            saturated: saturated.into_pyobject(py)?.to_owned().into_any().unbind(),
+            reference_clamped: clamped.into_pyobject(py)?.to_owned().into_any().unbind(),
+        }
+    })
 }
 
 /// `kind`: a controller kind's name.

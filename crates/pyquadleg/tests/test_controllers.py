@@ -68,6 +68,29 @@ def test_stance_impedance_holds_its_ground_force():
     assert np.allclose(spring.torque, jacobian.T @ (np.array([2000.0, 1000.0, 3000.0]) * p_error), atol=1e-12)
 
 
+def test_impedance_toward_a_foot_reference_is_the_law_written_in_numpy():
+    """u = Jᵀ [F_ff + K (p_d − p) + B (v_d − J q̇)] + G(q), with the foot reference given in H."""
+    k, b, f_ff = np.array([2000.0, 1000.0, 3000.0]), np.array([40.0, 50.0, 60.0]), np.array([1.0, -2.0, 30.0])
+    q, qd, _, _, _ = states(40)
+    p_d = LEG.forward_kinematics(q) + RNG.uniform(-0.01, 0.01, (40, 3))
+    v_d = RNG.uniform(-0.2, 0.2, (40, 3))
+    for model, gravity in [("full", True), ("simplified", False)]:
+        c = ql.Controller.impedance(LEG, k, b, model=model, foot_force=f_ff)
+        out = c.torque_toward_foot(q, qd, p_d, v_d)
+        j = LEG.jacobian(q)
+        force = f_ff + k * (p_d - LEG.forward_kinematics(q)) + b * (v_d - np.einsum("nij,nj->ni", j, qd))
+        expected = np.einsum("nji,nj->ni", j, force) + (LEG.gravity_torque(q) if gravity else 0.0)
+        np.testing.assert_allclose(out.torque, expected, rtol=1e-12, atol=1e-10)
+        assert out.fault == [None] * 40
+        # A row at a time: the same as the batch's row.
+        one = c.torque_toward_foot(q[3], qd[3], p_d[3])
+        assert np.array_equal(one.torque, c.torque_toward_foot(q[3:4], qd[3:4], p_d[3:4], np.zeros((1, 3))).torque[0])
+    bad = c.torque_toward_foot(q[0], qd[0], [np.nan, 0.0, 0.0])
+    assert bad.fault == "non_finite_reference"
+    with pytest.raises(ql.ArgumentError, match="^foot_position is for an impedance"):
+        ql.Controller(LEG, "pd", kp=KP, kd=KD).torque_toward_foot(q[0], qd[0], p_d[0])
+
+
 def test_the_guards_flags_come_through():
     limited = ql.Leg(ql.LegParams(torque_limit=[1.0, 1.0, 1.0], joint_lower=[-1.0, -1.0, 0.0],
                                   joint_upper=[1.0, 1.0, 2.5]))

@@ -242,6 +242,33 @@ impl<T: Real, L: ControlLaw<T>> Guarded<T, L> {
     }
 }
 
+impl<T: Real, L> Guarded<T, L> {
+    /// The guard around a step whose reference is not a [`JointReference`] but the
+    /// vectors `reference` (a foot's position and velocity, say), and whose torque is
+    /// `torque()`: the fallback with [`Fault::NonFiniteState`] or
+    /// [`Fault::NonFiniteReference`] if an input is not finite (before `torque` runs),
+    /// else the torque through the test after the law ([`Guard::conclude`]). There are no
+    /// joint angles in the reference to clamp.
+    #[inline(always)]
+    pub(crate) fn run_toward(
+        &self,
+        state: &JointState<T>,
+        reference: &[Vector3<T>; 2],
+        torque: impl FnOnce() -> Vector3<T>,
+    ) -> ControlOutput<T> {
+        let [a, b] = reference;
+        if !finite(&[state.q, state.qd, *a, *b]) {
+            let fault = if finite(&[state.q, state.qd]) {
+                Fault::NonFiniteReference
+            } else {
+                Fault::NonFiniteState
+            };
+            return fallback(&self.guard, &state.qd, fault);
+        }
+        self.guard.conclude(torque(), state, false)
+    }
+}
+
 impl<T: Real, L: ControlLaw<T>> Controller<T> for Guarded<T, L> {
     #[inline]
     fn torque(&self, state: &JointState<T>, reference: &JointReference<T>) -> ControlOutput<T> {

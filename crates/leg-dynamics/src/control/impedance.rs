@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 
 use crate::LegError;
 use crate::control::model_based::{ModelBasedEquation, ModelBasedLaw};
-use crate::control::{Guarded, JointReference, JointState, validate_gains};
+use crate::control::{ControlOutput, Guarded, JointReference, JointState, validate_gains};
 use crate::leg::{Leg, Model};
 use crate::scalar::{Real, first_non_finite};
 
@@ -96,6 +96,19 @@ impl<T: Real> ImpedanceGains<T> {
     pub fn feedforward(&self) -> ImpedanceFeedforward {
         self.feedforward
     }
+
+    /// The foot force the law asks for at these errors of the foot's position (m) and
+    /// velocity (m/s): `F_ff + K_c ⊙ (p_d − p) + B_c ⊙ (v_d − v)` (N, H).
+    #[inline(always)]
+    fn foot_force_of(
+        &self,
+        position_error: &Vector3<T>,
+        velocity_error: &Vector3<T>,
+    ) -> Vector3<T> {
+        self.foot_force
+            + self.stiffness.component_mul(position_error)
+            + self.damping.component_mul(velocity_error)
+    }
 }
 
 /// Cartesian impedance (the Mini Cheetah leg controller's form):
@@ -123,9 +136,7 @@ impl<T: Real> ModelBasedEquation<T> for CartesianImpedance {
         let wanted = leg.at(&reference.q);
         let position_error = wanted.forward_kinematics() - foot;
         let velocity_error = wanted.jacobian() * reference.qd - jacobian * state.qd;
-        let force = gains.foot_force
-            + gains.stiffness.component_mul(&position_error)
-            + gains.damping.component_mul(&velocity_error);
+        let force = gains.foot_force_of(&position_error, &velocity_error);
         let feedforward = match (gains.feedforward, law.model()) {
             (ImpedanceFeedforward::Gravity, Model::Full) => at.gravity_torque(),
             (ImpedanceFeedforward::Gravity, Model::Simplified) => Vector3::zeros(),
@@ -140,6 +151,51 @@ impl<T: Real> ModelBasedEquation<T> for CartesianImpedance {
     /// The gains' fallback damping (N m s/rad).
     fn fallback_damping(gains: &ImpedanceGains<T>, _leg: &Leg<T>) -> Vector3<T> {
         gains.fallback_damping
+    }
+}
+
+/// A foot reference for [`Impedance::torque_toward_foot`]: the foot's desired position `p_d`
+/// (m) and velocity `v_d` (m/s), both in H.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootReference<T> {
+    /// `p_d` (m, H).
+    pub position: Vector3<T>,
+    /// `v_d` (m/s, H).
+    pub velocity: Vector3<T>,
+}
+
+impl<T: Real> Impedance<T> {
+    /// One step toward a foot reference given in H (`p_d`, `v_d`) rather than as joint
+    /// angles: the law of [`CartesianImpedance`] without `FK(q_d)` and `J(q_d) q̇_d`, which
+    /// the joint-reference step ([`Controller::torque`](super::Controller::torque))
+    /// evaluates every tick (half the law's cost: a second set of sines and cosines). The
+    /// feed-forward is the gravity compensation of the internal model whatever
+    /// [`ImpedanceFeedforward`] the gains hold (a foot reference has no joint
+    /// accelerations to take the inverse dynamics along).
+    ///
+    /// Guarded like every step: a non-finite state or foot reference gives the damping
+    /// fallback with [`super::Fault::NonFiniteState`] or
+    /// [`super::Fault::NonFiniteReference`], a non-finite torque
+    /// [`super::Fault::NonFiniteTorque`], and the torque is saturated at `±τ_max`.
+    #[inline]
+    pub fn torque_toward_foot(
+        &self,
+        state: &JointState<T>,
+        foot: &FootReference<T>,
+    ) -> ControlOutput<T> {
+        let law = self.law();
+        self.run_toward(state, &[foot.position, foot.velocity], || {
+            let at = law.leg().at(&state.q);
+            let jacobian = at.jacobian();
+            let position_error = foot.position - at.forward_kinematics();
+            let velocity_error = foot.velocity - jacobian * state.qd;
+            let force = law.gains().foot_force_of(&position_error, &velocity_error);
+            let feedforward = match law.model() {
+                Model::Full => at.gravity_torque(),
+                Model::Simplified => Vector3::zeros(),
+            };
+            jacobian.transpose() * force + feedforward
+        })
     }
 }
 

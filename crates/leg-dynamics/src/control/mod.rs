@@ -98,7 +98,8 @@ pub use computed_torque::{
 pub use feedforward::{Feedforward, FeedforwardLaw, InverseDynamicsFeedforward};
 pub use guard::{Guard, Guarded};
 pub use impedance::{
-    CartesianImpedance, Impedance, ImpedanceFeedforward, ImpedanceGains, ImpedanceLaw,
+    CartesianImpedance, FootReference, Impedance, ImpedanceFeedforward, ImpedanceGains,
+    ImpedanceLaw,
 };
 pub use model_based::{ModelBasedEquation, ModelBasedLaw};
 pub use pd::{Pd, PdLaw};

@@ -153,6 +153,13 @@ class Controller:
         qd_des: Optional[_ArrayLike] = None,
         qdd_des: Optional[_ArrayLike] = None,
     ) -> ControlOutput: ...
+    def torque_toward_foot(
+        self,
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        foot_position: _ArrayLike,
+        foot_velocity: Optional[_ArrayLike] = None,
+    ) -> ControlOutput: ...
 
 @final
 class Leg:
