@@ -30,6 +30,10 @@ const CHUNK_ROWS: usize = 1 << 14;
 /// Below this many rows, threads cost more than they save.
 const PARALLEL_ROWS: usize = 4096;
 
+/// From this many rows on, a batch runs with the GIL released (other Python threads run
+/// meanwhile); below, the work is shorter than the release.
+const DETACHED_ROWS: usize = 64;
+
 /// Rows a parallel task evaluates at once: a multiple of [`LANES`], small enough to
 /// balance two threads, large enough that scheduling is negligible.
 const BLOCK_ROWS: usize = 256;
@@ -134,18 +138,21 @@ impl Leg {
         for start in (0..n).step_by(CHUNK_ROWS) {
             let rows = start..n.min(start + CHUNK_ROWS);
             let chunk = &mut sink[start * W..rows.end * W];
-            let clean = py.detach(|| {
-                if n >= PARALLEL_ROWS {
+            let clean = if n >= PARALLEL_ROWS {
+                py.detach(|| {
                     use rayon::prelude::*;
                     chunk
                         .par_chunks_mut(W * BLOCK_ROWS)
                         .enumerate()
                         .map(|(b, o)| block(start + b * BLOCK_ROWS, o))
                         .reduce(|| true, |a, b| a && b)
-                } else {
-                    block(start, chunk)
-                }
-            });
+                })
+            } else if n >= DETACHED_ROWS {
+                py.detach(|| block(start, chunk))
+            } else {
+                // A few rows take less than releasing and taking back the GIL would.
+                block(start, chunk)
+            };
             if !clean {
                 // Name the first argument and row that is not finite.
                 for (name, r) in &parsed {
