@@ -386,7 +386,7 @@ def test_any_value_for_any_argument_is_a_result_of_real_numbers_or_an_error_nami
             assert_names(error, argument)
             return
     # Accepted: then it was real numbers (or, for a parameter, what the core validated).
-    if not name.startswith("LegParams") and not (argument == "f_ext" and value is None):
+    if not name.startswith("LegParams") and not (argument in ("f_ext", "out") and value is None):
         assert np.asarray(value).dtype.kind in "biuf", (argument, value)
         assert all(np.isfinite(r).all() for r in (result if isinstance(result, tuple) else (result,)))
 
