@@ -474,3 +474,33 @@ fn the_coriolis_coefficient_is_within_a_small_factor_of_the_sampled_worst() {
         );
     }
 }
+
+/// A gravity torque out of range names `gravity` when gravity is what is furthest from the
+/// paper's scale (its |g|₁ against 9.81 m/s²), whichever way it points: along two axes
+/// equally or not at all equally, along one, along three; on a thigh of a tonne, 10³ times
+/// the paper's, so that a gravity misjudged names `m2` instead.
+#[test]
+fn an_excessive_gravity_is_named_whichever_way_it_points() {
+    for gravity in [
+        Vector3::new(3e8, 3e8, 0.0),
+        Vector3::new(3e8, 1e-9, 0.0),
+        Vector3::new(0.0, 1e-9, 3e8),
+        Vector3::new(0.0, -2e8, 2e8),
+        Vector3::new(-1e8, 1e8, 1e8),
+    ] {
+        let name = out_of_range_name(with(|p| {
+            p.gravity = gravity;
+            p.m2 = 900.0;
+        }));
+        assert_eq!(name, "gravity", "{gravity}");
+    }
+    // A leg 10⁷ times the paper's mass names the heaviest link under a normal gravity.
+    assert_eq!(out_of_range_name(with(|p| p.m2 = 9e7)), "m2");
+    assert_eq!(
+        out_of_range_name(with(|p| {
+            p.a3 = 4e7;
+            p.r3 = 0.0;
+        })),
+        "a3"
+    );
+}
