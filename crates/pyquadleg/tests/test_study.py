@@ -21,7 +21,8 @@ def test_paper_study_matches_the_cli(tmp_path):
     # The same document, value for value (tuples here are JSON's arrays, and JSON's null
     # for an unlimited torque is inf here).
     cli["params"]["torque_limit"] = [float("inf") if t is None else t for t in cli["params"]["torque_limit"]]
-    assert json.loads(json.dumps(ours)) == cli
+    assert json.loads(json.dumps(ours.to_dict())) == cli
+    assert ql.PaperStudy.from_dict(ours.to_dict()) == ours
     assert len(ours["steps"]) == 6 and "timing" not in ours
     assert set(json.loads((tmp_path / "timing.json").read_text())) == {"full_ns", "simplified_ns", "saving_percent"}
     # simulate() from Python against the CLI's CSV of manoeuvre 2, step 1 (degrees, 10 digits).
@@ -247,3 +248,40 @@ def test_results_convert_to_dicts_and_tables():
         frame = run.to_dataframe()
         assert frame.shape == (len(run.t), 1 + 5 * 3) and np.array_equal(frame["q3"], run.q[:, 2])
         assert runs[0].to_dataframe().shape[0] == len(runs[0].t)
+
+
+def test_study_results_are_typed_and_read_as_their_documents():
+    study = ql.paper_study()
+    assert isinstance(study, ql.PaperStudy) and isinstance(study.steps[2], ql.StudyStep)
+    # The attribute and the document's key are the same value.
+    step = study.steps[2]
+    assert (step.manoeuvre, step.step) == (2, 1)
+    assert study["steps"][2]["steady_state_diff_deg"] == step.steady_state_diff_deg
+    assert set(study) == {"params", "kp", "kd", "control_rate_hz", "steps"} and len(step) == 8
+    with pytest.raises(KeyError):
+        study["summary"]
+    # Round trips through the document, which is plain dicts and tuples (JSON-ready).
+    document = study.to_dict()
+    assert type(document["steps"]) is list and type(document["steps"][0]) is dict
+    assert ql.PaperStudy.from_dict(json.loads(json.dumps(document))).steps[0].manoeuvre == 1
+    mc = ql.monte_carlo(3, seed=5)
+    assert isinstance(mc.steps[0].max_abs_diff_deg[1], ql.Spread)
+    spread = mc.steps[2].steady_state_diff_deg[1]
+    assert spread.p5 <= spread.mean <= spread.p95
+    assert ql.MonteCarlo.from_dict(mc.to_dict()) == mc and mc == ql.monte_carlo(3, seed=5)
+    assert mc != ql.monte_carlo(3, seed=6)
+    comparison = ql.compare_controllers()
+    assert all(isinstance(r, ql.ControllerResult) for r in comparison.results)
+    assert ql.ControllerComparison.from_dict(comparison.to_dict()) == comparison
+    best = min(comparison.results, key=lambda r: r.rms_error_deg)
+    assert best.internal_model == "full"
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        for result in (study, mc, comparison):
+            with pytest.raises(ImportError, match="pandas"):
+                result.to_dataframe()
+    else:
+        assert study.to_dataframe().shape == (6, 2 + 6 * 3)
+        assert comparison.to_dataframe().shape == (len(comparison.results), 5)
+        assert len(mc.to_dataframe()) > 6

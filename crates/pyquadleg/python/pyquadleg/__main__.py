@@ -42,7 +42,7 @@ def main(argv: "list[str] | None" = None) -> int:
         (args.out / "summary.md").write_text(markdown)
         paths = plotting.write_figures(runs, args.out)
         comparison, costs, _ = controller_costs()
-        (args.out / "controllers.json").write_text(json.dumps(comparison, indent=2) + "\n")
+        (args.out / "controllers.json").write_text(json.dumps(comparison.to_dict(), indent=2) + "\n")
         (args.out / "controllers_timing.json").write_text(json.dumps(costs, indent=2) + "\n")
         plotting.plot_controllers(comparison, args.out / "controllers.png")
         paths.append(args.out / "controllers.png")

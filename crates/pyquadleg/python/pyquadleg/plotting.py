@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Dict, List, Tuple
+from typing import Any, Dict, List, Mapping, Tuple
 
 import numpy as np
 
@@ -83,7 +83,7 @@ def plot_difference(runs: List[StepRun], path: "Path | None" = None, axes: Any =
     return _finish(fig, path)
 
 
-def plot_controllers(comparison: Dict[str, Any], path: "Path | None" = None, ax: Any = None) -> Any:
+def plot_controllers(comparison: Mapping[str, Any], path: "Path | None" = None, ax: Any = None) -> Any:
     """RMS tracking error (deg, log scale) of every controller and internal model, per task;
     into ``ax`` if given, saved to ``path`` if given. Returns the figure."""
     plt = _pyplot()

@@ -1,10 +1,12 @@
 """The paper's study from Python: leg-sim's ``reproduce``, ``montecarlo`` and
-``controllers``, computed natively; results as dicts equal to the CLI's JSON documents."""
+``controllers``, computed natively. Results are typed, frozen objects with documented
+attributes; each also reads as the mapping of the CLI's JSON document (``result["steps"]``),
+and ``to_dict()`` gives that document as plain dicts and tuples."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -39,23 +41,209 @@ class StepRun:
         return to_dataframe({k: v for k, v in self.to_dict().items() if k not in ("manoeuvre", "step")})
 
 
+class _Record(Mapping[str, Any]):
+    """A typed result that also reads as the mapping of its JSON document: ``r["field"]`` is
+    ``r.field``, and ``to_dict()`` is the document with nested results as dicts."""
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self._names():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    def _names(self) -> Tuple[str, ...]:
+        return tuple(f.name for f in fields(self))  # type: ignore[arg-type]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The JSON document's dict: nested results as dicts, sequences of them as lists."""
+        return {name: _plain(getattr(self, name)) for name in self._names()}
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, _Record):
+        return value.to_dict()
+    if isinstance(value, tuple) and value and isinstance(value[0], _Record):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _frame(rows: List[Dict[str, Any]]) -> Any:
+    try:
+        import pandas  # type: ignore  # optional, and without stubs
+    except ImportError as e:
+        raise ImportError("to_dataframe needs pandas (pip install pandas)") from e
+    return pandas.DataFrame(rows)
+
+
+def _per_joint(name: str, values: Tuple[Any, ...]) -> Dict[str, Any]:
+    return {f"{name}{j + 1}": v for j, v in enumerate(values)}
+
+
+@dataclass(frozen=True)
+class StudyStep(_Record):
+    """One step of the paper's study: the manoeuvre and step numbers, the commanded angles
+    (``from_deg``, ``to_deg``), and per joint (3-tuples, degrees and milliseconds) the
+    simplified model's steady-state difference from the full one, the analytic prediction
+    of it (the full model's sag, ``G(q) / K_p``), the largest difference over the run, and
+    the simplified model's lag at half the step (None for a joint the step does not move)."""
+
+    manoeuvre: int
+    step: int
+    from_deg: Tuple[float, float, float]
+    to_deg: Tuple[float, float, float]
+    steady_state_diff_deg: Tuple[float, float, float]
+    predicted_steady_state_diff_deg: Tuple[float, float, float]
+    max_abs_diff_deg: Tuple[float, float, float]
+    lag_ms: Tuple[Optional[float], Optional[float], Optional[float]]
+
+
+@dataclass(frozen=True)
+class PaperStudy(_Record):
+    """The paper's study (``summary.json``): the leg's parameters (``params``, the
+    LegParams fields as a dict), the PD gains ``kp``, ``kd`` (N m/rad, N m s/rad), the
+    control rate (Hz) and the six steps (:class:`StudyStep`)."""
+
+    params: Dict[str, Any]
+    kp: Tuple[float, float, float]
+    kd: Tuple[float, float, float]
+    control_rate_hz: float
+    steps: Tuple[StudyStep, ...]
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "PaperStudy":
+        """From the JSON document's dict."""
+        return cls(**{**d, "steps": tuple(StudyStep(**s) for s in d["steps"])})
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame, one row per step: ``manoeuvre``, ``step`` and each metric per
+        joint (``steady_state_diff_deg1`` …). Needs pandas."""
+        rows = []
+        for s in self.steps:
+            row: Dict[str, Any] = {"manoeuvre": s.manoeuvre, "step": s.step}
+            for name in ("from_deg", "to_deg", "steady_state_diff_deg", "predicted_steady_state_diff_deg",
+                         "max_abs_diff_deg", "lag_ms"):
+                row.update(_per_joint(name, getattr(s, name)))
+            rows.append(row)
+        return _frame(rows)
+
+
+@dataclass(frozen=True)
+class Spread(_Record):
+    """A metric's distribution over the Monte Carlo samples: mean, 5th and 95th percentiles."""
+
+    mean: float
+    p5: float
+    p95: float
+
+
+@dataclass(frozen=True)
+class MonteCarloStep(_Record):
+    """One step's metrics over the samples (as :class:`StudyStep`'s, per joint), each a
+    :class:`Spread` (None for a lag of a joint the step does not move)."""
+
+    manoeuvre: int
+    step: int
+    steady_state_diff_deg: Tuple[Spread, Spread, Spread]
+    max_abs_diff_deg: Tuple[Spread, Spread, Spread]
+    lag_ms: Tuple[Optional[Spread], Optional[Spread], Optional[Spread]]
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        for name in ("steady_state_diff_deg", "max_abs_diff_deg", "lag_ms"):
+            out[name] = tuple(None if v is None else v.to_dict() for v in getattr(self, name))
+        return out
+
+
+@dataclass(frozen=True)
+class MonteCarlo(_Record):
+    """The study over legs drawn within Table 1's tolerances (``montecarlo.json``): the
+    number of ``samples``, the ``seed``, the ``spread`` ("uniform" or "normal") and its
+    relative ``tolerance``, and per step the metrics' spreads (:class:`MonteCarloStep`)."""
+
+    samples: int
+    seed: int
+    spread: str
+    tolerance: float
+    steps: Tuple[MonteCarloStep, ...]
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "MonteCarlo":
+        """From the JSON document's dict."""
+        def spreads(values: Any) -> Tuple[Any, ...]:
+            return tuple(None if v is None else Spread(**v) for v in values)
+        steps = tuple(MonteCarloStep(manoeuvre=s["manoeuvre"], step=s["step"],
+                                     steady_state_diff_deg=spreads(s["steady_state_diff_deg"]),  # type: ignore[arg-type]
+                                     max_abs_diff_deg=spreads(s["max_abs_diff_deg"]),  # type: ignore[arg-type]
+                                     lag_ms=spreads(s["lag_ms"]))  # type: ignore[arg-type]
+                      for s in d["steps"])
+        return cls(**{**d, "steps": steps})
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame, one row per step, metric and joint: ``manoeuvre``, ``step``,
+        ``metric``, ``joint`` (1–3), ``mean``, ``p5``, ``p95``. Needs pandas."""
+        rows = []
+        for s in self.steps:
+            for metric in ("steady_state_diff_deg", "max_abs_diff_deg", "lag_ms"):
+                for j, v in enumerate(getattr(s, metric)):
+                    if v is not None:
+                        rows.append({"manoeuvre": s.manoeuvre, "step": s.step, "metric": metric, "joint": j + 1,
+                                     "mean": v.mean, "p5": v.p5, "p95": v.p95})
+        return _frame(rows)
+
+
+@dataclass(frozen=True)
+class ControllerResult(_Record):
+    """One controller with one internal model on one task: RMS and peak tracking error (deg)."""
+
+    task: str
+    controller: str
+    internal_model: str
+    rms_error_deg: float
+    peak_error_deg: float
+
+
+@dataclass(frozen=True)
+class ControllerComparison(_Record):
+    """Every controller with each internal model on the paper's manoeuvres and a gait path
+    (``controllers.json``): the plant's model, the computed-torque gains (1/s², 1/s) and the
+    results (:class:`ControllerResult`)."""
+
+    plant: str
+    computed_torque_gains: Dict[str, Any]
+    results: Tuple[ControllerResult, ...]
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "ControllerComparison":
+        """From the JSON document's dict."""
+        return cls(**{**d, "results": tuple(ControllerResult(**r) for r in d["results"])})
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame, one row per result. Needs pandas."""
+        return _frame([r.to_dict() for r in self.results])
+
+
 def paper_study(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
-                kd: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:
-    """The ``summary.json`` document of ``leg-sim reproduce``, as a dict (no measured times:
-    the same numbers on every run), for ``leg`` (the paper's by default) under PD gains
-    ``kp``, ``kd`` (N m/rad, N m s/rad; the paper's where not given)."""
-    summary: Dict[str, Any] = paper_study_raw(leg, kp=kp, kd=kd)["summary"]
-    return summary
+                kd: Optional[npt.ArrayLike] = None) -> PaperStudy:
+    """The paper's study (``summary.json`` of ``leg-sim reproduce``; no measured times: the
+    same numbers on every run), for ``leg`` (the paper's by default) under PD gains ``kp``,
+    ``kd`` (N m/rad, N m s/rad; the paper's where not given), as a :class:`PaperStudy`."""
+    return PaperStudy.from_dict(paper_study_raw(leg, kp=kp, kd=kd)["summary"])
 
 
 def paper_study_runs(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
                      kd: Optional[npt.ArrayLike] = None,
-                     measure: bool = False) -> Tuple[Dict[str, Any], str, List[StepRun]]:
-    """The summary dict, the ``summary.md`` table and the six steps' trajectories, for
-    ``leg`` and the gains as :func:`paper_study`. With ``measure``, the table also gives the
-    forward dynamics' measured cost."""
+                     measure: bool = False) -> Tuple[PaperStudy, str, List[StepRun]]:
+    """The study (:class:`PaperStudy`), the ``summary.md`` table and the six steps'
+    trajectories, for ``leg`` and the gains as :func:`paper_study`. With ``measure``, the
+    table also gives the forward dynamics' measured cost."""
     study = paper_study_raw(leg, kp=kp, kd=kd, measure=measure)
-    return study["summary"], study["markdown"], [StepRun(**run) for run in study["runs"]]
+    return (PaperStudy.from_dict(study["summary"]), study["markdown"],
+            [StepRun(**run) for run in study["runs"]])
 
 
 def forward_dynamics_timing() -> Dict[str, float]:
@@ -68,40 +256,39 @@ def forward_dynamics_timing() -> Dict[str, float]:
 def monte_carlo(samples: int, seed: int, *, normal: bool = False,
                 return_samples: bool = False) -> Any:
     """leg-sim's ``montecarlo``: the paper's study on ``samples`` legs drawn within Table 1's
-    ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as the ``montecarlo.json``
-    dict: per step and metric, the mean and 5th/95th percentiles per joint. The same seed
-    gives the same numbers, bit for bit.
+    ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as a :class:`MonteCarlo`
+    (``montecarlo.json``): per step and metric, the mean and 5th/95th percentiles per joint.
+    The same seed gives the same numbers, bit for bit.
 
-    With ``return_samples``, returns ``(summary, legs, metrics)``: the dict, the
-    :class:`~pyquadleg.LegParams` drawn, and each sample's metrics of the six steps (lists
-    of dicts as in ``summary.json``'s ``steps``), in sample order.
+    With ``return_samples``, returns ``(summary, legs, metrics)``: the summary, the
+    :class:`~pyquadleg.LegParams` drawn, and each sample's metrics of the six steps (tuples
+    of :class:`StudyStep`), in sample order.
 
     ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1. A
     bad argument raises :class:`~pyquadleg.ArgumentError` or
     :class:`~pyquadleg.ArgumentTypeError` naming it. Ctrl-C stops it
     (``KeyboardInterrupt``)."""
     if not return_samples:
-        result: Dict[str, Any] = monte_carlo_raw(samples, seed, normal=normal)
-        return result
+        return MonteCarlo.from_dict(monte_carlo_raw(samples, seed, normal=normal))
     run = monte_carlo_raw(samples, seed, normal=normal, with_samples=True)
-    return run["summary"], run["legs"], run["samples"]
+    metrics = [tuple(StudyStep(**step) for step in sample) for sample in run["samples"]]
+    return MonteCarlo.from_dict(run["summary"]), run["legs"], metrics
 
 
-def compare_controllers(leg: Optional[Leg] = None) -> Dict[str, Any]:
+def compare_controllers(leg: Optional[Leg] = None) -> ControllerComparison:
     """leg-sim's ``controllers``: every controller with each internal model on the full plant
-    of ``leg`` (the paper's by default), on the manoeuvres and a gait path, as the
-    ``controllers.json`` dict (RMS and peak tracking error in degrees). The measured cost
-    per tick is apart, in :func:`controller_costs`."""
-    comparison: Dict[str, Any] = controllers_raw(leg)["comparison"]
-    return comparison
+    of ``leg`` (the paper's by default), on the manoeuvres and a gait path, as a
+    :class:`ControllerComparison` (``controllers.json``: RMS and peak tracking error in
+    degrees). The measured cost per tick is apart, in :func:`controller_costs`."""
+    return ControllerComparison.from_dict(controllers_raw(leg)["comparison"])
 
 
-def controller_costs(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], Dict[str, Any], str]:
+def controller_costs(leg: Optional[Leg] = None) -> Tuple[ControllerComparison, Dict[str, Any], str]:
     """The comparison on ``leg`` (the paper's by default), each controller's measured cost
     per tick on this machine (``controllers_timing.json``) and the ``controllers.md`` table
     with both."""
     run = controllers_raw(leg)
-    return run["comparison"], run["timing"], run["markdown"]
+    return ControllerComparison.from_dict(run["comparison"]), run["timing"], run["markdown"]
 
 
 def force_study(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], str]:
