@@ -504,3 +504,20 @@ fn an_excessive_gravity_is_named_whichever_way_it_points() {
         "a3"
     );
 }
+
+/// A mass matrix out of range names the link whose inertia is the largest in total, not
+/// the one with the largest single moment: inertia1's 2·10⁷ kg m² in two moments against
+/// inertia2's 1.5·10⁷ in three.
+#[test]
+fn an_excessive_inertia_is_named_by_its_total() {
+    let name = out_of_range_name(with(|p| {
+        p.inertia1 = Vector3::new(1e7, 1e-9, 1e7);
+        p.inertia2 = Vector3::repeat(5e6);
+    }));
+    assert_eq!(name, "inertia1");
+    let name = out_of_range_name(with(|p| {
+        p.inertia1 = Vector3::repeat(5e6);
+        p.inertia3 = Vector3::new(1e-9, 1e7, 1e7);
+    }));
+    assert_eq!(name, "inertia3");
+}
