@@ -520,4 +520,18 @@ fn an_excessive_inertia_is_named_by_its_total() {
         p.inertia3 = Vector3::new(1e-9, 1e7, 1e7);
     }));
     assert_eq!(name, "inertia3");
+    // The point masses' terms, m2 r2² and m3 (a2 + r3)², against a heavy hip: a thigh of
+    // 10⁸ kg with its centre 6 cm out (3.6·10⁵ kg m²) does not outweigh 1.5·10⁷ kg m² of
+    // hip, a shank of 10⁹ kg reaching 16 cm (2.6·10⁷ kg m²) does.
+    let heavy_hip = |p: &mut LegParams<f64>| p.inertia1 = Vector3::repeat(5e6);
+    let name = out_of_range_name(with(|p| {
+        heavy_hip(p);
+        p.m2 = 1e8;
+    }));
+    assert_eq!(name, "inertia1");
+    let name = out_of_range_name(with(|p| {
+        heavy_hip(p);
+        p.m3 = 1e9;
+    }));
+    assert_eq!(name, "m3");
 }
