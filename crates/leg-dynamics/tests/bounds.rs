@@ -534,4 +534,16 @@ fn an_excessive_inertia_is_named_by_its_total() {
         p.m3 = 1e9;
     }));
     assert_eq!(name, "m3");
+    // Nor does a shank of 10⁸ kg (2.6·10⁶ kg m²), nor the thigh of 10⁸ kg against a lighter
+    // hip of 3·10⁶ kg m²: each term squares its lever arm.
+    let name = out_of_range_name(with(|p| {
+        heavy_hip(p);
+        p.m3 = 1e8;
+    }));
+    assert_eq!(name, "inertia1");
+    let name = out_of_range_name(with(|p| {
+        p.inertia1 = Vector3::repeat(1e6);
+        p.m2 = 1e8;
+    }));
+    assert_eq!(name, "inertia1");
 }
