@@ -239,8 +239,11 @@ fn largest<T: Real>(items: &[(&'static str, T)]) -> (&'static str, T) {
 /// mass times a squared length whichever factor is further from 1 (kg, m²).
 fn largest_inertia_term<T: Real>(p: &LegParams<T>) -> &'static str {
     let sum = |v: &nalgebra::Vector3<T>| v.x + v.y + v.z;
+    let square = |x: T| x * x;
+    // A point mass's term m l² is named by its mass or its lever arm, whichever is further
+    // from 1 kg at 1 m in the term.
     let mass_or_length = |m: (&'static str, T), l: (&'static str, T)| {
-        if m.1 >= l.1 * l.1 { m.0 } else { l.0 }
+        if m.1 >= square(l.1) { m.0 } else { l.0 }
     };
     let reach = p.a2 + p.r3;
     let terms = [
@@ -250,14 +253,14 @@ fn largest_inertia_term<T: Real>(p: &LegParams<T>) -> &'static str {
         ("armature", sum(&p.armature)),
         (
             mass_or_length(("m2", p.m2), ("r2", p.r2)),
-            p.m2 * p.r2 * p.r2,
+            p.m2 * square(p.r2),
         ),
         (
             mass_or_length(
                 ("m3", p.m3),
                 (if p.a2 >= p.r3 { "a2" } else { "r3" }, reach),
             ),
-            p.m3 * reach * reach,
+            p.m3 * square(reach),
         ),
     ];
     largest(&terms).0

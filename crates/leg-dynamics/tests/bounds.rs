@@ -494,6 +494,14 @@ fn an_excessive_gravity_is_named_whichever_way_it_points() {
         }));
         assert_eq!(name, "gravity", "{gravity}");
     }
+    // Gravity a thousand times the Earth's on a 100 kg hip 500 m above the thigh: the
+    // length is the furthest from the paper's scale (5·10³ against 10³ and 10²).
+    let name = out_of_range_name(with(|p| {
+        p.gravity = Vector3::new(0.0, 0.0, 9.81e3);
+        p.m1 = 100.0;
+        p.d1 = 500.0;
+    }));
+    assert_eq!(name, "d1");
     // A leg 10⁷ times the paper's mass names the heaviest link under a normal gravity.
     assert_eq!(out_of_range_name(with(|p| p.m2 = 9e7)), "m2");
     assert_eq!(
@@ -546,4 +554,11 @@ fn an_excessive_inertia_is_named_by_its_total() {
         p.m2 = 1e8;
     }));
     assert_eq!(name, "inertia1");
+    // A light thigh on a 3 km lever: the lever arm, not the 5 kg, is what is out of scale.
+    let name = out_of_range_name(with(|p| {
+        p.a2 = 3000.0;
+        p.r2 = 3000.0;
+        p.m2 = 5.0;
+    }));
+    assert_eq!(name, "r2");
 }
