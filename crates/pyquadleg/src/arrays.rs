@@ -308,6 +308,17 @@ pub fn array_out<'py>(
     per_row: usize,
     batch: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if !batch {
+        // One state: a small array numpy owns, copied from `values`; cheaper than handing
+        // numpy the Rust buffer (which needs an owner object beside the array).
+        let view = ArrayView2::from_shape((per_row / 3, 3), &values)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        return Ok(if per_row == 3 {
+            numpy::PyArray1::from_slice(py, &values).into_any()
+        } else {
+            numpy::PyArray2::from_array(py, &view).into_any()
+        });
+    }
     let n = values.len() / per_row;
     let shape: Vec<usize> = match (batch, per_row) {
         (true, 3) => vec![n, 3],

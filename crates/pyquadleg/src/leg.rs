@@ -77,6 +77,13 @@ impl Leg {
     where
         L: Fn(&[LaneRows]) -> [[f64; W]; LANES] + Send + Sync,
     {
+        // One state given as float64 (3,) arrays, finite: read by copy, without the views
+        // and borrows a batch needs (most of a single call's cost).
+        if out.is_none()
+            && let Some(row) = single_state(args)
+        {
+            return Ok((Some(f(&self.inner, &row[..args.len()]).to_vec()), false));
+        }
         let inputs = arrays(args)?;
         let Batch {
             rows: parsed,
@@ -163,6 +170,26 @@ impl Leg {
         }
         Ok((out.is_none().then_some(owned), batch))
     }
+}
+
+/// The arguments as one state, if each is a float64 numpy array of shape (3,) with finite
+/// values (the common single call); `None` sends them through the general reading of
+/// [`arrays`], which also gives the errors.
+fn single_state(args: &[(&str, &Bound<'_, PyAny>)]) -> Option<[Vector3<f64>; 4]> {
+    use numpy::{PyArray1, PyArrayMethods};
+    let mut row = [Vector3::zeros(); 4];
+    if args.len() > row.len() {
+        return None;
+    }
+    for (slot, (_, obj)) in row.iter_mut().zip(args) {
+        let values = obj.cast::<PyArray1<f64>>().ok()?.to_vec().ok()?;
+        let [x, y, z] = <[f64; 3]>::try_from(values).ok()?;
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+            return None;
+        }
+        *slot = Vector3::new(x, y, z);
+    }
+    Some(row)
 }
 
 /// The `out` argument, checked: a writable float64 array of the result's shape, `(N, 3)` or
