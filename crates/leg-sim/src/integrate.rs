@@ -75,6 +75,85 @@ pub struct Plant<'a> {
     pub ground: Option<Ground>,
 }
 
+/// A foot-force schedule that [`Plant::foot_force`] cannot take: what is wrong, where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum FootForceError {
+    /// Entry `index`'s time (s) is NaN or infinite.
+    NotFiniteTime {
+        /// The entry.
+        index: usize,
+        /// Its time.
+        value: f64,
+    },
+    /// Entry `index`'s time is not after the one before.
+    NotIncreasing {
+        /// The entry.
+        index: usize,
+        /// Its time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
+    /// Component `axis` of entry `index`'s force (N) is NaN or infinite.
+    NotFiniteForce {
+        /// The entry.
+        index: usize,
+        /// The component, 0 to 2 (x, y, z of H).
+        axis: usize,
+        /// Its value.
+        value: f64,
+    },
+}
+
+impl core::fmt::Display for FootForceError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            Self::NotFiniteTime { index, value } => {
+                write!(f, "entry {index}: the time must be finite (s), got {value}")
+            }
+            Self::NotIncreasing { index, t, previous } => write!(
+                f,
+                "entry {index}: the time {t} s must be after the one before, {previous} s"
+            ),
+            Self::NotFiniteForce { index, axis, value } => write!(
+                f,
+                "entry {index}: force[{axis}] must be finite (N), got {value}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for FootForceError {}
+
+/// Checks a schedule for [`Plant::foot_force`]: finite times, strictly increasing, and
+/// finite forces.
+///
+/// # Errors
+/// The first entry that is not, as a [`FootForceError`].
+pub fn check_foot_force(schedule: &[(f64, Vector3<f64>)]) -> Result<(), FootForceError> {
+    let mut previous: Option<f64> = None;
+    for (index, &(t, force)) in schedule.iter().enumerate() {
+        if !t.is_finite() {
+            return Err(FootForceError::NotFiniteTime { index, value: t });
+        }
+        if let Some(previous) = previous
+            && t <= previous
+        {
+            return Err(FootForceError::NotIncreasing { index, t, previous });
+        }
+        if let Some(axis) = force.iter().position(|x| !x.is_finite()) {
+            return Err(FootForceError::NotFiniteForce {
+                index,
+                axis,
+                value: force[axis],
+            });
+        }
+        previous = Some(t);
+    }
+    Ok(())
+}
+
 impl Plant<'_> {
     /// A plant with no foot force.
     pub fn unloaded(leg: &Leg<f64>, model: Model) -> Plant<'_> {

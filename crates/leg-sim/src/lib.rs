@@ -42,7 +42,7 @@ pub mod workspace;
 
 pub use control::{AnyController, ControllerKind};
 pub use ground::{Ground, GroundError, GroundParams};
-pub use integrate::{Integrator, Plant, State};
+pub use integrate::{FootForceError, Integrator, Plant, State, check_foot_force};
 pub use reference::{Reference, ReferenceError};
 pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};
 pub use simulate::{

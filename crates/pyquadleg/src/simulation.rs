@@ -181,6 +181,46 @@ impl ControlLaw<f64> for PythonLaw<'_> {
     }
 }
 
+/// The `foot_force` argument: `(times, forces)`, times (K,) in s and forces (K, 3) in N
+/// (in H), each force acting from its time on; checked by leg-sim.
+fn foot_force(value: &Bound<'_, PyAny>) -> PyResult<Vec<(f64, Vector3<f64>)>> {
+    let (times, forces): (Bound<'_, PyAny>, Bound<'_, PyAny>) = value.extract().map_err(|_| {
+        crate::errors::type_error(
+            "foot_force",
+            format!(
+                "must be a pair (times (K,), forces (K, 3)), got {}",
+                crate::args::described(value)
+            ),
+        )
+    })?;
+    let times = array("foot_force", &times)?;
+    let times = times.as_array();
+    let forces = array("foot_force", &forces)?;
+    let view = forces.as_array();
+    let k = times.len();
+    if times.ndim() != 1 || view.shape() != [k, 3] {
+        return Err(argument_error(
+            "foot_force",
+            format!(
+                "must be times of shape (K,) and forces of shape (K, 3), got {:?} and {:?}",
+                times.shape(),
+                view.shape()
+            ),
+        ));
+    }
+    let schedule: Vec<(f64, Vector3<f64>)> = (0..k)
+        .map(|i| {
+            (
+                times[i],
+                Vector3::new(view[[i, 0]], view[[i, 1]], view[[i, 2]]),
+            )
+        })
+        .collect();
+    leg_sim::check_foot_force(&schedule)
+        .map_err(|e| argument_error("foot_force", format!("is not valid: {e}")))?;
+    Ok(schedule)
+}
+
 /// The `ground` argument: a mapping of the ground's fields (`depth` required), validated.
 fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
     let params: GroundParams = crate::params::read_mapping("ground", value)?;
@@ -193,7 +233,7 @@ fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
 #[pyfunction]
 #[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd_des=None, qdd_des=None, qd0=None,
     model="full", controller, internal_model="full", rate=1000.0, substeps=10,
-    ground=None, integrator="rk4", progress=None))]
+    ground=None, integrator="rk4", progress=None, foot_force=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
     py: Python<'py>,
@@ -214,8 +254,13 @@ pub fn simulate_raw<'py>(
     ground: Option<&Bound<'py, PyAny>>,
     #[pyo3(from_py_with = crate::args::integrator)] integrator: &str,
     progress: Option<&Bound<'py, PyAny>>,
+    foot_force: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let ground = ground.map(self::ground).transpose()?;
+    let schedule = foot_force
+        .map(self::foot_force)
+        .transpose()?
+        .unwrap_or_default();
     let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
     let duration = float("duration", duration)?;
     let plant_model: Model = parse("model", model)?;
@@ -245,6 +290,7 @@ pub fn simulate_raw<'py>(
     }
     let plant = Plant {
         ground,
+        foot_force: &schedule,
         ..Plant::unloaded(leg, plant_model)
     };
     let python_law =

@@ -177,3 +177,35 @@ def test_the_integrators_agree_with_the_adaptive_reference():
 def test_bad_simulate_arguments_name_themselves(keywords, named):
     with pytest.raises((ValueError, TypeError), match=f"^{named}"):
         ql.simulate(LEG, START, ql.Reference.step(END), 0.1, KP, KD, **keywords)
+
+
+def test_a_foot_force_schedule_moves_the_equilibrium_as_the_statics_say():
+    """PD with gravity compensation holding q_d, and from 0.2 s a foot force F: the leg
+    settles where the PD torque balances the force's, Kp (q_d − q) + Kd·0 = −Jᵀ(q) F
+    (the leg's statics, u = G − Jᵀ F, with u = Kp e + G); before 0.2 s it holds q_d."""
+    kp, kd = np.array([30.0, 30.0, 10.0]), np.array([0.7, 0.7, 0.12])
+    force = np.array([2.0, -1.0, -6.0])
+    run = ql.simulate(LEG, START, START, 2.0, kp, kd, controller="pd_gravity",
+                      foot_force=([0.2], [force]))
+    before = run.t < 0.2
+    assert np.abs(run.q[before] - START).max() < 1e-12
+    q = run.q[-1]
+    assert np.abs(run.qd[-1]).max() < 1e-6
+    np.testing.assert_allclose(kp * (START - q), -LEG.jacobian(q).T @ force, atol=1e-6)
+    # The force is lifted again at 1 s: back on q_d by the end.
+    back = ql.simulate(LEG, START, START, 2.0, kp, kd, controller="pd_gravity",
+                       foot_force=([0.2, 1.0], [force, np.zeros(3)]))
+    assert np.abs(back.q[-1] - START).max() < 1e-5
+
+
+@pytest.mark.parametrize("schedule, text", [
+    (([0.2, 0.1], [[0, 0, 1], [0, 0, 2]]), "entry 1: the time 0.1 s must be after"),
+    (([np.nan], [[0, 0, 1]]), "entry 0: the time must be finite"),
+    (([0.1], [[0, np.inf, 1]]), r"entry 0: force\[1\] must be finite"),
+    (([0.1, 0.2], [[0, 0, 1]]), "shape"),
+    (([0.1], [0, 0, 1]), "shape"),
+    ([0.1, 0.2, 0.3], "pair"),
+])
+def test_a_bad_foot_force_schedule_names_the_entry(schedule, text):
+    with pytest.raises((ValueError, TypeError), match=f"^foot_force.*{text}"):
+        ql.simulate(LEG, START, START, 0.3, KP, KD, foot_force=schedule)

@@ -64,7 +64,7 @@ use self::schema::{
 pub use self::waypoints::{WAYPOINT_HEADER, WaypointsError, waypoints_from_csv};
 use crate::control::AnyController;
 use crate::ground::Ground;
-use crate::integrate::{Integrator, Plant, State};
+use crate::integrate::{FootForceError, Integrator, Plant, State, check_foot_force};
 use crate::reference::{Reference, ReferenceError};
 use crate::settle::MAX_SETTLE_DURATION;
 use crate::settle::settle;
@@ -404,22 +404,25 @@ fn initial_state(i: &InitialSection) -> Result<Option<State>, ScenarioError> {
 }
 
 fn foot_force(forces: &[ForceSection]) -> Result<Vec<(f64, Vector3<f64>)>, ScenarioError> {
-    let mut out: Vec<(f64, Vector3<f64>)> = Vec::new();
-    for (i, f) in forces.iter().enumerate() {
-        let key = format!("foot_force[{i}].t");
-        if !f.t.is_finite() {
-            return Err(ScenarioError::NotFinite { key, value: f.t });
-        }
-        if let Some(&(previous, _)) = out.last()
-            && f.t <= previous
-        {
-            return Err(ScenarioError::NotIncreasing {
-                key,
-                value: f.t,
-                previous,
-            });
-        }
-        out.push((f.t, finite(&format!("foot_force[{i}].force"), f.force)?));
-    }
-    Ok(out)
+    let schedule: Vec<(f64, Vector3<f64>)> = forces
+        .iter()
+        .map(|f| (f.t, Vector3::from(f.force)))
+        .collect();
+    // The plant's own check, its errors at their key paths.
+    check_foot_force(&schedule).map_err(|e| match e {
+        FootForceError::NotFiniteTime { index, value } => ScenarioError::NotFinite {
+            key: format!("foot_force[{index}].t"),
+            value,
+        },
+        FootForceError::NotIncreasing { index, t, previous } => ScenarioError::NotIncreasing {
+            key: format!("foot_force[{index}].t"),
+            value: t,
+            previous,
+        },
+        FootForceError::NotFiniteForce { index, axis, value } => ScenarioError::NotFinite {
+            key: format!("foot_force[{index}].force[{axis}]"),
+            value,
+        },
+    })?;
+    Ok(schedule)
 }

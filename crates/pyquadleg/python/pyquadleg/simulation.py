@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 import sys
-from typing import Any, Callable, Dict, Mapping, Optional, Union
+from typing import Any, Callable, Dict, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -96,6 +96,7 @@ def simulate(
     ground: Optional[Mapping[str, Any]] = None,
     integrator: str = "rk4",
     progress: Union[bool, Callable[[int, int], Any], None] = None,
+    foot_force: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
 ) -> SimulationResult:
     """Simulates ``leg`` from ``(q0, qd0)`` for ``duration`` s under ``controller``
     ("pd" | "pd_gravity" | "feedforward" | "computed_torque", or a Python callable) with
@@ -125,6 +126,11 @@ def simulate(
     bar on stderr, or a callable ``progress(done, total)`` (ticks), called about every
     20 ms and at the end.
 
+    ``foot_force``: a schedule of forces on the foot, ``(times, forces)`` with times (K,)
+    in s, strictly increasing, and forces (K, 3) in N in H, each acting from its time until
+    the next (none before the first), as a scenario file's ``[[foot_force]]``; the ground's
+    force, if there is one, adds to it.
+
     ``ground`` puts a plane under the foot (docs/model.md §22): a mapping with ``depth`` (m
     below the hip along the normal, required) and optionally ``normal`` (into the ground, in
     H; default (0, 0, 1)), ``stiffness`` (N/m, 1e5), ``damping`` (N s/m, 400), ``friction``
@@ -140,5 +146,5 @@ def simulate(
     run = simulate_raw(
         leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
         controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
-        ground=ground, integrator=integrator, progress=report)
+        ground=ground, integrator=integrator, progress=report, foot_force=foot_force)
     return SimulationResult(**run)
