@@ -106,6 +106,27 @@ impl StepOutput {
 pub struct Controller {
     law: Law,
     description: String,
+    /// `functools.partial` of the constructor and its arguments, for pickling and copying.
+    recipe: Py<PyAny>,
+}
+
+/// `functools.partial(constructor, *args, **kwargs)`.
+fn recipe<'py>(
+    py: Python<'py>,
+    constructor: Bound<'py, PyAny>,
+    args: Vec<Bound<'py, PyAny>>,
+    kwargs: &[(&str, Bound<'py, PyAny>)],
+) -> PyResult<Py<PyAny>> {
+    let partial = py.import("functools")?.getattr("partial")?;
+    let mut all = vec![constructor];
+    all.extend(args);
+    let named = pyo3::types::PyDict::new(py);
+    for (k, v) in kwargs {
+        named.set_item(k, v)?;
+    }
+    Ok(partial
+        .call(pyo3::types::PyTuple::new(py, all)?, Some(&named))?
+        .unbind())
 }
 
 #[pymethods]
@@ -119,6 +140,8 @@ impl Controller {
         kp: Option<&Bound<'_, PyAny>>,
         kd: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let py = leg.py();
+        let leg_object = leg.clone();
         let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
         let kind: ControllerKind = parse("kind", kind)?;
         let model: Model = parse("model", model)?;
@@ -130,8 +153,19 @@ impl Controller {
         let law = kind
             .build(leg, model, &gains)
             .map_err(|e| leg_error(&e, "kp"))?;
+        let recipe = recipe(
+            py,
+            py.get_type::<Self>().into_any(),
+            vec![leg_object, kind.name().into_pyobject(py)?.into_any()],
+            &[
+                ("model", model.name().into_pyobject(py)?.into_any()),
+                ("kp", gains.kp.into_pyobject(py)?.into_any()),
+                ("kd", gains.kd.into_pyobject(py)?.into_any()),
+            ],
+        )?;
         Ok(Self {
             law: Law::Joint(law),
+            recipe,
             description: format!(
                 "Controller(kind={:?}, model={:?}, kp={:?}, kd={:?})",
                 kind.to_string(),
@@ -160,6 +194,8 @@ impl Controller {
         foot_force: Option<&Bound<'_, PyAny>>,
         fallback_damping: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let py = leg.py();
+        let leg_object = leg.clone();
         let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
         let model: Model = parse("model", model)?;
         let feedforward = feedforward_kind(feedforward)?;
@@ -176,8 +212,30 @@ impl Controller {
             ImpedanceFeedforward::Gravity => "gravity",
             ImpedanceFeedforward::InverseDynamics => "inverse_dynamics",
         };
+        let recipe = recipe(
+            py,
+            py.get_type::<Self>().getattr("impedance")?,
+            vec![
+                leg_object,
+                <[f64; 3]>::from(stiffness).into_pyobject(py)?.into_any(),
+                <[f64; 3]>::from(damping).into_pyobject(py)?.into_any(),
+            ],
+            &[
+                ("model", model.name().into_pyobject(py)?.into_any()),
+                ("feedforward", name.into_pyobject(py)?.into_any()),
+                (
+                    "foot_force",
+                    <[f64; 3]>::from(foot_force).into_pyobject(py)?.into_any(),
+                ),
+                (
+                    "fallback_damping",
+                    <[f64; 3]>::from(fallback).into_pyobject(py)?.into_any(),
+                ),
+            ],
+        )?;
         Ok(Self {
             law: Law::Impedance(Impedance::new(leg, model, gains)),
+            recipe,
             description: format!(
                 "Controller.impedance(stiffness={:?}, damping={:?}, model={:?}, feedforward={name:?}, foot_force={:?})",
                 <[f64; 3]>::from(stiffness),
@@ -190,6 +248,17 @@ impl Controller {
 
     fn __repr__(&self) -> String {
         self.description.clone()
+    }
+
+    /// Pickling and copying: the constructor call that rebuilds this controller.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>) {
+        (
+            self.recipe.bind(py).clone(),
+            pyo3::types::PyTuple::empty(py),
+        )
     }
 
     /// One guarded step per row: the torques (N m) for the measured `q` (rad), `qd` (rad/s)

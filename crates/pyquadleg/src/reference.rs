@@ -123,6 +123,41 @@ impl Reference {
         ))
     }
 
+    /// Pickling and copying: the constructor that rebuilds this reference, and its
+    /// arguments.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let class = py.get_type::<Self>();
+        let v = |q: &Vector3<f64>| vector_row(*q).to_vec();
+        Ok(match &self.inner {
+            Core::Step { q } => (
+                class.getattr("step")?,
+                (v(q),).into_pyobject(py)?.into_any(),
+            ),
+            Core::MinimumJerk {
+                from,
+                to,
+                start,
+                duration,
+            } => (
+                class.getattr("minimum_jerk")?,
+                (v(from), v(to), *duration, *start)
+                    .into_pyobject(py)?
+                    .into_any(),
+            ),
+            Core::Waypoints { t, q } => (
+                class.getattr("waypoints")?,
+                (t.clone(), q.iter().map(v).collect::<Vec<_>>())
+                    .into_pyobject(py)?
+                    .into_any(),
+            ),
+            Core::Sampled { .. } => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "a sampled reference (made by simulate from arrays) cannot be pickled; pickle its arrays",
+                ));
+            }
+        })
+    }
+
     /// The kind: "step", "minimum_jerk", "waypoints" or "sampled".
     #[getter]
     fn kind(&self) -> &'static str {

@@ -132,3 +132,23 @@ def test_repr_says_what_it_is():
         "Controller(kind=\"pd_gravity\", model=\"simplified\"")
     assert "impedance" in repr(ql.Controller.impedance(LEG, [1.0] * 3, [1.0] * 3))
     assert "torque=" in repr(ql.Controller(LEG).torque(np.zeros(3), np.zeros(3), np.zeros(3)))
+
+
+def test_controllers_and_references_pickle_and_copy_to_the_same_law():
+    import copy
+    import pickle
+
+    q, qd, q_des, qd_des, qdd_des = states(5)
+    for c in (ql.Controller(LEG, "computed_torque", model="simplified", kp=[900.0] * 3, kd=[60.0] * 3),
+              ql.Controller(LEG, "pd"),
+              ql.Controller.impedance(LEG, [2000.0, 1000.0, 3000.0], [40.0] * 3, model="simplified",
+                                      feedforward="inverse_dynamics", foot_force=[1.0, 2.0, 3.0])):
+        for again in (pickle.loads(pickle.dumps(c)), copy.deepcopy(c), copy.copy(c)):
+            assert repr(again) == repr(c)
+            assert np.array_equal(again.torque(q, qd, q_des, qd_des, qdd_des).torque,
+                                  c.torque(q, qd, q_des, qd_des, qdd_des).torque)
+    for r in (ql.Reference.step([0.1, 0.2, 1.0]), ql.Reference.minimum_jerk([0, 0, 1], [1, 0.5, 1.2], 0.4, start=0.1),
+              ql.Reference.waypoints([0.0, 0.3, 0.5], [[0, 0, 1], [0.2, 0.1, 1.1], [0, 0, 1]])):
+        assert pickle.loads(pickle.dumps(r)) == r and copy.deepcopy(r) == r
+        t = np.linspace(0, 0.6, 13)
+        assert all(np.array_equal(a, b) for a, b in zip(pickle.loads(pickle.dumps(r)).at(t), r.at(t)))
