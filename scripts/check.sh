@@ -26,6 +26,11 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 step "cargo test"
 cargo test --workspace
 
+step "mutation testing of what the last commit changed in the crates (at most 40 mutants a crate)"
+if git rev-parse -q --verify HEAD~1 >/dev/null; then
+    MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 40
+fi
+
 step "examples: a firmware-style control loop, a custom leg from a scenario file"
 cargo run --quiet -p leg-dynamics --example control_loop
 cargo run --quiet -p leg-sim --example custom_leg

@@ -5,6 +5,7 @@
 #   scripts/mutants.sh                      every mutant of both crates (hours on two cores)
 #   scripts/mutants.sh --in-diff BASE       only the lines changed since the revision BASE
 #   scripts/mutants.sh --crate leg-sim ...  one crate only (leg-dynamics or leg-sim)
+#   scripts/mutants.sh --in-diff HEAD~1 --max 40   skip (exit 0) a crate with more mutants
 #
 # Anything after `--` goes to cargo-mutants (e.g. `-- --file crates/leg-dynamics/src/leg.rs`).
 # leg-dynamics' mutants run its own tests and the Pinocchio comparison (quadleg-tests);
@@ -18,19 +19,17 @@ cd "$(dirname "$0")/.."
 version=27.1.0
 crates=(leg-dynamics leg-sim)
 base=""
+max=""
 extra=()
 while [ $# -gt 0 ]; do
     case "$1" in
         --in-diff) base="$2"; shift 2 ;;
         --crate) crates=("$2"); shift 2 ;;
+        --max) max="$2"; shift 2 ;;
         --) shift; extra=("$@"); break ;;
-        *) echo "usage: $0 [--in-diff BASE] [--crate leg-dynamics|leg-sim] [-- cargo-mutants args]" >&2; exit 64 ;;
+        *) echo "usage: $0 [--in-diff BASE] [--crate leg-dynamics|leg-sim] [--max N] [-- cargo-mutants args]" >&2; exit 64 ;;
     esac
 done
-
-if ! cargo mutants --version 2>/dev/null | grep -qF "$version"; then
-    cargo install --locked "cargo-mutants@$version"
-fi
 
 out="target/mutants"
 mkdir -p "$out"
@@ -45,6 +44,10 @@ if [ -n "$base" ]; then
     diff_args=(--in-diff "$diff_file")
 fi
 
+if ! cargo mutants --version 2>/dev/null | grep -qF "$version"; then
+    cargo install --locked "cargo-mutants@$version"
+fi
+
 status=0
 summary=()
 for crate in "${crates[@]}"; do
@@ -53,6 +56,14 @@ for crate in "${crates[@]}"; do
         leg-sim) tests=(--test-package leg-sim) ;;
         *) echo "unknown crate $crate" >&2; exit 64 ;;
     esac
+    if [ -n "$max" ]; then
+        listed=$(cargo mutants --list --package "$crate" ${diff_args[@]+"${diff_args[@]}"} \
+            ${extra[@]+"${extra[@]}"} 2>/dev/null | grep -c . || true)
+        if [ "$listed" -gt "$max" ]; then
+            summary+=("$crate: $listed mutants, more than --max $max: not run here (run this script by hand)")
+            continue
+        fi
+    fi
     rm -rf "$out/$crate"
     start=$(date +%s)
     cargo mutants --package "$crate" "${tests[@]}" --jobs "${MUTANTS_JOBS:-1}" \
