@@ -26,9 +26,11 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 step "cargo test"
 cargo test --workspace
 
-step "mutation testing of what the last commit changed in the crates (at most 40 mutants a crate)"
+step "mutation testing of what the last commit changed in leg-dynamics (at most 40 mutants)"
+# leg-dynamics' tests take 20 s a mutant; leg-sim's one to two minutes, too long for every
+# commit: its runs are by hand (scripts/mutants.sh --crate leg-sim).
 if git rev-parse -q --verify HEAD~1 >/dev/null; then
-    MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 40
+    MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 40 --crate leg-dynamics
 fi
 
 step "examples: a firmware-style control loop, a custom leg from a scenario file"

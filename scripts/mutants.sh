@@ -12,7 +12,8 @@
 # leg-sim's run leg-sim's. Equivalent mutants are excluded in .cargo/mutants.toml, each with
 # its reason. Results go to target/mutants/<crate>/mutants.out; the score printed is caught
 # over the mutants that built (caught + missed + timeouts). Exits non-zero if any was missed
-# or timed out. MUTANTS_JOBS (default 1) and MUTANTS_TIMEOUT (s, default 120) tune the run.
+# or timed out. MUTANTS_JOBS (default 1) and MUTANTS_TIMEOUT (s; default 120 for leg-dynamics,
+# 600 for leg-sim, whose tests alone take one to two minutes) tune the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,8 +53,8 @@ status=0
 summary=()
 for crate in "${crates[@]}"; do
     case "$crate" in
-        leg-dynamics) tests=(--test-package leg-dynamics --test-package quadleg-tests) ;;
-        leg-sim) tests=(--test-package leg-sim) ;;
+        leg-dynamics) tests=(--test-package leg-dynamics --test-package quadleg-tests); timeout=120 ;;
+        leg-sim) tests=(--test-package leg-sim); timeout=600 ;;
         *) echo "unknown crate $crate" >&2; exit 64 ;;
     esac
     if [ -n "$max" ]; then
@@ -67,7 +68,7 @@ for crate in "${crates[@]}"; do
     rm -rf "$out/$crate"
     start=$(date +%s)
     cargo mutants --package "$crate" "${tests[@]}" --jobs "${MUTANTS_JOBS:-1}" \
-        --timeout "${MUTANTS_TIMEOUT:-120}" --output "$out/$crate" \
+        --timeout "${MUTANTS_TIMEOUT:-$timeout}" --output "$out/$crate" \
         ${diff_args[@]+"${diff_args[@]}"} ${extra[@]+"${extra[@]}"} || status=$?
     count() { if [ -f "$out/$crate/mutants.out/$1.txt" ]; then grep -c . "$out/$crate/mutants.out/$1.txt" || true; else echo 0; fi; }
     caught=$(count caught) missed=$(count missed) timeouts=$(count timeout) unviable=$(count unviable)
