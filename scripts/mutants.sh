@@ -57,10 +57,14 @@ for crate in "${crates[@]}"; do
         leg-sim) tests=(--test-package leg-sim); timeout=600 ;;
         *) echo "unknown crate $crate" >&2; exit 64 ;;
     esac
-    if [ -n "$max" ]; then
+    if [ -n "$max" ] || [ -n "$base" ]; then
         listed=$(cargo mutants --list --package "$crate" ${diff_args[@]+"${diff_args[@]}"} \
             ${extra[@]+"${extra[@]}"} 2>/dev/null | grep -c . || true)
-        if [ "$listed" -gt "$max" ]; then
+        if [ "$listed" -eq 0 ]; then
+            summary+=("$crate: no mutants in the changed lines")
+            continue
+        fi
+        if [ -n "$max" ] && [ "$listed" -gt "$max" ]; then
             summary+=("$crate: $listed mutants, more than --max $max: not run here (run this script by hand)")
             continue
         fi

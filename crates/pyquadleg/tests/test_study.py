@@ -285,3 +285,17 @@ def test_study_results_are_typed_and_read_as_their_documents():
         assert study.to_dataframe().shape == (6, 2 + 6 * 3)
         assert comparison.to_dataframe().shape == (len(comparison.results), 5)
         assert len(mc.to_dataframe()) > 6
+
+
+def test_monte_carlo_samples_come_as_arrays():
+    summary, legs, metrics = ql.monte_carlo(5, seed=9, return_samples=True)
+    arrays = ql.monte_carlo_arrays(legs, metrics)
+    assert arrays["params.m2"].shape == (5,) and arrays["params.inertia2"].shape == (5, 3)
+    assert arrays["steady_state_diff_deg"].shape == (5, 6, 3)
+    assert [leg.a3 for leg in legs] == list(arrays["params.a3"])
+    assert arrays["max_abs_diff_deg"][3, 2, 1] == metrics[3][2].max_abs_diff_deg[1]
+    # A joint a step does not move has no lag: NaN in the array, None in the step.
+    assert np.isnan(arrays["lag_ms"][0, 0, 1]) and metrics[0][0].lag_ms[1] is None
+    # The summary's mean is the arrays' mean.
+    mean = summary.steps[4].steady_state_diff_deg[2].mean
+    assert mean == pytest.approx(arrays["steady_state_diff_deg"][:, 4, 2].mean(), rel=1e-12)

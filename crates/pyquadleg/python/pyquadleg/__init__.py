@@ -26,7 +26,7 @@ from ._pyquadleg import (ControlOutput, Controller, ForceDistribution, ForcePoly
 from .simulation import SimulationResult, simulate
 from .study import (ControllerComparison, ControllerResult, MonteCarlo, MonteCarloStep, PaperStudy, Spread, StepRun,
                     StudyStep, compare_controllers, controller_costs, force_study, forward_dynamics_timing,
-                    monte_carlo, paper_study, paper_study_runs)
+                    monte_carlo, monte_carlo_arrays, paper_study, paper_study_runs)
 from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table1_requirements
 
 __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput", "Controller", "ControllerComparison",
@@ -34,7 +34,7 @@ __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput",
            "PaperStudy", "Quadruped", "Spread", "StudyStep",
            "QuadrupedParams", "Reference", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
            "Workspace", "compare_controllers", "controller_costs", "force_polytope", "force_study", "forward_dynamics_timing",
-           "monte_carlo", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",
+           "monte_carlo", "monte_carlo_arrays", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",
            "to_mjcf", "to_urdf"]
 
 

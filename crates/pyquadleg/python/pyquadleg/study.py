@@ -262,7 +262,8 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False,
 
     With ``return_samples``, returns ``(summary, legs, metrics)``: the summary, the
     :class:`~pyquadleg.LegParams` drawn, and each sample's metrics of the six steps (tuples
-    of :class:`StudyStep`), in sample order.
+    of :class:`StudyStep`), in sample order; :func:`monte_carlo_arrays` turns the last two
+    into numpy arrays.
 
     ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1. A
     bad argument raises :class:`~pyquadleg.ArgumentError` or
@@ -273,6 +274,21 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False,
     run = monte_carlo_raw(samples, seed, normal=normal, with_samples=True)
     metrics = [tuple(StudyStep(**step) for step in sample) for sample in run["samples"]]
     return MonteCarlo.from_dict(run["summary"]), run["legs"], metrics
+
+
+def monte_carlo_arrays(legs: List[Any], metrics: List[Tuple[StudyStep, ...]]) -> Dict[str, _Array]:
+    """The samples of :func:`monte_carlo` (``return_samples=True``) as numpy arrays, one row
+    per sample: each LegParams field as ``"params.<field>"`` ((N,) or (N, 3), SI units), and
+    each metric of the six steps as (N, 6, 3) (degrees, milliseconds; NaN for a lag of a
+    joint the step does not move)."""
+    out: Dict[str, _Array] = {}
+    if legs:
+        for name in legs[0].to_dict():
+            out[f"params.{name}"] = np.array([getattr(leg, name) for leg in legs], dtype=float)
+    for name in ("steady_state_diff_deg", "predicted_steady_state_diff_deg", "max_abs_diff_deg", "lag_ms"):
+        out[name] = np.array([[[np.nan if v is None else v for v in getattr(step, name)] for step in sample]
+                              for sample in metrics], dtype=float).reshape(len(metrics), -1, 3)
+    return out
 
 
 def compare_controllers(leg: Optional[Leg] = None) -> ControllerComparison:
