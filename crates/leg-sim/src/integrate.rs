@@ -52,6 +52,27 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// The integrators' names, as scenario files and Python's `simulate` write them.
+    pub const NAMES: [&'static str; 3] = ["rk4", "semi_implicit_euler", "dormand_prince"];
+
+    /// Dormand–Prince's tolerances (relative, absolute) where none are given.
+    pub const DORMAND_PRINCE_TOLERANCES: (f64, f64) = (1e-10, 1e-12);
+
+    /// The integrator named `name` (one of [`Integrator::NAMES`]): a fixed-step one with
+    /// `substeps` per period, or Dormand–Prince with [`Integrator::DORMAND_PRINCE_TOLERANCES`];
+    /// `None` for another name.
+    pub fn named(name: &str, substeps: u32) -> Option<Self> {
+        let (rtol, atol) = Self::DORMAND_PRINCE_TOLERANCES;
+        match name {
+            "rk4" => Some(Self::Rk4 { substeps }),
+            "semi_implicit_euler" => Some(Self::SemiImplicitEuler { substeps }),
+            "dormand_prince" => Some(Self::DormandPrince { rtol, atol }),
+            _ => None,
+        }
+    }
+}
+
 impl Default for Integrator {
     /// RK4 with 10 substeps.
     fn default() -> Self {

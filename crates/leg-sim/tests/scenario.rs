@@ -65,6 +65,43 @@ fn minimal_scenario_uses_the_defaults() {
     assert_eq!(s.run().unwrap().t.len(), 51);
 }
 
+/// Each integrator's name, in a scenario file and through `Integrator::named` (Python's
+/// reading of it), is the same integrator with the same defaults: 10 substeps, tolerances
+/// 1e-10 and 1e-12 for Dormand–Prince; an unknown name is none.
+#[test]
+fn integrator_names_give_the_same_integrator_in_a_file_and_by_name() {
+    use leg_sim::Integrator;
+    for name in Integrator::NAMES {
+        let s = parse(&format!(
+            "{MINIMAL}
+[loop]
+integrator = \"{name}\"\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            Some(s.config.integrator),
+            Integrator::named(name, 10),
+            "{name}"
+        );
+    }
+    assert_eq!(
+        Integrator::named("dormand_prince", 3),
+        Some(Integrator::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12
+        })
+    );
+    assert_eq!(
+        Integrator::named("semi_implicit_euler", 3),
+        Some(Integrator::SemiImplicitEuler { substeps: 3 })
+    );
+    assert_eq!(
+        Integrator::named("rk4", 7),
+        Some(Integrator::Rk4 { substeps: 7 })
+    );
+    assert_eq!(Integrator::named("euler", 3), None);
+}
+
 #[test]
 fn unknown_key_is_named_with_its_line() {
     let err =

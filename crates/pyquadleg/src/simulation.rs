@@ -107,24 +107,15 @@ fn reference(
     .map_err(|e| argument_error("q_des", format!("is not a valid reference: {e}")))
 }
 
-/// The `integrator` argument: "rk4" or "semi_implicit_euler" with `substeps` per period, or
-/// "dormand_prince" (adaptive, leg-sim's default tolerances of a scenario file).
+/// The `integrator` argument: one of leg-sim's [`Integrator::NAMES`], with `substeps` per
+/// period for the fixed-step ones.
 fn integrator(name: &str, substeps: u32) -> PyResult<Integrator> {
-    Ok(match name {
-        "rk4" => Integrator::Rk4 { substeps },
-        "semi_implicit_euler" => Integrator::SemiImplicitEuler { substeps },
-        "dormand_prince" => Integrator::DormandPrince {
-            rtol: 1e-10,
-            atol: 1e-12,
-        },
-        _ => {
-            return Err(argument_error(
-                "integrator",
-                format!(
-                    "is not valid (\"rk4\", \"semi_implicit_euler\" or \"dormand_prince\"), got {name:?}"
-                ),
-            ));
-        }
+    Integrator::named(name, substeps).ok_or_else(|| {
+        let [a, b, c] = Integrator::NAMES;
+        argument_error(
+            "integrator",
+            format!("is not valid ({a:?}, {b:?} or {c:?}), got {name:?}"),
+        )
     })
 }
 

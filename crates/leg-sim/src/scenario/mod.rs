@@ -302,12 +302,13 @@ fn loop_config(l: &LoopSection) -> Result<LoopConfig, ScenarioError> {
         )?,
     }
     let substeps = l.substeps.unwrap_or(10);
+    let (rtol, atol) = Integrator::DORMAND_PRINCE_TOLERANCES;
     let integrator = match l.integrator {
         IntegratorName::Rk4 => Integrator::Rk4 { substeps },
         IntegratorName::SemiImplicitEuler => Integrator::SemiImplicitEuler { substeps },
         IntegratorName::DormandPrince => Integrator::DormandPrince {
-            rtol: l.rtol.unwrap_or(1e-10),
-            atol: l.atol.unwrap_or(1e-12),
+            rtol: l.rtol.unwrap_or(rtol),
+            atol: l.atol.unwrap_or(atol),
         },
     };
     LoopConfig::new(l.rate_hz.unwrap_or(1000.0), integrator).map_err(ScenarioError::in_loop)
@@ -349,23 +350,28 @@ fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioErr
                 "reference.to_deg",
                 require(r.to_deg, "reference.to_deg", needed_by)?,
             )?;
-            // The angles are checked by `angles`; the times by the reference.
+            // The angles are checked by `angles`; the times by the reference, whose errors
+            // are named here by their keys.
             Reference::minimum_jerk_move(from, to, r.start.unwrap_or(0.0), duration).map_err(
                 |e| match e {
                     ReferenceError::Duration { value } => ScenarioError::NotPositive {
                         key: "reference.duration".into(),
                         value,
                     },
+                    ReferenceError::NotFiniteAngle {
+                        what, joint, value, ..
+                    } => ScenarioError::NotFinite {
+                        key: format!("reference.{what}_deg[{joint}]"),
+                        value,
+                    },
                     ReferenceError::NotFiniteTime { value, .. } => ScenarioError::NotFinite {
                         key: "reference.start".into(),
                         value,
                     },
-                    other => ScenarioError::NotFinite {
+                    // The waypoints' errors, which a move does not have.
+                    _ => ScenarioError::NotFinite {
                         key: "reference".into(),
-                        value: match other {
-                            ReferenceError::NotFiniteAngle { value, .. } => value,
-                            _ => f64::NAN,
-                        },
+                        value: f64::NAN,
                     },
                 },
             )?
