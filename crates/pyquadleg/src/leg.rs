@@ -94,18 +94,17 @@ impl Leg {
         for (name, r) in parsed.iter().filter(|(_, r)| !r.batch) {
             r.check_finite(name, 0..1)?;
         }
-        let mut owned = Vec::new();
-        let mut borrowed = None;
-        let sink: &mut [f64] = match out {
-            Some(obj) => borrowed
-                .insert(writable_out(obj, n, W, batch)?)
-                .as_slice_mut()
-                .map_err(|e| argument_error("out", format_args!("must be C-contiguous: {e}")))?,
-            None => {
-                owned = reserve(batch_argument, n, W)?;
-                owned.resize(n * W, 0.0);
-                &mut owned
-            }
+        // The result: the caller's `out`, or a buffer reserved now and filled chunk by
+        // chunk (so that its pages are touched between polls for Ctrl-C, not all before).
+        let mut borrowed = out.map(|obj| writable_out(obj, n, W, batch)).transpose()?;
+        let mut into = borrowed
+            .as_mut()
+            .map(|b| b.as_slice_mut())
+            .transpose()
+            .map_err(|e| argument_error("out", format_args!("must be C-contiguous: {e}")))?;
+        let mut owned = match out {
+            Some(_) => Vec::new(),
+            None => reserve(batch_argument, n, W)?,
         };
         let leg = &self.inner;
         let lanes = lanes.filter(|_| n >= LANES);
@@ -144,7 +143,13 @@ impl Leg {
         };
         for start in (0..n).step_by(CHUNK_ROWS) {
             let rows = start..n.min(start + CHUNK_ROWS);
-            let chunk = &mut sink[start * W..rows.end * W];
+            let chunk = match into.as_deref_mut() {
+                Some(into) => &mut into[start * W..rows.end * W],
+                None => {
+                    owned.resize(rows.end * W, 0.0);
+                    &mut owned[start * W..]
+                }
+            };
             let clean = if n >= PARALLEL_ROWS {
                 py.detach(|| {
                     use rayon::prelude::*;
