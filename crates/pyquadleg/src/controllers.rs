@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 
 use crate::args::{instance, text};
-use crate::arrays::{self, Batch, array_out, arrays, reserve, vector};
+use crate::arrays::{self, Batch, Rows, array_out, arrays, reserve, vector};
 use crate::errors::{argument_error, leg_error, parse};
 use crate::leg::Leg;
 
@@ -276,19 +276,19 @@ impl Controller {
         qd_des: Option<&Bound<'py, PyAny>>,
         qdd_des: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<StepOutput> {
-        let mut given = vec![("q", q), ("qd", qd), ("q_des", q_des)];
-        given.extend(qd_des.map(|v| ("qd_des", v)));
-        given.extend(qdd_des.map(|v| ("qdd_des", v)));
-        steps(py, &given, |row, i| {
-            let zero = Vector3::zeros();
-            let state = JointState {
-                q: row("q", i).unwrap_or(zero),
-                qd: row("qd", i).unwrap_or(zero),
-            };
+        let given = [
+            ("q", Some(q)),
+            ("qd", Some(qd)),
+            ("q_des", Some(q_des)),
+            ("qd_des", qd_des),
+            ("qdd_des", qdd_des),
+        ];
+        steps(py, &given, |v| {
+            let state = JointState { q: v[0], qd: v[1] };
             let reference = JointReference {
-                q: row("q_des", i).unwrap_or(zero),
-                qd: row("qd_des", i).unwrap_or(zero),
-                qdd: row("qdd_des", i).unwrap_or(zero),
+                q: v[2],
+                qd: v[3],
+                qdd: v[4],
             };
             self.law.step(&state, &reference)
         })
@@ -318,48 +318,62 @@ impl Controller {
                 ),
             ));
         };
-        let mut given = vec![("q", q), ("qd", qd), ("foot_position", foot_position)];
-        given.extend(foot_velocity.map(|v| ("foot_velocity", v)));
-        steps(py, &given, |row, i| {
-            let zero = Vector3::zeros();
-            let state = JointState {
-                q: row("q", i).unwrap_or(zero),
-                qd: row("qd", i).unwrap_or(zero),
-            };
+        let given = [
+            ("q", Some(q)),
+            ("qd", Some(qd)),
+            ("foot_position", Some(foot_position)),
+            ("foot_velocity", foot_velocity),
+        ];
+        steps(py, &given, |v| {
+            let state = JointState { q: v[0], qd: v[1] };
             let foot = FootReference {
-                position: row("foot_position", i).unwrap_or(zero),
-                velocity: row("foot_velocity", i).unwrap_or(zero),
+                position: v[2],
+                velocity: v[3],
             };
             impedance.torque_toward_foot(&state, &foot)
         })
     }
 }
 
-/// The rows of the named arguments `given` ((3,) or (N, 3) each, not checked for finite
-/// values: a NaN is the guard's to answer), stepped by `step(row, i)` (where `row(name, i)`
-/// is argument `name`'s row `i`, or `None` if it was not given) with the GIL released from
-/// [`DETACHED_ROWS`] rows on, as a [`StepOutput`].
+/// The rows of the named arguments `given` ((3,) or (N, 3) each, `None` for one not given,
+/// which is zero in every row; not checked for finite values: a NaN is the guard's to
+/// answer), stepped by `step(values)` (row `i` of each argument, in the order given) with
+/// the GIL released from [`DETACHED_ROWS`] rows on, as a [`StepOutput`].
 fn steps<'py>(
     py: Python<'py>,
-    given: &[(&str, &Bound<'py, PyAny>)],
-    step: impl Fn(&dyn Fn(&str, usize) -> Option<Vector3<f64>>, usize) -> ControlOutput<f64> + Sync,
+    given: &[(&str, Option<&Bound<'py, PyAny>>)],
+    step: impl Fn(&[Vector3<f64>]) -> ControlOutput<f64> + Sync,
 ) -> PyResult<StepOutput> {
-    let inputs = arrays(given)?;
+    let present: Vec<(&str, &Bound<'py, PyAny>)> = given
+        .iter()
+        .filter_map(|(name, v)| v.map(|v| (*name, v)))
+        .collect();
+    let inputs = arrays(&present)?;
     let Batch {
         rows,
         n,
         batch,
         batch_argument,
     } = arrays::batch(&inputs)?;
-    let row = |name: &str, i: usize| rows.iter().find(|(n, _)| *n == name).map(|(_, r)| r.get(i));
+    // Each argument's rows found once, in the order given (None: not given).
+    let slots: Vec<Option<&Rows<'_>>> = given
+        .iter()
+        .map(|(name, _)| rows.iter().find(|(n, _)| n == name).map(|(_, r)| r))
+        .collect();
     let mut torque = reserve(batch_argument, n, 3)?;
     let mut flags: Vec<(Option<Fault>, bool, bool)> = Vec::new();
     flags
         .try_reserve_exact(n)
         .map_err(|_| crate::errors::memory_error(batch_argument, "is too large a batch"))?;
     let run = |torque: &mut Vec<f64>, flags: &mut Vec<(Option<Fault>, bool, bool)>| {
+        let mut values = [Vector3::zeros(); 5];
         for i in 0..n {
-            let out = step(&row, i);
+            for (v, slot) in values.iter_mut().zip(&slots) {
+                if let Some(r) = slot {
+                    *v = r.get(i);
+                }
+            }
+            let out = step(&values[..slots.len()]);
             torque.extend(out.torque.iter());
             flags.push((out.fault, out.saturated, out.reference_clamped));
         }
