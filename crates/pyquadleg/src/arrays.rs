@@ -273,8 +273,22 @@ pub fn batch<'n, 'a>(arrays: &'a [(&'n str, Array<'_>)]) -> PyResult<Batch<'n, '
 
 /// A `(3,)` argument: one finite vector.
 pub fn vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
+    read_vector(name, obj, true)
+}
+
+/// A `(3,)` argument whose values may be NaN or infinite (a law's torque, which the guard
+/// answers).
+pub fn any_vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
+    read_vector(name, obj, false)
+}
+
+fn read_vector(name: &str, obj: &Bound<'_, PyAny>, finite: bool) -> PyResult<Vector3<f64>> {
     let array = array(name, obj)?;
-    let rows = Rows::from_array(name, &array)?;
+    let rows = if finite {
+        Rows::from_array(name, &array)?
+    } else {
+        Rows::shaped(name, &array)?
+    };
     if rows.batch {
         return Err(argument_error(name, "must have shape (3,)"));
     }
@@ -311,20 +325,18 @@ pub fn array_out<'py>(
     if !batch {
         // One state: a small array numpy owns, copied from `values`; cheaper than handing
         // numpy the Rust buffer (which needs an owner object beside the array).
-        let view = ArrayView2::from_shape((per_row / 3, 3), &values)
+        if per_row == 3 {
+            return Ok(numpy::PyArray1::from_slice(py, &values).into_any());
+        }
+        let view = ArrayView2::from_shape((3, 3), &values)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        return Ok(if per_row == 3 {
-            numpy::PyArray1::from_slice(py, &values).into_any()
-        } else {
-            numpy::PyArray2::from_array(py, &view).into_any()
-        });
+        return Ok(numpy::PyArray2::from_array(py, &view).into_any());
     }
     let n = values.len() / per_row;
-    let shape: Vec<usize> = match (batch, per_row) {
-        (true, 3) => vec![n, 3],
-        (true, _) => vec![n, 3, 3],
-        (false, 3) => vec![3],
-        (false, _) => vec![3, 3],
+    let shape: Vec<usize> = if per_row == 3 {
+        vec![n, 3]
+    } else {
+        vec![n, 3, 3]
     };
     let array = ArrayD::from_shape_vec(IxDyn(&shape), values)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;

@@ -3,6 +3,7 @@
 
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, KneeBend, LegError, LegId};
+use leg_sim::forces::Load;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -11,7 +12,6 @@ use crate::arrays::{Rows, array, array_out, vector, vector_row};
 use crate::errors::{argument_error, argument_error_text, params_error, value_error};
 use crate::leg::Leg;
 use crate::params::LegParams;
-use leg_sim::forces::Load;
 
 /// `knee`: a string; its value is read by [`knee_bend`].
 pub fn knee<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
@@ -420,8 +420,8 @@ impl Quadruped {
     /// The ground forces (N, W) that hold the robot with its body at the pose and its feet
     /// at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
     /// feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
-    /// mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every foot's torque limits, normal
-    /// force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
+    /// mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every
+    /// foot's torque limits, normal force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
     /// cone) or "pyramid" (the inscribed pyramid of `faces` faces). Angles from stance
     /// inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
     /// raises an ArgumentError naming `feet`, the leg and the joint.

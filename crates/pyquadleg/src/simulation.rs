@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use crate::args::{float, instance};
-use crate::arrays::{Rows, array, row_count, rows_out, vector, vector_row};
+use crate::arrays::{Rows, any_vector, array, row_count, rows_out, vector, vector_row};
 use crate::errors::{argument_error, argument_error_text, leg_error, memory_error, parse};
 use crate::leg::Leg;
 
@@ -149,13 +149,7 @@ impl PythonLaw<'_> {
             v(reference.qdd),
         ))?;
         // Shape checked, values not: a non-finite torque is the guard's to answer.
-        let name = "controller's return";
-        let array = array(name, &out)?;
-        let rows = Rows::shaped(name, &array)?;
-        if rows.batch {
-            return Err(argument_error(name, "must have shape (3,)"));
-        }
-        Ok(rows.get(0))
+        any_vector("controller's return", &out)
     }
 }
 
