@@ -221,7 +221,10 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
     /// (`docs/model.md` §11). Lane `i` is, bit for bit,
     /// `legs[i].forward_dynamics(&q_i, &qd_i, &tau_i, None, models[i])`
     /// ([`Leg::forward_dynamics`]).
-    #[inline]
+    ///
+    /// Always inlined, so that a caller compiled for wider registers (AVX2, chosen at run
+    /// time) compiles the whole kernel for them.
+    #[inline(always)]
     pub fn forward_dynamics(
         &self,
         q: &Vector3<Lanes<T, N>>,

@@ -108,38 +108,8 @@ impl Leg {
         };
         let leg = &self.inner;
         let lanes = lanes.filter(|_| n >= LANES);
-        // Rows `first..` of the block into `out` (W values a row); false if a value read
-        // was not finite (the block's results are then not used).
-        let block = |first: usize, out: &mut [f64]| -> bool {
-            let count = out.len() / W;
-            if parsed
-                .iter()
-                .any(|(_, r)| r.first_non_finite(first..first + count).is_some())
-            {
-                return false;
-            }
-            let mut done = 0;
-            if let Some(lanes) = &lanes {
-                let mut rows = [[Vector3::zeros(); LANES]; 4];
-                while done + LANES <= count {
-                    for (slot, (_, r)) in rows.iter_mut().zip(&parsed) {
-                        *slot = core::array::from_fn(|k| r.get(first + done + k));
-                    }
-                    let values = lanes(&rows[..parsed.len()]);
-                    for (k, v) in values.iter().enumerate() {
-                        out[(done + k) * W..(done + k + 1) * W].copy_from_slice(v);
-                    }
-                    done += LANES;
-                }
-            }
-            let mut row = [Vector3::zeros(); 4];
-            for i in done..count {
-                for (slot, (_, r)) in row.iter_mut().zip(&parsed) {
-                    *slot = r.get(first + i);
-                }
-                out[i * W..(i + 1) * W].copy_from_slice(&f(leg, &row[..parsed.len()]));
-            }
-            true
+        let block = |first: usize, out: &mut [f64]| {
+            evaluate_block(&parsed, leg, &f, lanes.as_ref(), first, out)
         };
         for start in (0..n).step_by(CHUNK_ROWS) {
             let rows = start..n.min(start + CHUNK_ROWS);
@@ -175,6 +145,64 @@ impl Leg {
         }
         Ok((out.is_none().then_some(owned), batch))
     }
+}
+
+/// Rows `first..` of a batch's block into `out` (`W` values a row): `lanes` on each
+/// [`LANES`] rows where given, `f` on the rest; false if a value read was not finite (the
+/// block's results are then not used).
+///
+/// Compiled also for AVX2 and chosen at run time by the CPU, with the kernels inlined: the
+/// lanes then hold four `f64` a register instead of SSE2's two. The same operations in the
+/// same order (no fused multiply-add), so bit for bit the baseline's results.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+fn evaluate_block<const W: usize, F, L>(
+    parsed: &[(&str, Rows<'_>)],
+    leg: &leg_dynamics::Leg<f64>,
+    f: &F,
+    lanes: Option<&L>,
+    first: usize,
+    out: &mut [f64],
+) -> bool
+where
+    F: Fn(&leg_dynamics::Leg<f64>, &[Vector3<f64>]) -> [f64; W],
+    L: Fn(&[LaneRows]) -> [[f64; W]; LANES],
+{
+    let count = out.len() / W;
+    if parsed
+        .iter()
+        .any(|(_, r)| r.first_non_finite(first..first + count).is_some())
+    {
+        return false;
+    }
+    let mut done = 0;
+    if let Some(lanes) = lanes {
+        let mut rows = [[Vector3::zeros(); LANES]; 4];
+        while done + LANES <= count {
+            for (slot, (_, r)) in rows.iter_mut().zip(parsed) {
+                *slot = core::array::from_fn(|k| r.get(first + done + k));
+            }
+            let values = lanes(&rows[..parsed.len()]);
+            for (k, v) in values.iter().enumerate() {
+                out[(done + k) * W..(done + k + 1) * W].copy_from_slice(v);
+            }
+            done += LANES;
+        }
+    }
+    let mut row = [Vector3::zeros(); 4];
+    for i in done..count {
+        for (slot, (_, r)) in row.iter_mut().zip(parsed) {
+            *slot = r.get(first + i);
+        }
+        out[i * W..(i + 1) * W].copy_from_slice(&f(leg, &row[..parsed.len()]));
+    }
+    true
+}
+
+/// Forward dynamics of [`LANES`] states in the lockstep lanes (rows `q`, `q̇`, `τ`), inlined
+/// into each version of [`evaluate_block`].
+#[inline(always)]
+fn forward_dynamics_lanes(lanes: &LegLanes<f64, LANES>, r: &[LaneRows]) -> [Vector3<f64>; LANES] {
+    from_lanes(&lanes.forward_dynamics(&to_lanes(&r[0]), &to_lanes(&r[1]), &to_lanes(&r[2])))
 }
 
 /// The arguments as one state, if each is a float64 numpy array of shape (3,) with finite
@@ -242,9 +270,10 @@ fn writable_out<'py>(
 
 impl Leg {
     /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`: `call` per row,
-    /// or `lanes` per [`LANES`] rows when there is no foot force.
+    /// or, with `forward_lanes` and no foot force, the forward dynamics in lanes per
+    /// [`LANES`] rows ([`forward_dynamics_lanes`]).
     #[allow(clippy::too_many_arguments)]
-    fn dynamics<'py, F, L>(
+    fn dynamics<'py, F>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
@@ -253,7 +282,7 @@ impl Leg {
         f_ext: Option<&Bound<'py, PyAny>>,
         model: &str,
         call: F,
-        lanes: Option<L>,
+        forward_lanes: bool,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -267,15 +296,17 @@ impl Leg {
             ) -> Vector3<f64>
             + Send
             + Sync,
-        L: Fn(&LegLanes<f64, LANES>, &[LaneRows]) -> [Vector3<f64>; LANES] + Send + Sync,
     {
         let model: Model = parse("model", model)?;
         let mut args = vec![("q", q), ("qd", qd), third];
         args.extend(f_ext.map(|f| ("f_ext", f)));
         let in_lanes = LegLanes::splat(&self.inner, [model; LANES]);
-        let lanes = lanes
-            .filter(|_| f_ext.is_none())
-            .map(|l| move |rows: &[LaneRows]| l(&in_lanes, rows).map(vector_row));
+        let lanes = (forward_lanes && f_ext.is_none()).then_some(
+            // Named, not passed in, and always inlined: so the kernel is compiled into each
+            // version of `evaluate_block`, the AVX2 one included.
+            #[inline(always)]
+            move |rows: &[LaneRows]| forward_dynamics_lanes(&in_lanes, rows).map(vector_row),
+        );
         let (v, batch) = self.rows_in_lanes(
             py,
             &args,
@@ -411,13 +442,7 @@ impl Leg {
             f_ext,
             model,
             leg_dynamics::Leg::forward_dynamics,
-            Some(|lanes: &LegLanes<f64, LANES>, r: &[LaneRows]| {
-                from_lanes(&lanes.forward_dynamics(
-                    &to_lanes(&r[0]),
-                    &to_lanes(&r[1]),
-                    &to_lanes(&r[2]),
-                ))
-            }),
+            true,
             out,
         )
     }
@@ -445,7 +470,7 @@ impl Leg {
             f_ext,
             model,
             leg_dynamics::Leg::inverse_dynamics,
-            None::<fn(&LegLanes<f64, LANES>, &[LaneRows]) -> [Vector3<f64>; LANES]>,
+            false,
             out,
         )
     }
