@@ -24,8 +24,9 @@ pub struct Leg {
 
 /// Rows per chunk of a batch: the work between two polls for signals (Ctrl-C), a few
 /// milliseconds of the dearest function, so that an interrupt stops a batch in well under
-/// 0.2 s.
-const CHUNK_ROWS: usize = 1 << 14;
+/// 0.2 s. Each chunk wakes the thread pool once: at 2¹⁴ rows that was a tenth of 10⁶
+/// forward dynamics.
+const CHUNK_ROWS: usize = 1 << 16;
 
 /// Below this many rows, threads cost more than they save.
 const PARALLEL_ROWS: usize = 4096;
