@@ -73,12 +73,20 @@ fn feedforward_kind(name: &str) -> PyResult<ImpedanceFeedforward> {
 #[pyclass(name = "ControlOutput", module = "pyquadleg._pyquadleg", frozen)]
 #[derive(Debug)]
 pub struct StepOutput {
+    /// The actuator torque (N m): (3,), or (N, 3) for a batch; finite and within the
+    /// torque limits.
     #[pyo3(get)]
     torque: Py<PyAny>,
+    /// None, or the guard's fault ("non_finite_state", "non_finite_reference",
+    /// "non_finite_torque"); a list, one per row, for a batch.
     #[pyo3(get)]
     fault: Py<PyAny>,
+    /// Whether any joint's torque was limited to its ±τ_max (a boolean array (N,) for a
+    /// batch).
     #[pyo3(get)]
     saturated: Py<PyAny>,
+    /// Whether any reference angle was clamped into the joint limits (a boolean array (N,)
+    /// for a batch).
     #[pyo3(get)]
     reference_clamped: Py<PyAny>,
 }

@@ -153,6 +153,7 @@ class MonteCarloStep(_Record):
     lag_ms: Tuple[Optional[Spread], Optional[Spread], Optional[Spread]]
 
     def to_dict(self) -> Dict[str, Any]:
+        """The fields by name, each :class:`Spread` as its own dict (None stays None)."""
         out = super().to_dict()
         for name in ("steady_state_diff_deg", "max_abs_diff_deg", "lag_ms"):
             out[name] = tuple(None if v is None else v.to_dict() for v in getattr(self, name))
