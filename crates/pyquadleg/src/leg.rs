@@ -152,10 +152,11 @@ impl Leg {
 /// [`LANES`] rows where given, `f` on the rest; false if a value read was not finite (the
 /// block's results are then not used).
 ///
-/// Compiled also for AVX2 and chosen at run time by the CPU, with the kernels inlined: the
-/// lanes then hold four `f64` a register instead of SSE2's two. The same operations in the
-/// same order (no fused multiply-add), so bit for bit the baseline's results.
-#[multiversion::multiversion(targets("x86_64+avx2"))]
+/// Compiled also for AVX2 and for AVX-512 (its 32 registers spill less) and chosen at run
+/// time by the CPU, with the kernels inlined: the lanes then hold four `f64` a register
+/// instead of SSE2's two. The same operations in the same order (no fused multiply-add), so
+/// bit for bit the baseline's results.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2", "x86_64+avx2"))]
 fn evaluate_block<const W: usize, F, L>(
     parsed: &[(&str, Rows<'_>)],
     leg: &leg_dynamics::Leg<f64>,
