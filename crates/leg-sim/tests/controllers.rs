@@ -50,6 +50,50 @@ fn controller_kinds_read_and_write_their_names() {
     assert!(e.to_string().contains("kp[1]"), "{e}");
 }
 
+/// What a built law reports of itself (its kind, internal model and gains) is what it was
+/// built from, so that the binding's pickling can build the same law again: the rebuilt
+/// law's torque is the original's, bit for bit, away from its reference.
+#[test]
+fn a_law_reports_what_it_was_built_from() {
+    use leg_dynamics::control::{Controller, JointReference, JointState};
+    use leg_dynamics::nalgebra::Vector3;
+    let leg = Leg::paper_default();
+    let state = JointState {
+        q: Vector3::new(0.1, -0.4, 1.2),
+        qd: Vector3::new(0.5, -1.0, 2.0),
+    };
+    let reference = JointReference {
+        q: Vector3::new(0.3, -0.2, 1.5),
+        qd: Vector3::new(-0.2, 0.4, 0.1),
+        qdd: Vector3::new(1.0, -2.0, 3.0),
+    };
+    for kind in ControllerKind::ALL {
+        for model in [Model::Full, Model::Simplified] {
+            let gains = leg_sim::control::Gains {
+                kp: [11.0, 12.0, 13.0],
+                kd: [0.5, 0.6, 0.7],
+            };
+            let law = kind.build(&leg, model, &gains).unwrap();
+            assert_eq!(law.kind(), kind);
+            assert_eq!((law.gains().kp, law.gains().kd), (gains.kp, gains.kd));
+            let expected = (kind != ControllerKind::Pd).then_some(model);
+            assert_eq!(law.internal_model(), expected, "{kind} {model:?}");
+            let again = law
+                .kind()
+                .build(
+                    &leg,
+                    law.internal_model().unwrap_or(Model::Full),
+                    &law.gains(),
+                )
+                .unwrap();
+            assert_eq!(
+                again.torque(&state, &reference).torque,
+                law.torque(&state, &reference).torque
+            );
+        }
+    }
+}
+
 #[test]
 fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
     let leg = Leg::paper_default();
