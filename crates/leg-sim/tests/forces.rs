@@ -325,6 +325,13 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
     let (rf, rm) = residual(&s.problem, &s.distribution.forces);
     assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
     assert_eq!(s.problem.moment, both.moment);
+    // The load's force adds to the weight: the ground carries both.
+    let carried: Vector3<f64> = s.forces().iter().sum();
+    let expected = -(Vector3::z() * WEIGHT + both.force);
+    assert!(
+        (carried - expected).norm() < 1e-6,
+        "{carried} against {expected}"
+    );
     // A moment that is not finite is named.
     let bad = Load {
         force: Vector3::zeros(),

@@ -295,3 +295,51 @@ fn a_cancelled_run_stops_at_a_tick() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A foot-force schedule is checked entry by entry, and each error names the entry, what is
+/// wrong with it and the value.
+#[test]
+fn a_bad_foot_force_schedule_is_named_by_its_entry() {
+    use leg_dynamics::nalgebra::Vector3;
+    use leg_sim::{FootForceError, check_foot_force};
+    let f = Vector3::new(0.0, 0.0, -20.0);
+    assert_eq!(check_foot_force(&[(0.0, f), (0.1, f), (0.2, f)]), Ok(()));
+    assert_eq!(check_foot_force(&[]), Ok(()));
+    let cases: [(Vec<(f64, Vector3<f64>)>, FootForceError, &[&str]); 3] = [
+        (
+            vec![(0.0, f), (f64::NAN, f)],
+            FootForceError::NotFiniteTime {
+                index: 1,
+                value: f64::NAN,
+            },
+            &["entry 1", "time must be finite", "NaN"],
+        ),
+        (
+            vec![(0.0, f), (0.2, f), (0.2, f)],
+            FootForceError::NotIncreasing {
+                index: 2,
+                t: 0.2,
+                previous: 0.2,
+            },
+            &["entry 2", "0.2 s must be after the one before"],
+        ),
+        (
+            vec![(0.0, f), (0.1, Vector3::new(0.0, f64::INFINITY, 1.0))],
+            FootForceError::NotFiniteForce {
+                index: 1,
+                axis: 1,
+                value: f64::INFINITY,
+            },
+            &["entry 1", "force[1] must be finite (N), got inf"],
+        ),
+    ];
+    for (schedule, expected, words) in cases {
+        let err = check_foot_force(&schedule).unwrap_err();
+        // NaN is unequal to itself: compare the variants through their text and fields.
+        assert_eq!(format!("{err:?}"), format!("{expected:?}"));
+        let text = err.to_string();
+        for word in words {
+            assert!(text.contains(word), "{text:?} lacks {word:?}");
+        }
+    }
+}
