@@ -182,6 +182,16 @@ fn checked_constructors_name_what_is_wrong_and_build_what_is_right() {
             .starts_with("t[2] = 1 must be after t[1] = 1"),
         "{err}"
     );
+    // Going back in time names both times, the earlier entry's as the one before.
+    let err = Reference::waypoints(vec![0.0, 1.0, 0.5], vec![q, to, q]).unwrap_err();
+    assert_eq!(
+        err,
+        ReferenceError::NotIncreasing {
+            index: 2,
+            t: 0.5,
+            previous: 1.0
+        }
+    );
     assert_eq!(
         Reference::waypoints(vec![0.0], vec![q, to]),
         Err(ReferenceError::WaypointCounts {
