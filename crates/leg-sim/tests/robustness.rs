@@ -305,7 +305,13 @@ fn a_bad_foot_force_schedule_is_named_by_its_entry() {
     let f = Vector3::new(0.0, 0.0, -20.0);
     assert_eq!(check_foot_force(&[(0.0, f), (0.1, f), (0.2, f)]), Ok(()));
     assert_eq!(check_foot_force(&[]), Ok(()));
-    let cases: [(Vec<(f64, Vector3<f64>)>, FootForceError, &[&str]); 3] = [
+    // A schedule, its error, and words its message must hold.
+    type Case = (
+        Vec<(f64, Vector3<f64>)>,
+        FootForceError,
+        &'static [&'static str],
+    );
+    let cases: [Case; 3] = [
         (
             vec![(0.0, f), (f64::NAN, f)],
             FootForceError::NotFiniteTime {

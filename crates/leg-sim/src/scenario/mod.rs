@@ -358,17 +358,13 @@ fn reference(r: &ReferenceSection, base: &Path) -> Result<Reference, ScenarioErr
                         key: "reference.duration".into(),
                         value,
                     },
-                    ReferenceError::NotFiniteAngle {
-                        what, joint, value, ..
-                    } => ScenarioError::NotFinite {
-                        key: format!("reference.{what}_deg[{joint}]"),
-                        value,
-                    },
                     ReferenceError::NotFiniteTime { value, .. } => ScenarioError::NotFinite {
                         key: "reference.start".into(),
                         value,
                     },
-                    // The waypoints' errors, which a move does not have.
+                    // The angles' errors, which `angles` has already returned (degrees
+                    // become radians by a factor below one, so a finite angle stays
+                    // finite), and the waypoints', which a move does not have.
                     _ => ScenarioError::NotFinite {
                         key: "reference".into(),
                         value: f64::NAN,
