@@ -489,3 +489,50 @@ fn cone_fields_are_validated() {
         (0.0, 0.0, 1e-3)
     );
 }
+
+/// Face k of a pyramid faces the tangent direction `t_k = cos θ_k e1 + sin θ_k e2`,
+/// `θ_k = 2π k / N`, with `e1` the least-magnitude coordinate axis of the normal made
+/// perpendicular to it (the first of equals) and `e2 = n × e1`: the order a solver's rows
+/// and a binding face are named in.
+#[test]
+fn pyramid_faces_go_round_the_normal_from_its_least_axis() {
+    let cone = cone();
+    let unit = |v: Vector3<f64>| v.normalize();
+    // Each normal with the coordinate axis it has least of.
+    let cases = [
+        (Vector3::z(), Vector3::x()),
+        (unit(Vector3::new(0.6, 0.8, 0.0)), Vector3::z()),
+        (unit(Vector3::new(0.8, 0.1, 0.59)), Vector3::y()),
+        (unit(Vector3::new(-0.1, 0.6, -0.8)), Vector3::x()),
+        (unit(Vector3::new(0.5, -0.5, 0.7)), Vector3::x()),
+        (unit(Vector3::new(0.7, 0.4, -0.4)), Vector3::y()),
+    ];
+    for (n, least) in cases {
+        for faces in [3usize, 4, 6] {
+            let tangent = |k: usize| {
+                cone.pyramid_face(&n, k, faces)
+                    - n * (0.5 * (std::f64::consts::PI / faces as f64).cos())
+            };
+            let t0 = tangent(0);
+            assert!(
+                (t0.norm() - 1.0).abs() < 1e-12 && t0.dot(&n).abs() < 1e-12,
+                "{t0}"
+            );
+            // In the plane of n and its least axis, on the axis's side.
+            assert!(t0.dot(&n.cross(&least)).abs() < 1e-12, "{n} {t0}");
+            assert!(t0.dot(&least) > 0.0, "{n} {t0}");
+            let e2 = n.cross(&t0);
+            for k in 0..faces {
+                let theta = 2.0 * std::f64::consts::PI * k as f64 / faces as f64;
+                let want = t0 * theta.cos() + e2 * theta.sin();
+                assert!(
+                    (tangent(k) - want).norm() < 1e-12,
+                    "{n} face {k} of {faces}"
+                );
+            }
+        }
+    }
+    // Level ground: e1 = x_H, e2 = y_H.
+    let t1 = cone.pyramid_face(&Vector3::z(), 1, 4) - Vector3::z() * (0.5 * 0.5f64.sqrt());
+    assert!((t1 - Vector3::y()).norm() < 1e-12, "{t1}");
+}
