@@ -202,6 +202,42 @@ fn singular_configurations_are_typed_errors() {
     assert!(f.amax() > 1e4, "{f}");
     let back = leg.static_torque(&q, &f);
     assert!((back - Vector3::new(0.0, 1.0, 0.0)).amax() < 1e-6, "{back}");
+    // The threshold is |det J| = √ε · a2 a3 (a2 + a3), the largest |det J| scaled: a knee
+    // bent to half of it is singular, to twice it is not, on legs with unequal links too.
+    for leg in [
+        Leg::<f64>::paper_default(),
+        Leg::new(leg_dynamics::LegParams {
+            a3: 0.11,
+            ..*leg.params()
+        })
+        .unwrap(),
+    ] {
+        let p = *leg.params();
+        let threshold = f64::EPSILON.sqrt() * p.a2 * p.a3 * (p.a2 + p.a3);
+        for (factor, singular) in [(0.5, true), (2.0, false)] {
+            // |det J| = a2 a3 ρ s3: solve for s3 with ρ at a nearly stretched knee.
+            let mut q3 = 0.0f64;
+            for _ in 0..3 {
+                let rho = p.a2 * 0.3f64.cos() + p.a3 * (0.3 + q3).cos();
+                q3 = (factor * threshold / (p.a2 * p.a3 * rho)).asin();
+            }
+            let q = Vector3::new(0.1, 0.3, q3);
+            let det = leg.at(&q).jacobian_determinant().abs();
+            assert!((det / threshold - factor).abs() < 1e-6, "{det} {threshold}");
+            let result = leg.static_foot_force(&q, &Vector3::zeros());
+            assert_eq!(
+                result.is_err(),
+                singular,
+                "|det J| = {factor} × threshold: {result:?}"
+            );
+            if let Err(LegError::SingularJacobian { limit, .. }) = result {
+                assert!(
+                    (limit / threshold - 1.0).abs() < 1e-12,
+                    "{limit} {threshold}"
+                );
+            }
+        }
+    }
     // f32: the threshold scales with √ε.
     let leg32 = Leg::<f32>::paper_default();
     assert!(matches!(
