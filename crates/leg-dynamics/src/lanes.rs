@@ -222,8 +222,8 @@ impl<T: Real, const N: usize> LegLanes<T, N> {
     /// `legs[i].forward_dynamics(&q_i, &qd_i, &tau_i, None, models[i])`
     /// ([`Leg::forward_dynamics`]).
     ///
-    /// Always inlined, so that a caller compiled for wider registers (AVX2, chosen at run
-    /// time) compiles the whole kernel for them.
+    /// Always inlined, so that a caller compiled for wider registers (AVX2 or AVX-512,
+    /// chosen at run time) compiles the whole kernel for them.
     #[inline(always)]
     pub fn forward_dynamics(
         &self,

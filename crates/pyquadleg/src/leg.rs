@@ -302,13 +302,14 @@ impl Leg {
         let model: Model = parse("model", model)?;
         let mut args = vec![("q", q), ("qd", qd), third];
         args.extend(f_ext.map(|f| ("f_ext", f)));
-        let in_lanes = LegLanes::splat(&self.inner, [model; LANES]);
-        let lanes = (forward_lanes && f_ext.is_none()).then_some(
+        // The lanes' legs only where they are used (not for inverse dynamics or a foot force).
+        let lanes = (forward_lanes && f_ext.is_none()).then(|| {
+            let in_lanes = LegLanes::splat(&self.inner, [model; LANES]);
             // Named, not passed in, and always inlined: so the kernel is compiled into each
-            // version of `evaluate_block`, the AVX2 one included.
+            // version of `evaluate_block`, the AVX ones included.
             #[inline(always)]
-            move |rows: &[LaneRows]| forward_dynamics_lanes(&in_lanes, rows).map(vector_row),
-        );
+            move |rows: &[LaneRows]| forward_dynamics_lanes(&in_lanes, rows).map(vector_row)
+        });
         let (v, batch) = self.rows_in_lanes(
             py,
             &args,
