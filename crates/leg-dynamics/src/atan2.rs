@@ -48,8 +48,23 @@ pub trait FastAtan: RealField + Copy {
 }
 
 /// `atan2(y, x)` (rad, in (−π, π]): see the module's contract.
-#[inline]
+#[inline(always)]
 pub(crate) fn atan2<T: FastAtan>(y: T, x: T) -> T {
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    // Finite, unequal terms, the larger at most LARGE, inline; the rest (zeros, equal or
+    // huge terms, infinities, NaN, which fails both comparisons) out of line.
+    if !(num < den && den <= T::LARGE) {
+        return atan2_special(y, x);
+    }
+    quadrant(atan_of_unscaled(num, den), steep, x, y)
+}
+
+/// [`atan2`] for every pair, the special ones included.
+#[cold]
+#[inline(never)]
+fn atan2_special<T: FastAtan>(y: T, x: T) -> T {
     // NaN is the one float unequal to itself: a NaN argument is the answer.
     #[allow(clippy::eq_op)]
     if y != y {
@@ -62,8 +77,13 @@ pub(crate) fn atan2<T: FastAtan>(y: T, x: T) -> T {
     let (ax, ay) = (x.abs(), y.abs());
     let steep = ay > ax;
     let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
-    let a = atan_of_ratio(num, den);
-    // The quadrant, with π/2 and π in two parts (π's are twice π/2's, exactly).
+    quadrant(atan_of_ratio(num, den), steep, x, y)
+}
+
+/// The angle of `(x, y)` from `a = atan(min(|x|, |y|) / max(|x|, |y|))`, `steep` if
+/// `|y| > |x|`: the quadrant, with π/2 and π in two parts (π's are twice π/2's, exactly).
+#[inline(always)]
+fn quadrant<T: FastAtan>(a: T, steep: bool, x: T, y: T) -> T {
     let two = T::one() + T::one();
     let angle = match (steep, x.is_sign_negative()) {
         (false, false) => a,
@@ -78,7 +98,6 @@ pub(crate) fn atan2<T: FastAtan>(y: T, x: T) -> T {
 /// `t = num/den` about 1/2, `(2t − 1)/(2 + t)`, is formed from `num` and `den` directly.
 #[inline(always)]
 pub(crate) fn atan_of_ratio<T: FastAtan>(num: T, den: T) -> T {
-    let lit = |v: f64| T::from_subset(&v);
     if den == T::zero() {
         return T::zero();
     }
@@ -95,18 +114,32 @@ pub(crate) fn atan_of_ratio<T: FastAtan>(num: T, den: T) -> T {
     } else {
         (num, den)
     };
-    // t < 7/16 as 16 num < 7 den: exact for subnormal terms too, where 0.4375 den is not.
-    if lit(16.0) * num < lit(7.0) * den {
-        // An infinite `den` gives 0, as it should.
-        let x = num / den;
-        return x - T::atan_tail(x);
-    }
-    // t in [7/16, 1]: about 1/2, x = (2t − 1)/(2 + t) in [−1/9, 1/3] (fdlibm reduces
-    // t ≥ 11/16 about 1 instead, for a little accuracy: 1.0 ε at worst on the tests' grid
-    // rather than 1.27 ε, well inside the contract, for one more branch).
+    atan_of_unscaled(num, den)
+}
+
+/// [`atan_of_ratio`] for `0 ≤ num < den ≤ LARGE` (an infinite `den` gives 0, as it should).
+#[inline(always)]
+fn atan_of_unscaled<T: FastAtan>(num: T, den: T) -> T {
+    let lit = |v: f64| T::from_subset(&v);
     let two = T::one() + T::one();
-    let x = (two * num - den) / (two * den + num);
-    T::ATAN_HI[0] - ((T::atan_tail(x) - T::ATAN_LO[0]) - x)
+    // t < 7/16 (as 16 num < 7 den: exact for subnormal terms too, where 0.4375 den is not):
+    // x = t about 0, and `0 − (tail − x)` is `x − tail` exactly. t in [7/16, 1]: about 1/2,
+    // x = (2t − 1)/(2 + t) in [−1/9, 1/3] (fdlibm reduces t ≥ 11/16 about 1 instead, for a
+    // little accuracy: 1.0 ε at worst on the tests' grid rather than 1.27 ε, well inside the
+    // contract, for one more case). One expression for both, so that the compiler may select
+    // rather than branch.
+    let (n, d, hi, lo) = if lit(16.0) * num < lit(7.0) * den {
+        (num, den, T::zero(), T::zero())
+    } else {
+        (
+            two * num - den,
+            two * den + num,
+            T::ATAN_HI[0],
+            T::ATAN_LO[0],
+        )
+    };
+    let x = n / d;
+    hi - ((T::atan_tail(x) - lo) - x)
 }
 
 impl FastAtan for f64 {

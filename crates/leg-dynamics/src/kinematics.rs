@@ -180,6 +180,61 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
     Err(principal)
 }
 
+/// `angle` (rad, from an arc tangent) as [`within_limits`] puts it within joint `joint`'s
+/// limits, or the error naming that joint. The common case, an angle in `(−π, π]` and within
+/// the limits as it is, is inline; the others (`−π`, a representative 2π away, the error)
+/// are out of line.
+#[inline(always)]
+fn joint_within_limits<T: Real>(
+    joint: usize,
+    angle: T,
+    lower: T,
+    upper: T,
+) -> Result<T, crate::LegError> {
+    let slack = limit_slack::<T>();
+    let pi = T::pi();
+    if angle > -pi && angle <= pi && angle >= lower - slack && angle <= upper + slack {
+        // Comparisons rather than `max` and `min`: nothing here is NaN, and they are one
+        // instruction each.
+        Ok(if angle < lower {
+            lower
+        } else if angle > upper {
+            upper
+        } else {
+            angle
+        })
+    } else {
+        joint_within_limits_cold(joint, angle, lower, upper)
+    }
+}
+
+/// [`joint_within_limits`]'s rare cases.
+#[cold]
+#[inline(never)]
+fn joint_within_limits_cold<T: Real>(
+    joint: usize,
+    angle: T,
+    lower: T,
+    upper: T,
+) -> Result<T, crate::LegError> {
+    within_limits(angle, lower, upper).map_err(|value| crate::LegError::BeyondJointLimit {
+        joint,
+        value: value.as_f64(),
+        lower: lower.as_f64(),
+        upper: upper.as_f64(),
+    })
+}
+
+/// The knee's part of an inverse-kinematics solution, common to both yaw solutions: `ζ`, the
+/// knee's terms `a2 + a3 c3` and `a3 s3` of `q2`, and `q3`.
+#[derive(Clone, Copy)]
+struct KneeSolution<T> {
+    zeta: T,
+    knee_x: T,
+    knee_y: T,
+    q3: T,
+}
+
 impl<T: Real> Leg<T> {
     /// Joint angles `q` (rad, 3) that put the foot at `foot` (m, in H), Eq. 19 inverted in
     /// closed form (`docs/model.md` §5), within the joint limits `joint_lower ≤ q ≤
@@ -246,35 +301,15 @@ impl<T: Real> Leg<T> {
             KneeBend::Positive => s3_abs,
             KneeBend::Negative => -s3_abs,
         };
-        let q3 = atan2(s3, c3);
-        // q2 = atan2(ζ, ρ) − atan2(a3 s3, a2 + a3 c3), as one atan2 of the angle difference
-        // (mod 2π, which the limit check below wraps away).
-        let (knee_y, knee_x) = (p.a3 * s3, p.a2 + p.a3 * c3);
-        // As arrays: nalgebra's iterators cost more than the rest of the check.
-        let (lower, upper) = (
-            [p.joint_lower.x, p.joint_lower.y, p.joint_lower.z],
-            [p.joint_upper.x, p.joint_upper.y, p.joint_upper.z],
-        );
-        // One yaw solution: q1 and the signed reach, checked against the limits.
-        let solve = |q1: T, rho: T| -> Result<Vector3<T>, crate::LegError> {
-            let q2 = atan2(zeta * knee_x - rho * knee_y, rho * knee_x + zeta * knee_y);
-            let mut q = [q1, q2, q3];
-            let limits = lower.into_iter().zip(upper);
-            for (joint, (angle, (lo, hi))) in q.iter_mut().zip(limits).enumerate() {
-                *angle = within_limits(*angle, lo, hi).map_err(|value| {
-                    crate::LegError::BeyondJointLimit {
-                        joint,
-                        value: value.as_f64(),
-                        lower: lo.as_f64(),
-                        upper: hi.as_f64(),
-                    }
-                })?;
-            }
-            Ok(Vector3::from(q))
+        let plane = KneeSolution {
+            zeta,
+            knee_x: p.a2 + p.a3 * c3,
+            knee_y: p.a3 * s3,
+            q3: atan2(s3, c3),
         };
         if rho == T::zero() {
-            let q1 = T::zero().max(lower[0]).min(upper[0]);
-            return solve(q1, T::zero());
+            let q1 = T::zero().max(p.joint_lower.x).min(p.joint_upper.x);
+            return self.yaw_solution_cold(&plane, q1, T::zero());
         }
         let direct = atan2(foot.y, foot.x);
         let over = if direct > T::zero() {
@@ -287,7 +322,50 @@ impl<T: Real> Leg<T> {
         } else {
             ((direct, rho), (over, -rho))
         };
-        solve(first.0, first.1).or_else(|e| solve(second.0, second.1).map_err(|_| e))
+        // The other solution out of line: a foot whose preferred solution is beyond a
+        // limit is rare, and a second inlined copy would double the function.
+        self.yaw_solution(&plane, first.0, first.1).or_else(|e| {
+            self.yaw_solution_cold(&plane, second.0, second.1)
+                .map_err(|_| e)
+        })
+    }
+
+    /// The joint angles of one yaw solution, `q1` with the signed reach `rho`, each within
+    /// its limits (`Err` naming the first that is not): `q2 = atan2(ζ, ρ) − atan2(a3 s3,
+    /// a2 + a3 c3)` as one arc tangent of the angle difference (so mod 2π: the limit check
+    /// takes the representative).
+    #[inline(always)]
+    fn yaw_solution(
+        &self,
+        plane: &KneeSolution<T>,
+        q1: T,
+        rho: T,
+    ) -> Result<Vector3<T>, crate::LegError> {
+        let KneeSolution {
+            zeta,
+            knee_x,
+            knee_y,
+            q3,
+        } = *plane;
+        let q2 = atan2(zeta * knee_x - rho * knee_y, rho * knee_x + zeta * knee_y);
+        let (lower, upper) = (&self.params.joint_lower, &self.params.joint_upper);
+        Ok(Vector3::new(
+            joint_within_limits(0, q1, lower.x, upper.x)?,
+            joint_within_limits(1, q2, lower.y, upper.y)?,
+            joint_within_limits(2, q3, lower.z, upper.z)?,
+        ))
+    }
+
+    /// [`Self::yaw_solution`] out of line, for the rare cases.
+    #[cold]
+    #[inline(never)]
+    fn yaw_solution_cold(
+        &self,
+        plane: &KneeSolution<T>,
+        q1: T,
+        rho: T,
+    ) -> Result<Vector3<T>, crate::LegError> {
+        self.yaw_solution(plane, q1, rho)
     }
 
     /// Foot position in H (m, 3) at `q` (rad), Eq. 19: `self.at(q).forward_kinematics()`;
