@@ -180,10 +180,20 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
     Err(principal)
 }
 
-/// `angle` (rad, from an arc tangent) as [`within_limits`] puts it within joint `joint`'s
-/// limits, or the error naming that joint. The common case, an angle in `(−π, π]` and within
-/// the limits as it is, is inline; the others (`−π`, a representative 2π away, the error)
-/// are out of line.
+/// Whether [`within_limits`] would take `angle` (rad, at most π: an arc tangent or `q1`) as
+/// it is, up to putting it on a limit within [`limit_slack`]: it is above `−π` (so in
+/// `(−π, π]`) and within the slack of the limits. Only picks the path: the other one gives
+/// the same answer.
+#[inline(always)]
+fn within_as_it_is<T: Real>(angle: T, lower: T, upper: T) -> bool {
+    let slack = limit_slack::<T>();
+    angle > -T::pi() && angle >= lower - slack && angle <= upper + slack
+}
+
+/// `angle` (rad, from an arc tangent, at most π) as [`within_limits`] puts it within joint
+/// `joint`'s limits, or the error naming that joint. The common case, an angle within the
+/// limits as it is, is inline; the others (`−π`, a representative 2π away, the error) are
+/// out of line.
 #[inline(always)]
 fn joint_within_limits<T: Real>(
     joint: usize,
@@ -191,9 +201,7 @@ fn joint_within_limits<T: Real>(
     lower: T,
     upper: T,
 ) -> Result<T, crate::LegError> {
-    let slack = limit_slack::<T>();
-    let pi = T::pi();
-    if angle > -pi && angle <= pi && angle >= lower - slack && angle <= upper + slack {
+    if within_as_it_is(angle, lower, upper) {
         // Comparisons rather than `max` and `min`: nothing here is NaN, and they are one
         // instruction each.
         Ok(if angle < lower {

@@ -397,3 +397,114 @@ fn knee_bend_names_round_trip() {
     }
     assert!("preset".parse::<KneeBend>().is_err());
 }
+
+#[test]
+fn every_answer_reaches_the_foot_within_limits_of_either_sign() {
+    // Random joint limits over [−2π, 2π] (wholly negative, wholly positive or across zero)
+    // and random states in (−π, π]³: every answer reaches the foot and keeps every limit, and
+    // a state within the limits, away from the yaw axis and the knee's singularities, is
+    // always found (it is one of the two yaw solutions, or the other is within the limits).
+    let mut rng = Rng(0x1f2e_3d4c_5b6a_7988);
+    let (mut answered, mut refused) = (0, 0);
+    for _ in 0..2_000 {
+        let mut p = LegParams::<f64>::paper_default();
+        for j in 0..3 {
+            let width = rng.uniform(0.2, 2.0 * std::f64::consts::PI);
+            let lower = rng.uniform(
+                -2.0 * std::f64::consts::PI,
+                2.0 * std::f64::consts::PI - width,
+            );
+            p.joint_lower[j] = lower;
+            p.joint_upper[j] = lower + width;
+        }
+        let leg = Leg::new(p).unwrap();
+        for _ in 0..20 {
+            let q = Vector3::from_fn(|_, _| rng.uniform(-3.1, 3.1));
+            let foot = leg.forward_kinematics(&q);
+            let knee = if q.z >= 0.0 {
+                KneeBend::Positive
+            } else {
+                KneeBend::Negative
+            };
+            let regular = foot.xy().norm() > 1e-3 && q.z.sin().abs() > 0.05;
+            match leg.inverse_kinematics(&foot, knee) {
+                Ok(solved) => {
+                    answered += 1;
+                    assert!(within_limits(&solved, &p), "{q} -> {solved} beyond {p:?}");
+                    let reached = leg.forward_kinematics(&solved);
+                    assert!(
+                        (reached - foot).amax() < 1e-12,
+                        "{q} -> {solved}: {reached}"
+                    );
+                }
+                Err(e) => {
+                    refused += 1;
+                    assert!(
+                        !(regular && within_limits(&q, &p)),
+                        "{q} is within the limits and was refused: {e}"
+                    );
+                    assert!(matches!(e, LegError::BeyondJointLimit { .. }), "{e}");
+                }
+            }
+        }
+    }
+    // Both outcomes are exercised.
+    assert!(
+        answered > 2_000 && refused > 2_000,
+        "{answered} answered, {refused} refused"
+    );
+}
+
+#[test]
+fn an_angle_within_the_slack_of_a_limit_is_put_on_it() {
+    // The solution of each joint with the limit moved 4·10⁻¹⁵ rad past it, inside the 64 ε
+    // (1.4·10⁻¹⁴ rad) that rounding is allowed: the angle comes back on the limit exactly.
+    let wide = LegParams::<f64> {
+        joint_lower: Vector3::new(-3.0, -3.0, -3.0),
+        joint_upper: Vector3::new(3.0, 3.0, 3.0),
+        ..LegParams::paper_default()
+    };
+    let q = Vector3::new(0.4, -0.3, 1.2);
+    let foot = Leg::new(wide).unwrap().forward_kinematics(&q);
+    let solved = Leg::new(wide)
+        .unwrap()
+        .inverse_kinematics(&foot, KneeBend::Positive)
+        .unwrap();
+    for joint in 0..3 {
+        for side in [-1.0, 1.0] {
+            let mut p = wide;
+            let limit = solved[joint] - side * 4e-15;
+            if side < 0.0 {
+                p.joint_lower[joint] = limit;
+            } else {
+                p.joint_upper[joint] = limit;
+            }
+            let got = Leg::new(p)
+                .unwrap()
+                .inverse_kinematics(&foot, KneeBend::Positive)
+                .unwrap();
+            assert_eq!(got[joint], limit, "joint {joint}, limit {limit}, {solved}");
+        }
+    }
+}
+
+#[test]
+fn a_fully_folded_knee_is_at_pi_not_minus_pi() {
+    // At full fold the knee's sine is zero, of either sign with the knee's branch, and the
+    // arc tangent of (−0, −1) is −π. Angles are returned in (−π, π]: π for both branches.
+    let p = LegParams::<f64> {
+        joint_lower: Vector3::new(-3.0, -3.0, -std::f64::consts::PI),
+        joint_upper: Vector3::new(3.0, 3.0, std::f64::consts::PI),
+        ..LegParams::paper_default()
+    };
+    let leg = Leg::new(p).unwrap();
+    let foot = leg.forward_kinematics(&Vector3::new(0.2, 0.3, std::f64::consts::PI));
+    for knee in KneeBend::ALL {
+        let q = leg.inverse_kinematics(&foot, knee).unwrap();
+        assert_eq!(q.z, std::f64::consts::PI, "{knee}: {q}");
+        assert!(
+            (leg.forward_kinematics(&q) - foot).amax() < 1e-12,
+            "{knee}: {q}"
+        );
+    }
+}
