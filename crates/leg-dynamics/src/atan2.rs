@@ -8,7 +8,11 @@
 //! an odd minimax polynomial of degree 23 (`f64`) or 11 (`f32`, fdlibm's `atanf`) gives
 //! `atan x'`; the quadrant then adds or subtracts π/2 and π, in two parts. Unlike fdlibm,
 //! `x'` is formed from the two terms of the ratio, with one division instead of two: the
-//! division's latency is most of the function's.
+//! division's latency is most of the function's. The common case (finite, unequal terms,
+//! the larger below the scaling threshold) is inline at each call behind one compound test;
+//! the rest (zeros, equal, huge or infinite terms, NaN) goes to an out-of-line copy of the
+//! whole function: a call, with its spilled registers, cost inverse kinematics more than
+//! the arithmetic.
 //!
 //! # Contract
 //!
