@@ -412,6 +412,51 @@ fn invalid_parameters_name_the_field() {
 }
 
 #[test]
+fn each_bound_holds_at_its_edge_and_errors_carry_the_allowed_range() {
+    // The edges themselves: a massless body and equal normal-force limits are refused (the
+    // bounds are strict), a frictionless ground, a zero least normal force and unlimited
+    // speeds and normal forces are accepted (the bounds include them).
+    let base = QuadrupedParams::<f64>::preset();
+    let mut p = base;
+    p.body_mass = 0.0;
+    assert_eq!(
+        p.validate(),
+        Err(LegError::NonPositiveMass {
+            name: "body_mass",
+            value: 0.0
+        })
+    );
+    let mut p = base;
+    (p.normal_min, p.normal_max) = (2.0, 2.0);
+    assert!(matches!(
+        p.validate(),
+        Err(LegError::InvalidQuadrupedParameter { name: "normal_max", index: None, value: 2.0, lower: 2.0, upper, .. })
+            if upper == f64::INFINITY
+    ));
+    let mut p = base;
+    p.mu = 0.0;
+    p.normal_min = 0.0;
+    p.normal_max = f64::INFINITY;
+    p.joint_speed_limit = Vector3::repeat(f64::INFINITY);
+    assert_eq!(p.validate(), Ok(()));
+    // A field that must only be finite allows every finite value: its range is (−∞, ∞).
+    let mut p = base;
+    p.mounting_yaw[1] = f64::NAN;
+    assert!(matches!(
+        p.validate(),
+        Err(LegError::InvalidQuadrupedParameter { name: "mounting_yaw", index: Some(1), value, lower, upper, .. })
+            if value.is_nan() && lower == f64::NEG_INFINITY && upper == f64::INFINITY
+    ));
+    let mut p = base;
+    p.gravity.z = f64::NEG_INFINITY;
+    assert!(matches!(
+        p.validate(),
+        Err(LegError::InvalidQuadrupedParameter { name: "gravity", index: Some(2), value, lower, upper, .. })
+            if value == f64::NEG_INFINITY && lower == f64::NEG_INFINITY && upper == f64::INFINITY
+    ));
+}
+
+#[test]
 fn a_leg_under_any_tilt_stays_within_the_bounds_checked_at_construction() {
     // The bound of G is |g|₁ (m1 + m2 + m3)(d1 + a2 + a3) ≤ 1e8 N m (2.0 kg, 0.23 m): a level
     // g of 1.5e8 m/s² passes it (0.69e8), but tilted toward (1, 1, 1) its |g|₁ is √3 times
