@@ -376,9 +376,10 @@ impl<T: Real> Quadruped<T> {
     /// Hip `leg`'s position `h = (s_x L_B/2, s_y L_B/2, 0)` in B (m, 3): FR `(+, +)`,
     /// FL `(+, −)`, HR `(−, +)`, HL `(−, −)`.
     pub fn hip_position(&self, leg: LegId) -> Vector3<T> {
-        let half = self.params.side * lit::<T>(0.5);
+        // The corner's signs times half the side, as one vector product: a sign's product
+        // alone (±1) would read the same as its quotient.
         let (sx, sy) = leg.corner();
-        Vector3::new(half * lit(sx), half * lit(sy), T::zero())
+        Vector3::new(lit::<T>(sx), lit(sy), T::zero()) * (self.params.side * lit::<T>(0.5))
     }
 
     /// The four hips in B (m), in [`LegId::ALL`] order.

@@ -412,6 +412,18 @@ fn invalid_parameters_name_the_field() {
 }
 
 #[test]
+fn quadrupeds_are_equal_when_their_parameters_are() {
+    let a = Quadruped::new(QuadrupedParams::<f64>::preset()).unwrap();
+    let b = Quadruped::new(QuadrupedParams::<f64>::preset()).unwrap();
+    assert!(a == b);
+    let mut p = QuadrupedParams::<f64>::preset();
+    p.side *= 1.5;
+    let wider = Quadruped::new(p).unwrap();
+    assert!(a != wider);
+    assert_eq!(wider.params(), &p);
+}
+
+#[test]
 fn each_bound_holds_at_its_edge_and_errors_carry_the_allowed_range() {
     // The edges themselves: a massless body and equal normal-force limits are refused (the
     // bounds are strict), a frictionless ground, a zero least normal force and unlimited
