@@ -465,11 +465,9 @@ fn an_angle_within_the_slack_of_a_limit_is_put_on_it() {
         ..LegParams::paper_default()
     };
     let q = Vector3::new(0.4, -0.3, 1.2);
-    let foot = Leg::new(wide).unwrap().forward_kinematics(&q);
-    let solved = Leg::new(wide)
-        .unwrap()
-        .inverse_kinematics(&foot, KneeBend::Positive)
-        .unwrap();
+    let leg = Leg::new(wide).unwrap();
+    let foot = leg.forward_kinematics(&q);
+    let solved = leg.inverse_kinematics(&foot, KneeBend::Positive).unwrap();
     for joint in 0..3 {
         for side in [-1.0, 1.0] {
             let mut p = wide;
