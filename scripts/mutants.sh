@@ -13,7 +13,8 @@
 # its reason. Results go to target/mutants/<crate>/mutants.out; the score printed is caught
 # over the mutants that built (caught + missed + timeouts). Exits non-zero if any was missed
 # or timed out. MUTANTS_JOBS (default 1) and MUTANTS_TIMEOUT (s; default 120 for leg-dynamics,
-# 600 for leg-sim, whose tests alone take one to two minutes) tune the run.
+# 600 for leg-sim) tune the run. Mutants build with the `mutants` profile of Cargo.toml
+# (the test profile at opt-level 1): a build takes longer than in debug, the tests a tenth.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -71,7 +72,7 @@ for crate in "${crates[@]}"; do
     fi
     rm -rf "$out/$crate"
     start=$(date +%s)
-    cargo mutants --package "$crate" "${tests[@]}" --jobs "${MUTANTS_JOBS:-1}" \
+    cargo mutants --package "$crate" "${tests[@]}" --profile mutants --jobs "${MUTANTS_JOBS:-1}" \
         --timeout "${MUTANTS_TIMEOUT:-$timeout}" --output "$out/$crate" \
         ${diff_args[@]+"${diff_args[@]}"} ${extra[@]+"${extra[@]}"} || status=$?
     count() { if [ -f "$out/$crate/mutants.out/$1.txt" ]; then grep -c . "$out/$crate/mutants.out/$1.txt" || true; else echo 0; fi; }
