@@ -395,7 +395,11 @@ fn knee_bend_names_round_trip() {
         assert_eq!(knee.name().parse::<KneeBend>(), Ok(knee));
         assert_eq!(knee.to_string(), knee.name());
     }
-    assert!("preset".parse::<KneeBend>().is_err());
+    // The error says what a knee bend may be called.
+    let message = "preset".parse::<KneeBend>().unwrap_err().to_string();
+    for knee in KneeBend::ALL {
+        assert!(message.contains(&format!("\"{knee}\"")), "{message}");
+    }
 }
 
 #[test]

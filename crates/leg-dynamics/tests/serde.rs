@@ -55,4 +55,9 @@ fn models_read_and_write_their_names() {
     }
     assert!("Full".parse::<Model>().is_err());
     assert!(serde_json::from_str::<Model>("\"complete\"").is_err());
+    // The error says what a model may be called.
+    let message = "Full".parse::<Model>().unwrap_err().to_string();
+    for model in Model::ALL {
+        assert!(message.contains(&format!("\"{model}\"")), "{message}");
+    }
 }
