@@ -183,8 +183,10 @@ impl<T: Real> LegParams<T> {
             }
         }
         let ws = self.friction_smoothing;
-        // 1/ω_s must be finite too: the friction law divides by it.
-        if !(ws > zero && ws.is_finite() && (T::one() / ws).is_finite()) {
+        // The friction law multiplies by 1/ω_s, which must be positive and finite: that
+        // refuses a NaN, a zero, a negative, an infinite and a subnormal ω_s alike.
+        let inv = T::one() / ws;
+        if !(inv > zero && inv.is_finite()) {
             return Err(LegError::NonPositiveSmoothing { value: f(ws) });
         }
         check_limits(&self.torque_limit, &self.joint_lower, &self.joint_upper)?;

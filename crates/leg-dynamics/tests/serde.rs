@@ -33,13 +33,18 @@ fn missing_fields_take_the_papers_values() {
 fn unknown_fields_and_wrong_lengths_are_errors_that_name_them() {
     let e = serde_json::from_str::<LegParams<f64>>(r#"{"mass2": 1.0}"#).unwrap_err();
     assert!(e.to_string().contains("mass2"), "{e}");
+    // Too short, too long, and a number where the vector goes: each says what was expected.
     for bad in [
         r#"{"gravity": [0, 9.81]}"#,
         r#"{"gravity": [0, 0, 9.81, 1]}"#,
+        r#"{"gravity": 9.81}"#,
+        r#"{"viscous": [0.1, 0.1]}"#,
+        r#"{"viscous": 0.1}"#,
     ] {
+        let e = serde_json::from_str::<LegParams<f64>>(bad).unwrap_err();
         assert!(
-            serde_json::from_str::<LegParams<f64>>(bad).is_err(),
-            "{bad}"
+            e.to_string().contains("an array of 3 numbers"),
+            "{bad}: {e}"
         );
     }
     assert!(serde_json::from_str::<LegParams<f64>>(r#"{"m2": "heavy"}"#).is_err());

@@ -159,6 +159,41 @@ fn bad_gravity_friction_and_limits() {
 }
 
 #[test]
+fn friction_smoothing_is_a_speed_whose_reciprocal_is_positive_and_finite() {
+    // The friction law divides by ω_s: a NaN, a zero of either sign, a negative, an
+    // infinite ω_s (1/ω_s = 0, Coulomb friction as a step) and one whose reciprocal
+    // overflows are refused, each named with its value.
+    for bad in [
+        f64::NAN,
+        0.0,
+        -0.0,
+        -1.0,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        5e-309,
+    ] {
+        match with(|p| p.friction_smoothing = bad) {
+            Err(LegError::NonPositiveSmoothing { value }) => {
+                assert_eq!(value.to_bits(), bad.to_bits());
+            }
+            other => panic!("friction_smoothing = {bad}: {other:?}"),
+        }
+    }
+    // Tiny speeds with a finite reciprocal, and the largest finite one, are accepted.
+    for good in [1e-307, 1e-300, f64::MAX] {
+        assert!(with(|p| p.friction_smoothing = good).is_ok(), "{good}");
+    }
+    let f32_leg = |ws: f32| {
+        let mut p = LegParams::<f32>::paper_default();
+        p.friction_smoothing = ws;
+        Leg::new(p)
+    };
+    assert!(f32_leg(f32::INFINITY).is_err());
+    assert!(f32_leg(2e-39).is_err());
+    assert!(f32_leg(1e-38).is_ok());
+}
+
+#[test]
 fn bad_gains() {
     let ok = Vector3::new(30.0, 30.0, 10.0);
     assert_eq!(
