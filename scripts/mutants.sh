@@ -7,7 +7,12 @@
 #   scripts/mutants.sh --crate leg-sim ...  one crate only (leg-dynamics or leg-sim)
 #   scripts/mutants.sh --in-diff HEAD~1 --max 40   skip (exit 0) a crate with more mutants
 #
+#   scripts/mutants.sh --first "kinematics statics" -- --file F   two passes (below)
+#
 # Anything after `--` goes to cargo-mutants (e.g. `-- --file crates/leg-dynamics/src/leg.rs`).
+# `--first "T ..."` makes a long run quicker: a first pass builds and runs only the crate's
+# unit tests and its integration tests T, a second (`--iterate`) runs every test on what the
+# first let pass. A mutant counts as missed only if the whole suite lets it pass.
 # leg-dynamics' mutants run its own tests and the Pinocchio comparison (quadleg-tests);
 # leg-sim's run leg-sim's. Equivalent mutants are excluded in .cargo/mutants.toml, each with
 # its reason. Results go to target/mutants/<crate>/mutants.out; the score printed is caught
@@ -22,14 +27,16 @@ version=27.1.0
 crates=(leg-dynamics leg-sim)
 base=""
 max=""
+first=""
 extra=()
 while [ $# -gt 0 ]; do
     case "$1" in
         --in-diff) base="$2"; shift 2 ;;
         --crate) crates=("$2"); shift 2 ;;
         --max) max="$2"; shift 2 ;;
+        --first) first="$2"; shift 2 ;;
         --) shift; extra=("$@"); break ;;
-        *) echo "usage: $0 [--in-diff BASE] [--crate leg-dynamics|leg-sim] [--max N] [-- cargo-mutants args]" >&2; exit 64 ;;
+        *) echo "usage: $0 [--in-diff BASE] [--crate leg-dynamics|leg-sim] [--max N] [--first 'TEST ...'] [-- cargo-mutants args]" >&2; exit 64 ;;
     esac
 done
 
@@ -70,13 +77,27 @@ for crate in "${crates[@]}"; do
             continue
         fi
     fi
-    rm -rf "$out/$crate"
+    # --iterate re-tests only what the previous run in this folder did not catch.
+    case " ${extra[*]-} " in *" --iterate "*) ;; *) rm -rf "$out/$crate" "$out/$crate-first" ;; esac
     start=$(date +%s)
-    cargo mutants --package "$crate" "${tests[@]}" --profile mutants --jobs "${MUTANTS_JOBS:-1}" \
-        --timeout "${MUTANTS_TIMEOUT:-$timeout}" --output "$out/$crate" \
-        ${diff_args[@]+"${diff_args[@]}"} ${extra[@]+"${extra[@]}"} || status=$?
-    count() { if [ -f "$out/$crate/mutants.out/$1.txt" ]; then grep -c . "$out/$crate/mutants.out/$1.txt" || true; else echo 0; fi; }
-    caught=$(count caught) missed=$(count missed) timeouts=$(count timeout) unviable=$(count unviable)
+    mutants() {
+        cargo mutants --package "$crate" --profile mutants --jobs "${MUTANTS_JOBS:-1}" \
+            --timeout "${MUTANTS_TIMEOUT:-$timeout}" --output "$out/$crate" \
+            ${diff_args[@]+"${diff_args[@]}"} ${extra[@]+"${extra[@]}"} "$@"
+    }
+    count() { if [ -f "$out/$1/mutants.out/$2.txt" ]; then grep -c . "$out/$1/mutants.out/$2.txt" || true; else echo 0; fi; }
+    first_caught=0 first_unviable=0 iterate=()
+    if [ -n "$first" ]; then
+        targets=(-C --lib)
+        for t in $first; do targets+=(-C --test -C "$t"); done
+        mutants --test-package "$crate" "${targets[@]}" || true
+        cp -r "$out/$crate" "$out/$crate-first"
+        first_caught=$(count "$crate-first" caught) first_unviable=$(count "$crate-first" unviable)
+        iterate=(--iterate)
+    fi
+    mutants "${tests[@]}" ${iterate[@]+"${iterate[@]}"} || status=$?
+    caught=$((first_caught + $(count "$crate" caught))) missed=$(count "$crate" missed)
+    timeouts=$(count "$crate" timeout) unviable=$((first_unviable + $(count "$crate" unviable)))
     built=$((caught + missed + timeouts))
     score=$(awk -v c="$caught" -v b="$built" 'BEGIN { if (b > 0) printf "%.1f %%", 100 * c / b; else print "n/a" }')
     summary+=("$crate: $score caught ($caught caught, $missed missed, $timeouts timeouts, $unviable unviable) in $(($(date +%s) - start)) s")
