@@ -280,6 +280,41 @@ fn pd_gain_laws_fall_back_to_their_damping_gains() {
     }
 }
 
+/// Links flatter across than along (`I_xx > I_zz`, so D11 is least with both links level,
+/// not along the yaw axis): the fallback still damps the yaw joint at `K_d` times the least
+/// D11 it ever sees, and never faster than `K_d` anywhere.
+#[test]
+fn computed_torque_fallback_damping_of_flat_links_is_kd_times_the_least_yaw_inertia() {
+    // A thigh with its centre of mass on the hip axis and a 1 mg shank, so that D11 is
+    // least at q2 = q3 = 0 with nothing but the links' own inertias left.
+    let leg = Leg::new(LegParams {
+        r2: 0.0,
+        inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
+        m3: 1e-6,
+        inertia3: Vector3::new(2e-4, 1e-4, 1e-4),
+        ..LegParams::paper_default()
+    })
+    .unwrap();
+    let gains = ct_gains();
+    let kd = gains.kd().x;
+    let b = gains.fallback_damping(&leg).x;
+    let level = leg.mass_matrix(&Vector3::zeros())[(0, 0)];
+    let along_yaw = leg.mass_matrix(&Vector3::new(0.0, FRAC_PI_2, 0.0))[(0, 0)];
+    assert!(level < along_yaw, "{level} against {along_yaw}");
+    assert!(
+        b <= kd * level && b > kd * level * (1.0 - 1e-3),
+        "{b} against {}",
+        kd * level
+    );
+    for i in 0..24 {
+        for j in 0..24 {
+            let q = Vector3::new(0.3, f64::from(i) * PI / 12.0, f64::from(j) * PI / 12.0);
+            let rate = b / leg.mass_matrix(&q)[(0, 0)];
+            assert!(rate <= kd * (1.0 + 1e-12), "{q}: {rate} 1/s against {kd}");
+        }
+    }
+}
+
 /// The computed-torque fallback damps each joint at its gain `K_d` (1/s) times the smallest
 /// inertia that joint ever sees (kg m²): here with both links along the yaw axis and the knee
 /// folded back, `q = (0, π/2, π)`, where the paper's leg has the least inertia on every axis.
