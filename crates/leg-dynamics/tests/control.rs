@@ -488,6 +488,29 @@ fn a_law_sees_the_reference_clamped() {
     );
     assert_eq!(out.torque, Vector3::new(0.3, 0.5, 0.0));
     assert!(out.reference_clamped && out.fault.is_none());
+
+    // One joint at a time with limits that exclude zero, the others at zero within theirs:
+    // the angle mirrored onto its lower limit (−0.25 to 0.25) is clamped and flagged.
+    for joint in 0..3 {
+        let mut lower = Vector3::repeat(-1.0);
+        lower[joint] = 0.25;
+        let leg = Leg::new(LegParams {
+            joint_lower: lower,
+            joint_upper: Vector3::repeat(1.0),
+            ..LegParams::paper_default()
+        })
+        .unwrap();
+        let guard = Guard::new(Limits::of(&leg), Vector3::zeros()).unwrap();
+        let echo = Guarded::from_parts(|_: &JointState<f64>, r: &JointReference<f64>| r.q, guard);
+        let mut q_d = Vector3::zeros();
+        q_d[joint] = -0.25;
+        let out = echo.torque(&still, &JointReference::hold(q_d));
+        assert_eq!(out.torque, -q_d, "joint {joint}");
+        assert!(
+            out.reference_clamped && out.fault.is_none(),
+            "joint {joint}"
+        );
+    }
 }
 
 #[test]
