@@ -164,12 +164,11 @@ pub(crate) fn limit_slack<T: Real>() -> T {
 fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
     let pi = T::pi();
     let two_pi = T::two_pi();
-    let mut principal = angle;
-    if principal > pi || principal <= -pi {
-        principal -= two_pi * ((principal + pi) / two_pi).floor();
-        if principal <= -pi {
-            principal += two_pi;
-        }
+    // The reduction leaves an angle in (−π, π) as it is (the floor is 0), and puts π, or a
+    // quotient that rounds up to a whole turn, at −π, which the next line moves to π.
+    let mut principal = angle - two_pi * ((angle + pi) / two_pi).floor();
+    if principal <= -pi {
+        principal += two_pi;
     }
     let slack = limit_slack::<T>();
     for candidate in [principal, principal + two_pi, principal - two_pi] {
@@ -392,5 +391,74 @@ impl<T: Real> Leg<T> {
     /// `self.at(q).foot_force_torque(force)`; see [`Configuration::foot_force_torque`].
     pub fn foot_force_torque(&self, q: &Vector3<T>, force: &Vector3<T>) -> Vector3<T> {
         self.at(q).foot_force_torque(force)
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)] // a test may panic
+mod tests {
+    use core::f64::consts::{PI, TAU};
+
+    use super::{limit_slack, within_limits};
+
+    /// The representative of `angle` in `(−π, π]`, by the Euclidean remainder.
+    fn principal(angle: f64) -> f64 {
+        let r = (angle + PI).rem_euclid(TAU) - PI;
+        if r <= -PI { r + TAU } else { r }
+    }
+
+    /// `within_limits` for any angle, not only the arc tangents inverse kinematics gives it:
+    /// the representative in `(−π, π]` if it is within the limits, else the one 2π above or
+    /// below it that is, else an error carrying the one in `(−π, π]`.
+    #[test]
+    fn an_angle_is_taken_as_its_representative_within_the_limits() {
+        let tolerance = |x: f64| 1e-13 * (1.0 + x.abs());
+        for i in -120..=120 {
+            let angle = f64::from(i) * 0.337;
+            let p = principal(angle);
+            for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                let centre = p + k * TAU;
+                let got = within_limits(angle, centre - 0.25, centre + 0.25);
+                if k.abs() <= 1.0 {
+                    let got = got.unwrap_or_else(|e| panic!("{angle} in {centre} ± 0.25: {e}"));
+                    assert!(
+                        (got - centre).abs() <= tolerance(angle),
+                        "{angle}: {got} for {centre}"
+                    );
+                } else {
+                    let e = got.expect_err("two turns away");
+                    assert!((e - p).abs() <= tolerance(angle), "{angle}: {e} for {p}");
+                }
+            }
+            // Limits that hold the representative and the one a turn above it: the first.
+            let got = within_limits(angle, p - 0.25, p + TAU + 0.25).unwrap();
+            assert!(
+                (got - p).abs() <= tolerance(angle),
+                "{angle}: {got} for {p}"
+            );
+        }
+        // −π is taken as π where the limits hold both.
+        assert_eq!(within_limits(-PI, -4.0, 4.0), Ok(PI));
+        // A representative within the slack of a limit is put on it; one beyond is not.
+        let slack = limit_slack::<f64>();
+        for angle in [-2.0, 0.5, 3.0] {
+            let (up, down) = (angle + TAU, angle - TAU);
+            let lower = up + 0.5 * slack;
+            assert_eq!(within_limits(angle, lower, up + 1.0), Ok(lower), "{angle}");
+            assert!(
+                within_limits(angle, up + 2.0 * slack, up + 1.0).is_err(),
+                "{angle}"
+            );
+            let upper = down - 0.5 * slack;
+            assert_eq!(
+                within_limits(angle, down - 1.0, upper),
+                Ok(upper),
+                "{angle}"
+            );
+            assert!(
+                within_limits(angle, down - 1.0, down - 2.0 * slack).is_err(),
+                "{angle}"
+            );
+        }
     }
 }
