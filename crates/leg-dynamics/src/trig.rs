@@ -41,9 +41,10 @@
 //!   holds; checked exhaustively too, every finite float beyond 8192: 0.80 ε at worst (sin at
 //!   5.968e16, cos at 5.617e14).
 //!
-//! The unit tests assert `≤ ε` on dense grids, at and next to the multiples of π/2, and for
-//! `f32` on a stride through every binade beyond 8192, in every run; the exhaustive and the
-//! denser sweeps are `#[ignore]`d tests for a release build.
+//! The unit tests assert `≤ ε` (for `f64` the analysis' 0.75 ε) on dense grids, at and next
+//! to the multiples of π/2, and for `f32` on a stride through every binade beyond 8192, in
+//! every run; the exhaustive and the denser sweeps are `#[ignore]`d tests for a release
+//! build.
 //!
 //! Beyond the limit of `f64`, the platform's `sin` and `cos` are used. A NaN or ±∞ gives
 //! NaN, in `f32` without calling any function. The decision is made per angle: each angle's
@@ -313,9 +314,9 @@ fn reduce_f32_large(x: f32) -> (u32, f32) {
     // add under 2⁻³⁸ of a quadrant, far below the Q32 fraction kept).
     let q = ((m * w1) << 32).wrapping_add(m * w0);
     // Round to the nearest quadrant; the fraction is then in [−1/2, 1/2).
-    let t = q.wrapping_add(1 << 61);
-    let n = (t >> 62) as u32;
-    let fraction_q32 = (((t & ((1 << 62) - 1)) as i64 - (1 << 61)) >> 30) as i32;
+    let n = (q.wrapping_add(1 << 61) >> 62) as u32;
+    // q's low 62 bits read as signed: the fraction from that quadrant, in Q62, to Q32.
+    let fraction_q32 = (((q << 2) as i64) >> 32) as i32;
     let r_q62 = i64::from(fraction_q32) * PIO2_Q30;
     let r = ((r_q62 >> 32) as i32) as f32 * (1.0 / 1_073_741_824.0); // · 2⁻³⁰
     if x < 0.0 {

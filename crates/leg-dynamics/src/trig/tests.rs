@@ -201,6 +201,11 @@ impl Worst {
 /// The contract of the module documentation: absolute error at most ε.
 const BOUND: f64 = 1.0;
 
+/// The error analysis' figure for `f64` in the module documentation (about 0.75 ε; 0.56 ε
+/// measured): a lost compensation or a coarser reduction that still stays under ε shows
+/// here (`1 − z/2` computed as `1 + z/2` and compensated back gives 0.79 ε).
+const F64_BOUND: f64 = 0.75;
+
 /// A dense grid over [−LIMIT, LIMIT], a finer one over [−2π, 2π], and pseudo-random angles
 /// spread over every binade from 2⁻³⁰ rad to the limit.
 fn grids<F: Tested>(coarse: u32, fine: u32, random: u32) -> Worst {
@@ -281,13 +286,13 @@ fn reference_agrees_with_the_platform() {
 #[test]
 fn f64_absolute_error_on_grids() {
     let worst = grids::<f64>(400_000, 200_000, 200_000);
-    worst.assert_within(BOUND, "f64 grids");
+    worst.assert_within(F64_BOUND, "f64 grids");
 }
 
 #[test]
 fn f64_absolute_error_at_and_next_to_multiples_of_half_pi() {
     let worst = multiples_of_half_pi::<f64>(3);
-    worst.assert_within(BOUND, "f64 multiples of π/2");
+    worst.assert_within(F64_BOUND, "f64 multiples of π/2");
 }
 
 #[test]
@@ -536,6 +541,6 @@ fn f32_exhaustive_beyond_the_limit() {
 #[test]
 #[ignore = "long: run in a release build"]
 fn f64_dense() {
-    grids::<f64>(40_000_000, 20_000_000, 20_000_000).assert_within(BOUND, "f64 dense grids");
-    multiples_of_half_pi::<f64>(64).assert_within(BOUND, "f64 multiples of π/2, ±64 floats");
+    grids::<f64>(40_000_000, 20_000_000, 20_000_000).assert_within(F64_BOUND, "f64 dense grids");
+    multiples_of_half_pi::<f64>(64).assert_within(F64_BOUND, "f64 multiples of π/2, ±64 floats");
 }
