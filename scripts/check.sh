@@ -27,8 +27,8 @@ step "cargo test"
 cargo test --workspace
 
 step "mutation testing of what the last commit changed in leg-dynamics (at most 40 mutants)"
-# leg-dynamics' tests take 20 s a mutant; leg-sim's one to two minutes, too long for every
-# commit: its runs are by hand (scripts/mutants.sh --crate leg-sim).
+# A leg-dynamics mutant takes about 8 s (two at a time); leg-sim's are too many and too
+# slow for every commit: its runs are by hand (scripts/mutants.sh --crate leg-sim).
 if git rev-parse -q --verify HEAD~1 >/dev/null; then
     MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 40 --crate leg-dynamics
 fi
