@@ -11,6 +11,8 @@ use leg_dynamics::nalgebra::{SymmetricEigen, Vector3};
 use leg_dynamics::{Leg, LegError, LegParams, Model, bar_inertia};
 use proptest::prelude::*;
 
+mod common;
+
 fn with(change: impl FnOnce(&mut LegParams<f64>)) -> Result<Leg<f64>, LegError> {
     let mut p = LegParams::paper_default();
     change(&mut p);
@@ -343,16 +345,11 @@ fn sampled_eigenvalues(leg: &Leg<f64>) -> (f64, f64) {
 /// stays a valid bound.
 #[test]
 fn each_eigenvalue_bound_is_attained_on_a_leg_where_it_binds() {
-    // The yaw entry's least value: a thigh and a shank flatter across than along
-    // (α2, α3 < 0, so D11 is least with both links level), a 1 mg shank (its m3 ρ3² then
-    // vanishes) and armature on the pitch joints so that the pitch block does not bind.
+    // The yaw entry's least value: links flatter across than along (D11 least with both
+    // links level), with armature on the pitch joints so that the pitch block does not bind.
     let yaw_min_leg = Leg::new(LegParams {
-        r2: 0.0,
-        inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
-        m3: 1e-6,
-        inertia3: Vector3::new(2e-4, 1e-4, 1e-4),
         armature: Vector3::new(0.0, 0.01, 0.01),
-        ..LegParams::paper_default()
+        ..common::flat_links()
     })
     .unwrap();
     let (lo, _) = sampled_eigenvalues(&yaw_min_leg);

@@ -285,16 +285,7 @@ fn pd_gain_laws_fall_back_to_their_damping_gains() {
 /// D11 it ever sees, and never faster than `K_d` anywhere.
 #[test]
 fn computed_torque_fallback_damping_of_flat_links_is_kd_times_the_least_yaw_inertia() {
-    // A thigh with its centre of mass on the hip axis and a 1 mg shank, so that D11 is
-    // least at q2 = q3 = 0 with nothing but the links' own inertias left.
-    let leg = Leg::new(LegParams {
-        r2: 0.0,
-        inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
-        m3: 1e-6,
-        inertia3: Vector3::new(2e-4, 1e-4, 1e-4),
-        ..LegParams::paper_default()
-    })
-    .unwrap();
+    let leg = Leg::new(flat_links()).unwrap();
     let gains = ct_gains();
     let kd = gains.kd().x;
     let b = gains.fallback_damping(&leg).x;

@@ -220,3 +220,17 @@ pub fn to_f32(leg: &Leg<f64>) -> Option<Leg<f32>> {
     })
     .ok()
 }
+
+/// The paper's leg with a thigh and a shank flatter across than along (`I_xx > I_zz`, so
+/// α2, α3 < 0 and D11 is least with both links level, not along the yaw axis), the thigh's
+/// centre of mass on the hip axis and a 1 mg shank (its `m3 ρ3²` then vanishes): D11's
+/// least value is the links' own inertias at `q2 = q3 = 0`.
+pub fn flat_links() -> LegParams<f64> {
+    LegParams {
+        r2: 0.0,
+        inertia2: Vector3::new(2e-3, 1e-3, 1e-3),
+        m3: 1e-6,
+        inertia3: Vector3::new(2e-4, 1e-4, 1e-4),
+        ..LegParams::paper_default()
+    }
+}
