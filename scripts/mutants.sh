@@ -91,7 +91,7 @@ for crate in "${crates[@]}"; do
         targets=(-C --lib)
         for t in $first; do targets+=(-C --test -C "$t"); done
         mutants --test-package "$crate" "${targets[@]}" || true
-        cp -r "$out/$crate" "$out/$crate-first"
+        rm -rf "$out/$crate-first" && cp -r "$out/$crate" "$out/$crate-first"
         first_caught=$(count "$crate-first" caught) first_unviable=$(count "$crate-first" unviable)
         iterate=(--iterate)
     fi
