@@ -269,3 +269,43 @@ fn a_leg_pressing_on_the_ground_comes_to_static_equilibrium() {
     let delta = g.penetration(&leg.forward_kinematics(&q));
     assert!((-force.z - g.params().stiffness * delta).abs() <= 1e-3 * -force.z);
 }
+
+/// A scheduled foot force on a foot in the ground adds to the ground's force: the plant's
+/// q̈ is that of the ground alone with the force's joint torque `Jᵀ F` added to the
+/// actuators' (virtual work), for either model.
+#[test]
+fn a_scheduled_force_on_a_foot_in_the_ground_adds_to_the_grounds() {
+    let leg = Leg::<f64>::paper_default();
+    let q = Vector3::new(0.2, 0.4, 1.1);
+    let sunk = ground(GroundParams::level(leg.forward_kinematics(&q).z - 0.003));
+    let state = State {
+        q,
+        qd: Vector3::new(0.3, -0.2, 0.5),
+    };
+    let tau = Vector3::new(0.1, -0.3, 0.2);
+    let schedule = [(0.0, Vector3::new(1.5, -2.0, -4.0))];
+    for model in [Model::Full, Model::Simplified] {
+        let loaded = Plant {
+            leg: &leg,
+            model,
+            foot_force: &schedule,
+            ground: Some(sunk),
+        };
+        let force = loaded.foot_force_at(0.0);
+        assert_eq!(force, Some(schedule[0].1));
+        let (_, qdd) = loaded.derivative_with(&state, &tau, force.as_ref());
+        let ground_alone = Plant {
+            foot_force: &[],
+            ..loaded
+        };
+        let by_torque = tau + leg.jacobian(&q).transpose() * schedule[0].1;
+        let (_, expected) = ground_alone.derivative(&state, &by_torque);
+        assert!(
+            (qdd - expected).norm() <= 1e-9 * expected.norm(),
+            "{model:?}: {qdd} against {expected}"
+        );
+        // The ground does push here (3 mm in): its force is part of both.
+        let (_, free) = Plant::unloaded(&leg, model).derivative(&state, &by_torque);
+        assert!((free - expected).norm() > 1e-3 * expected.norm());
+    }
+}
