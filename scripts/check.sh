@@ -26,11 +26,13 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 step "cargo test"
 cargo test --workspace
 
-step "mutation testing of what the last commit changed in leg-dynamics (at most 40 mutants)"
-# A leg-dynamics mutant takes about 8 s (two at a time); leg-sim's are too many and too
-# slow for every commit: its runs are by hand (scripts/mutants.sh --crate leg-sim).
+step "mutation testing of what the last commit changed (at most 40 mutants in leg-dynamics, 20 in leg-sim)"
+# A mutant takes about 8 s in leg-dynamics and 30-60 s in leg-sim (every test binary of
+# leg-sim relinks), two at a time; a larger change is left to a run by hand
+# (scripts/mutants.sh --crate leg-sim).
 if git rev-parse -q --verify HEAD~1 >/dev/null; then
     MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 40 --crate leg-dynamics
+    MUTANTS_JOBS=2 scripts/mutants.sh --in-diff HEAD~1 --max 20 --crate leg-sim
 fi
 
 step "examples: a firmware-style control loop, a custom leg from a scenario file"
