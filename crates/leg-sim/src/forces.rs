@@ -20,7 +20,7 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use leg_dynamics::nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use leg_dynamics::nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
 use leg_dynamics::{BodyPose, FrictionCone, LegError, LegId, Quadruped};
 
 /// One stance foot of a force-distribution problem (module docs for the symbols).
@@ -340,39 +340,55 @@ fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
 /// under a vertical force it is the centre of mass's projection.
 fn outside_support_polygon(problem: &ForceProblem) -> bool {
     let feet = &problem.feet;
-    let scale = problem.force.norm();
-    let level = feet
-        .iter()
-        .all(|f| (f.position.z - feet[0].position.z).abs() <= 1e-12);
-    let vertical = problem.force.xy().norm() <= 1e-12 * scale
-        && problem.force.z > 0.0
-        && problem.moment.norm() == 0.0;
-    if feet.len() < 3 || !level || !vertical {
+    if feet.len() < 3 || !on_one_level(feet) || !purely_downward(problem) {
         return false;
     }
-    // The origin (the centre of mass's projection) is in the hull of the feet iff it is in
-    // a triangle of three of them (Carathéodory); strictly outside every one by a margin.
     let points: Vec<_> = feet.iter().map(|f| f.position.xy()).collect();
-    let cross = |a: &leg_dynamics::nalgebra::Vector2<f64>,
-                 b: &leg_dynamics::nalgebra::Vector2<f64>| {
-        a.x * b.y - a.y * b.x
-    };
+    !origin_in_hull(&points)
+}
+
+/// Whether every foot is on the first one's level plane (to 1e-12 m).
+fn on_one_level(feet: &[StanceFoot]) -> bool {
+    feet.iter()
+        .all(|f| (f.position.z - feet[0].position.z).abs() <= 1e-12)
+}
+
+/// Whether the load is a downward force alone: no horizontal part (to 1e-12 of its size)
+/// and no moment.
+fn purely_downward(problem: &ForceProblem) -> bool {
+    problem.force.xy().norm() <= 1e-12 * problem.force.norm()
+        && problem.force.z > 0.0
+        && problem.moment.norm() == 0.0
+}
+
+fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Twice the signed area of the triangle `abc`, positive counter-clockwise.
+fn doubled_area(a: &Vector2<f64>, b: &Vector2<f64>, c: &Vector2<f64>) -> f64 {
+    cross(&(b - a), &(c - a))
+}
+
+/// Whether the origin (the centre of mass's projection) is in the convex hull of
+/// `points`: in a triangle of three of them (Carathéodory), to 1e-12 m; a degenerate
+/// triangle counts as holding it, so that the solver decides.
+fn origin_in_hull(points: &[Vector2<f64>]) -> bool {
     let tolerance = 1e-12;
-    let in_triangle = |i: usize, j: usize, k: usize| {
-        let (a, b, c) = (points[i], points[j], points[k]);
-        let area = cross(&(b - a), &(c - a));
+    let in_triangle = |a: &Vector2<f64>, b: &Vector2<f64>, c: &Vector2<f64>| {
+        let area = doubled_area(a, b, c);
         if area.abs() <= tolerance {
-            return true; // degenerate: let the solver decide
+            return true;
         }
+        // The origin's signed distance from each edge pq: `cross(q − p, −p) = cross(p, q)` over `|q − p|`.
         let sign = area.signum();
-        // The origin against each edge, measured as a signed distance.
         [(a, b), (b, c), (c, a)].iter().all(|(p, q)| {
-            let edge = q - p;
-            sign * cross(&edge, &(-p)) / edge.norm().max(f64::MIN_POSITIVE) >= -tolerance
+            sign * cross(p, q) / (*q - *p).norm().max(f64::MIN_POSITIVE) >= -tolerance
         })
     };
-    let n = points.len();
-    !(0..n).any(|i| (i + 1..n).any(|j| (j + 1..n).any(|k| in_triangle(i, j, k))))
+    // Each triangle once, as i > j > k.
+    (0..points.len())
+        .any(|i| (0..i).any(|j| (0..j).any(|k| in_triangle(&points[i], &points[j], &points[k]))))
 }
 
 fn all_finite<'a>(mut values: impl Iterator<Item = &'a f64>) -> bool {

@@ -547,3 +547,318 @@ fn a_closed_form_candidate_beyond_a_limit_is_not_the_answer() {
 fn relative_eq(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-6 * b.abs().max(1.0)
 }
+
+/// A foot alone under a load `f` must carry `−f`, so its torques `u = b + M f` are known:
+/// a torque limit binds at its upper end when `u > 0` and at its lower end when `u < 0`, by
+/// the bias and every column of the torque map, at any scale of the problem.
+#[test]
+fn a_torque_limit_binds_at_either_end_by_its_bias_and_every_column_of_its_map() {
+    for scale in [1.0, 1e3] {
+        for sign in [1.0, -1.0] {
+            let load = Vector3::new(4.0, 10.0, 50.0) * scale;
+            // On the load's line of action, so that the foot's force makes no moment.
+            let mut f = foot(0, Vector3::new(4.0, 10.0, 50.0) * (0.11 / 50.0));
+            // Only joint 2's row (index 1) turns with `sign`; the others stay far from their
+            // limits.
+            let row = |r: f64| [0.02 * r, 0.03 * r, 0.05 * r];
+            let [a, b, c] = row(sign);
+            f.torque_map = Matrix3::new(0.002, -0.001, 0.0001, a, b, c, -0.003, 0.001, -0.0002);
+            f.torque_bias = Vector3::new(0.3, 0.4, -0.2) * (sign * scale);
+            // u1 = sign (0.4 + 0.02·4 + 0.03·10 + 0.05·50) = sign · 3.28 (times the scale).
+            let needed = 3.28 * scale;
+            let u = f.torque_bias + f.torque_map * load;
+            assert!((u.y - sign * needed).abs() < 1e-9 * needed, "{u}");
+            let contact = FrictionCone::new(0.5, 1.0, 100.0 * scale).unwrap();
+            for (limit, feasible) in [(needed * 1.001, true), (needed * 0.999, false)] {
+                f.torque_limit = Vector3::new(10.0 * scale, limit, 10.0 * scale);
+                let p = problem(vec![f.clone()], contact, load);
+                let d = distribute(&p, ConeModel::Exact).unwrap();
+                let what = format!("scale {scale}, sign {sign}, limit {limit}");
+                assert_eq!(d.feasible, feasible, "{what}");
+                let expected = if feasible {
+                    assert!(
+                        (d.torques[0] - u).norm() < 1e-6 * needed,
+                        "{what}: {}",
+                        d.torques[0]
+                    );
+                    vec![]
+                } else {
+                    vec![Constraint::Torque {
+                        joint: 1,
+                        upper: sign > 0.0,
+                    }]
+                };
+                let binding: Vec<_> = d.binding.iter().map(|b| b.constraint).collect();
+                assert_eq!(binding, expected, "{what}");
+                if !feasible {
+                    // u1(λ) = b1 + λ (M f)1 = sign (0.4 + 2.88 λ) · scale reaches the limit.
+                    let margin = load_margin(&p, ConeModel::Exact).unwrap();
+                    let lambda = (limit / scale - 0.4) / 2.88;
+                    let factor = margin.factor.unwrap();
+                    assert!((factor - lambda).abs() < 1e-6 * lambda, "{what}: {factor}");
+                    let binding: Vec<_> = margin.binding.iter().map(|b| b.constraint).collect();
+                    assert_eq!(binding, expected, "{what}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_zero_torque_limit_is_refused_and_a_three_sided_pyramid_is_enough() {
+    let mut p = problem(
+        square(0.11),
+        contact(0.5, 100.0),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    let d = distribute(&p, ConeModel::Pyramid(3)).unwrap();
+    assert!(d.feasible);
+    assert!(residual(&p, &d.forces).0 < 1e-6 * WEIGHT);
+    p.feet[1].torque_limit.z = 0.0;
+    let err = distribute(&p, ConeModel::Exact).unwrap_err();
+    assert!(err.to_string().contains("feet[1].torque_limit"), "{err}");
+}
+
+/// A tripod with the centre of mass on one of its edges: the third foot carries nothing,
+/// and with no least normal force, that is its bound reached (and the friction cone's apex).
+#[test]
+fn a_foot_that_carries_nothing_is_at_its_least_normal_force_of_zero() {
+    let feet = [(0.2, 0.0), (-0.2, 0.0), (0.0, 0.2)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| foot(i, Vector3::new(x, y, 0.11)))
+        .collect();
+    let p = problem(
+        feet,
+        FrictionCone::new(0.5, 0.0, 1e4).unwrap(),
+        Vector3::new(0.0, 0.0, WEIGHT),
+    );
+    for cone in both() {
+        let d = distribute(&p, cone).unwrap();
+        assert!(d.feasible);
+        assert!(d.forces[2].norm() < 1e-6 * WEIGHT, "{:?}", d.forces);
+        let binding: Vec<_> = d.binding.iter().map(|b| (b.foot, b.constraint)).collect();
+        assert!(
+            binding.contains(&(2, Constraint::NormalMin)),
+            "{cone:?}: {binding:?}"
+        );
+        assert!(binding.iter().all(|b| b.0 == 2), "{cone:?}: {binding:?}");
+    }
+}
+
+/// Whether `p` is inside the convex hull of `points` (2-D): `Some(true)` if every angular
+/// gap between the points seen from `p` is under π by `slack`, `Some(false)` if one exceeds
+/// π by it, `None` near the boundary. An independent test of the solver's geometry.
+fn inside_hull(points: &[(f64, f64)], p: (f64, f64), slack: f64) -> Option<bool> {
+    let mut angles: Vec<f64> = points
+        .iter()
+        .map(|q| (q.1 - p.1).atan2(q.0 - p.0))
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    let wrap = angles[0] + std::f64::consts::TAU - angles[angles.len() - 1];
+    let gap = angles.windows(2).map(|w| w[1] - w[0]).fold(wrap, f64::max);
+    if gap < std::f64::consts::PI - slack {
+        Some(true)
+    } else if gap > std::f64::consts::PI + slack {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// The support-polygon shortcut (a vertical load, no moment, level feet: the centre of
+/// pressure is the centre of mass's projection) against the solver on random stances of
+/// three to five feet, level or not, under vertical, tilted and zero loads, with and
+/// without a moment; and, on level feet under a vertical load, against the centre of
+/// pressure `(−m_y, m_x) / f_z` in the feet's hull, computed here.
+#[test]
+fn the_support_polygon_shortcut_answers_as_the_solver_and_the_centre_of_pressure() {
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut uniform = |lo: f64, hi: f64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let (mut shortcut, mut by_cop) = (0, 0);
+    // Loads held with the centre of mass outside the feet's polygon: by a moment, by a
+    // tilt, on feet at different heights.
+    let mut held_off_centre = [0; 3];
+    for case in 0..400 {
+        let k = 3 + case % 3;
+        let level = case % 2 == 0;
+        let kind = (case / 4) % 4;
+        let normal_min = if case % 8 < 4 { 1.0 } else { 0.0 };
+        let shift = (uniform(-0.15, 0.15), uniform(-0.15, 0.15));
+        let feet: Vec<StanceFoot> = (0..k)
+            .map(|i| {
+                let z = if level {
+                    0.11
+                } else {
+                    0.11 + uniform(-0.1, 0.1)
+                };
+                let (x, y) = (
+                    uniform(-0.25, 0.25) + shift.0,
+                    uniform(-0.25, 0.25) + shift.1,
+                );
+                foot(i, Vector3::new(x, y, z))
+            })
+            .collect();
+        let (force, moment) = match kind {
+            0 => (Vector3::new(0.0, 0.0, WEIGHT), Vector3::zeros()),
+            1 => (
+                Vector3::new(0.0, 0.0, WEIGHT),
+                Vector3::new(uniform(-0.08, 0.08), uniform(-0.08, 0.08), 0.0) * WEIGHT,
+            ),
+            2 => (
+                Vector3::new(uniform(-0.3, 0.3), uniform(-0.3, 0.3), 1.0) * WEIGHT,
+                Vector3::zeros(),
+            ),
+            _ => (Vector3::zeros(), Vector3::zeros()),
+        };
+        let p = ForceProblem {
+            feet,
+            contact: FrictionCone::new(0.8, normal_min, 1e4).unwrap(),
+            force,
+            moment,
+        };
+        // A vanishing moment makes the solver decide.
+        let mut solved = p.clone();
+        solved.moment.z += 1e-200;
+        let what = format!("case {case}: {p:?}");
+        let (fast, slow) = (
+            load_margin(&p, ConeModel::Exact).unwrap().factor,
+            load_margin(&solved, ConeModel::Exact).unwrap().factor,
+        );
+        match (fast, slow) {
+            (None, None) => {}
+            (Some(a), Some(b)) => assert!(a == b || relative_eq(a, b), "{what}: {a} against {b}"),
+            _ => panic!("{what}: {fast:?} against {slow:?}"),
+        }
+        let d = distribute(&p, ConeModel::Exact).unwrap();
+        assert_eq!(
+            d.feasible,
+            distribute(&solved, ConeModel::Exact).unwrap().feasible,
+            "{what}"
+        );
+        if d.feasible {
+            let (f, m) = residual(&p, &d.forces);
+            assert!(
+                f < 1e-6 * WEIGHT && m < 1e-6 * WEIGHT,
+                "{what}: residual {f}, {m}"
+            );
+        }
+        let points: Vec<_> = p
+            .feet
+            .iter()
+            .map(|f| (f.position.x, f.position.y))
+            .collect();
+        let com_inside = inside_hull(&points, (0.0, 0.0), 1e-3);
+        shortcut += usize::from(level && kind == 0 && com_inside == Some(false));
+        if d.feasible && com_inside == Some(false) {
+            match (kind, level) {
+                (1, true) => held_off_centre[0] += 1,
+                (2, true) => held_off_centre[1] += 1,
+                (0, false) => held_off_centre[2] += 1,
+                _ => {}
+            }
+        }
+        if level && kind < 2 && normal_min == 0.0 {
+            let cop = (-moment.y / force.z, moment.x / force.z);
+            if let Some(inside) = inside_hull(&points, cop, 0.05) {
+                assert_eq!(d.feasible, inside, "{what}: centre of pressure {cop:?}");
+                by_cop += 1;
+            }
+        }
+    }
+    // What the stances covered.
+    assert!(
+        shortcut > 15 && held_off_centre.iter().all(|n| *n > 0) && by_cop > 30,
+        "{shortcut} {held_off_centre:?} {by_cop}"
+    );
+}
+
+/// Tripods around the centre of mass, each turned and stretched its own way, with the centre
+/// of mass at their centroid or near one of their feet, hold the weight on level ground; so
+/// does a stance with nothing to carry, wherever its feet.
+#[test]
+fn a_tripod_around_the_centre_of_mass_holds_it_and_no_load_needs_no_force() {
+    let contact = FrictionCone::new(0.8, 1.0, 1e4).unwrap();
+    for t in 0..30 {
+        let t = f64::from(t);
+        let corners: Vec<Vector3<f64>> = (0..3)
+            .map(|i| {
+                let i = f64::from(i);
+                let angle =
+                    0.37 * t + 2.0 * std::f64::consts::PI / 3.0 * i + 0.3 * (1.7 * t + i).sin();
+                let radius = 0.12 + 0.1 * (0.9 * t + 2.0 * i).cos().abs();
+                Vector3::new(radius * angle.cos(), radius * angle.sin(), 0.0)
+            })
+            .collect();
+        // The centre of mass at barycentric weights `w` of the three feet.
+        for w in [
+            [1.0 / 3.0; 3],
+            [0.7, 0.15, 0.15],
+            [0.15, 0.7, 0.15],
+            [0.15, 0.15, 0.7],
+        ] {
+            let com: Vector3<f64> = (0..3).map(|i| corners[i] * w[i]).sum();
+            let feet = (0..3)
+                .map(|i| foot(i, corners[i] - com + Vector3::new(0.0, 0.0, 0.11)))
+                .collect();
+            let p = problem(feet, contact, Vector3::new(0.0, 0.0, WEIGHT));
+            let points: Vec<_> = p
+                .feet
+                .iter()
+                .map(|f| (f.position.x, f.position.y))
+                .collect();
+            assert_eq!(
+                inside_hull(&points, (0.0, 0.0), 0.05),
+                Some(true),
+                "{points:?}"
+            );
+            for cone in both() {
+                let d = distribute(&p, cone).unwrap();
+                assert!(d.feasible, "{cone:?}: {points:?}");
+                let (f, m) = residual(&p, &d.forces);
+                assert!(
+                    f < 1e-6 * WEIGHT && m < 1e-6 * WEIGHT,
+                    "{points:?}: {f}, {m}"
+                );
+                assert!(load_margin(&p, cone).unwrap().factor.unwrap() > 1.0);
+            }
+        }
+    }
+    // Feet all on one side of the centre of mass, with nothing to carry and no least
+    // normal force: zero forces hold it, at any scale of the (zero) load.
+    let mut feet = square(0.11);
+    for f in &mut feet {
+        f.position.x += 0.5;
+    }
+    let p = problem(
+        feet,
+        FrictionCone::new(0.8, 0.0, 1e4).unwrap(),
+        Vector3::zeros(),
+    );
+    let d = distribute(&p, ConeModel::Exact).unwrap();
+    assert!(d.feasible);
+    assert!(d.forces.iter().all(|f| f.norm() < 1e-9), "{:?}", d.forces);
+    assert_eq!(
+        load_margin(&p, ConeModel::Exact).unwrap().factor,
+        Some(f64::INFINITY)
+    );
+    // A load pulling the body up: the ground cannot pull, so only its zero scale is held,
+    // with every foot at its least normal force of zero.
+    let mut up = p.clone();
+    up.force = Vector3::new(0.0, 0.0, -100.0);
+    assert!(!distribute(&up, ConeModel::Exact).unwrap().feasible);
+    let margin = load_margin(&up, ConeModel::Exact).unwrap();
+    assert!(margin.factor.unwrap().abs() < 1e-9, "{margin:?}");
+    assert!(
+        (0..4).all(|i| margin
+            .binding
+            .iter()
+            .any(|b| b.foot == i && b.constraint == Constraint::NormalMin)),
+        "{margin:?}"
+    );
+}
