@@ -591,6 +591,9 @@ fn a_torque_limit_binds_at_either_end_by_its_bias_and_every_column_of_its_map() 
                 let binding: Vec<_> = d.binding.iter().map(|b| b.constraint).collect();
                 assert_eq!(binding, expected, "{what}");
                 if !feasible {
+                    // Named as the force study's tables name it.
+                    let end = if sign > 0.0 { "+" } else { "-" };
+                    assert_eq!(d.binding[0].to_string(), format!("FR torque q2 {end}"));
                     // u1(λ) = b1 + λ (M f)1 = sign (0.4 + 2.88 λ) · scale reaches the limit.
                     let margin = load_margin(&p, ConeModel::Exact).unwrap();
                     let lambda = (limit / scale - 0.4) / 2.88;
@@ -643,6 +646,11 @@ fn a_foot_that_carries_nothing_is_at_its_least_normal_force_of_zero() {
             "{cone:?}: {binding:?}"
         );
         assert!(binding.iter().all(|b| b.0 == 2), "{cone:?}: {binding:?}");
+        let names: Vec<_> = d.binding.iter().map(ToString::to_string).collect();
+        assert!(
+            names.contains(&"HR normal force min".to_string()),
+            "{names:?}"
+        );
     }
 }
 
