@@ -464,6 +464,11 @@ fn a_reused_solver_answers_as_a_fresh_one_whatever_was_solved_before() {
             }
             for f in &mut feet {
                 f.torque_map = Matrix3::new(0.1, 0.02 * t, 0.0, 0.0, 0.2, 0.01, 0.03, 0.0, 0.15);
+                if i % 4 == 1 {
+                    // The same count of entries per column in other rows: a program of the
+                    // same column pointers as the one before, another pattern.
+                    f.torque_map.swap_rows(0, 1);
+                }
                 f.torque_limit = Vector3::new(2.0, 9.0 + t, 4.9);
             }
             // Side loads that make friction and torques bind, so that the solver is used.
@@ -869,4 +874,53 @@ fn a_tripod_around_the_centre_of_mass_holds_it_and_no_load_needs_no_force() {
             .any(|b| b.foot == i && b.constraint == Constraint::NormalMin)),
         "{margin:?}"
     );
+}
+
+/// A stance problem is the body's: moving the body carries the centre of mass with it (the
+/// feet's positions from it stay), and each foot's torque map is the transpose of its world
+/// Jacobian `∂p_W/∂q`, here by central differences of the quadruped's forward kinematics.
+#[test]
+fn a_stance_problem_moves_with_the_body_and_maps_forces_by_the_world_jacobian() {
+    use leg_dynamics::{BodyPose, LegId, Quadruped};
+    use leg_sim::forces::stance_problem;
+    let quad = Quadruped::<f64>::preset().unwrap();
+    let q = [
+        Vector3::new(0.1, -0.2, 1.4),
+        Vector3::new(-0.1, 0.1, 1.6),
+        Vector3::new(0.05, 0.3, 1.2),
+        Vector3::new(0.0, -0.1, 1.5),
+    ];
+    let pose = BodyPose::new(
+        Vector3::new(0.01, -0.02, -0.2),
+        Vector3::new(0.05, -0.08, 0.3),
+    );
+    let moved = BodyPose::new(pose.position + Vector3::new(0.3, -0.2, 0.1), pose.rpy);
+    let here = stance_problem(&quad, &pose, &q, [true; 4], Load::default()).unwrap();
+    let there = stance_problem(&quad, &moved, &q, [true; 4], Load::default()).unwrap();
+    for (a, b) in here.feet.iter().zip(&there.feet) {
+        assert!(
+            (a.position - b.position).norm() < 1e-12,
+            "{} against {}",
+            a.position,
+            b.position
+        );
+    }
+    let h = 1e-6;
+    for (k, leg) in LegId::ALL.iter().enumerate() {
+        let mut jacobian = Matrix3::zeros();
+        for j in 0..3 {
+            let (mut plus, mut minus) = (q[k], q[k]);
+            plus[j] += h;
+            minus[j] -= h;
+            let d =
+                quad.foot_in_world(*leg, &pose, &plus) - quad.foot_in_world(*leg, &pose, &minus);
+            jacobian.set_column(j, &(d / (2.0 * h)));
+        }
+        let map = here.feet[k].torque_map;
+        assert!(
+            (map - jacobian.transpose()).norm() < 1e-8,
+            "{}: {map} against {jacobian}",
+            leg.name()
+        );
+    }
 }
