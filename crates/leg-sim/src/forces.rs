@@ -793,10 +793,13 @@ impl Shape {
         a: &CscMatrix<f64>,
         cones: &[SupportedConeT<f64>],
     ) -> bool {
-        self.objective == objective
-            && self.colptr == a.colptr
-            && self.rowval == a.rowval
-            && self.cones == cones
+        // One comparison of the four (in order, stopping at the first that differs).
+        (
+            self.objective,
+            &self.colptr,
+            &self.rowval,
+            self.cones.as_slice(),
+        ) == (objective, &a.colptr, &a.rowval, cones)
     }
 }
 

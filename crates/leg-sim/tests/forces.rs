@@ -402,6 +402,7 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
         ),
         "{err}"
     );
+    assert!(err.to_string().contains("FL"), "{err}");
 }
 
 #[test]
