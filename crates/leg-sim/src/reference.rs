@@ -72,21 +72,14 @@ fn move_between(
     duration: f64,
     t: f64,
 ) -> JointReference<f64> {
+    // Before and after the move τ is clamped to 0 or 1, where ṡ and s̈ vanish: the
+    // reference holds `from`, then `to`, at rest.
     let (s, sd, sdd) = minimum_jerk((t - start) / duration);
     let delta = to - from;
-    let inside = t > start && t < start + duration;
     JointReference {
         q: from + delta * s,
-        qd: if inside {
-            delta * (sd / duration)
-        } else {
-            Vector3::zeros()
-        },
-        qdd: if inside {
-            delta * (sdd / (duration * duration))
-        } else {
-            Vector3::zeros()
-        },
+        qd: delta * (sd / duration),
+        qdd: delta * (sdd / (duration * duration)),
     }
 }
 

@@ -208,3 +208,89 @@ fn checked_constructors_name_what_is_wrong_and_build_what_is_right() {
     let err = Reference::waypoints(vec![0.0, 1.0], vec![q, nan]).unwrap_err();
     assert_eq!(err.to_string(), "q[1][1] must be finite (rad), got NaN");
 }
+
+/// The profile's second derivative by central differences of its first, and its known
+/// values: `s̈ = 0` at both ends and at the middle, `ṡ(½) = 15/8`.
+#[test]
+fn minimum_jerk_acceleration_is_the_derivative_of_its_velocity() {
+    let h = 1e-6;
+    for tau in [0.1, 0.3, 0.45, 0.6, 0.85] {
+        let numeric = (minimum_jerk(tau + h).1 - minimum_jerk(tau - h).1) / (2.0 * h);
+        assert!((numeric - minimum_jerk(tau).2).abs() < 1e-6, "τ = {tau}");
+    }
+    assert_eq!(minimum_jerk(0.5).1, 15.0 / 8.0);
+    for tau in [0.0, 0.5, 1.0] {
+        assert_eq!(minimum_jerk(tau).2, 0.0, "τ = {tau}");
+    }
+}
+
+/// A move's velocity and acceleration are the time derivatives of its angles (central
+/// differences), zero before and after it, where it holds its ends.
+#[test]
+fn a_minimum_jerk_move_is_differentiated_in_time_and_at_rest_outside() {
+    let (from, to) = (Vector3::new(0.1, -0.4, 1.2), Vector3::new(-0.3, 0.5, 0.7));
+    let (start, duration) = (0.3, 0.8);
+    let m = Reference::minimum_jerk_move(from, to, start, duration).unwrap();
+    let h = 1e-6;
+    for t in [0.35, 0.5, 0.7, 0.9, 1.05] {
+        let r = m.at(t);
+        let qd = (m.at(t + h).q - m.at(t - h).q) / (2.0 * h);
+        let qdd = (m.at(t + h).qd - m.at(t - h).qd) / (2.0 * h);
+        assert!((r.qd - qd).amax() < 1e-6, "t = {t}: {} against {qd}", r.qd);
+        assert!(
+            (r.qdd - qdd).amax() < 1e-5,
+            "t = {t}: {} against {qdd}",
+            r.qdd
+        );
+    }
+    for (t, q) in [
+        (0.0, from),
+        (start, from),
+        (start + duration, to),
+        (2.0, to),
+    ] {
+        let r = m.at(t);
+        assert!((r.q - q).amax() < 1e-15, "t = {t}");
+        assert!(r.qd.amax() == 0.0 && r.qdd.amax() == 0.0, "t = {t}: {r:?}");
+    }
+}
+
+/// Sampled references of two and three samples: the one difference for the velocity, and
+/// with three samples of a parabola its exact second derivative at every sample.
+#[test]
+fn few_samples_are_differentiated_as_documented() {
+    let rate = 50.0;
+    let two = Reference::sampled(
+        rate,
+        vec![Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.3, 0.1, 0.3)],
+        None,
+        None,
+    )
+    .unwrap();
+    for t in [0.0, 0.02] {
+        let r = two.at(t);
+        assert!(
+            (r.qd - Vector3::new(10.0, -5.0, 0.0)).amax() < 1e-12,
+            "{}",
+            r.qd
+        );
+        assert_eq!(r.qdd, Vector3::zeros());
+    }
+    // x(t) = 1 + 2t + 3t² per joint, scaled: ẍ = 6 (and 12, −6).
+    let x = |t: f64| Vector3::new(1.0, 2.0, -1.0) * (1.0 + 2.0 * t + 3.0 * t * t);
+    let three = Reference::sampled(
+        rate,
+        (0..3).map(|k| x(f64::from(k) / rate)).collect(),
+        None,
+        None,
+    )
+    .unwrap();
+    for k in 0..3 {
+        let r = three.at(f64::from(k) / rate);
+        assert!(
+            (r.qdd - Vector3::new(6.0, 12.0, -6.0)).amax() < 1e-8,
+            "tick {k}: {}",
+            r.qdd
+        );
+    }
+}
