@@ -294,3 +294,44 @@ fn few_samples_are_differentiated_as_documented() {
         );
     }
 }
+
+/// Waypoints are minimum-jerk moves one after the other: between two waypoints the
+/// reference is the move from one to the other over their interval, it passes each waypoint
+/// at rest at its time, stays between the two (the profile is monotone), and holds the
+/// first before the first time and the last after the last.
+#[test]
+fn waypoints_are_moves_from_one_to_the_next() {
+    let times = vec![0.2, 0.5, 1.1, 1.4];
+    let q = vec![
+        Vector3::new(0.1, -0.4, 1.2),
+        Vector3::new(-0.3, 0.5, 0.7),
+        Vector3::new(0.2, 0.1, 1.5),
+        Vector3::new(0.0, -0.2, 0.9),
+    ];
+    let w = Reference::waypoints(times.clone(), q.clone()).unwrap();
+    for i in 0..3 {
+        let (t0, t1) = (times[i], times[i + 1]);
+        let single = Reference::minimum_jerk_move(q[i], q[i + 1], t0, t1 - t0).unwrap();
+        for f in [0.1, 0.3, 0.5, 0.8, 0.95] {
+            let t = t0 + f * (t1 - t0);
+            let r = w.at(t);
+            assert_eq!(r, single.at(t), "segment {i}, t = {t}");
+            for j in 0..3 {
+                let (lo, hi) = (q[i][j].min(q[i + 1][j]), q[i][j].max(q[i + 1][j]));
+                assert!(
+                    r.q[j] > lo && r.q[j] < hi,
+                    "segment {i}, t = {t}, joint {j}"
+                );
+            }
+        }
+    }
+    for (k, t) in times.iter().enumerate() {
+        let r = w.at(*t);
+        assert!((r.q - q[k]).amax() < 1e-15, "waypoint {k}: {}", r.q);
+        assert_eq!(r.qd.amax(), 0.0, "waypoint {k}");
+    }
+    for (t, held) in [(0.0, q[0]), (2.0, q[3])] {
+        let r = w.at(t);
+        assert!((r.q - held).amax() < 1e-15 && r.qd.amax() == 0.0 && r.qdd.amax() == 0.0);
+    }
+}
