@@ -382,7 +382,8 @@ fn origin_in_hull(points: &[Vector2<f64>]) -> bool {
         if area.abs() <= tolerance {
             return true;
         }
-        // The origin's signed distance from each edge pq: `cross(q − p, −p) = cross(p, q)` over `|q − p|`.
+        // The origin's signed distance from each edge pq: `cross(q − p, −p)`, which is
+        // `cross(p, q)`, over `|q − p|`.
         let sign = area.signum();
         [(a, b), (b, c), (c, a)].iter().all(|(p, q)| {
             sign * cross(p, q) / (*q - *p).norm().max(f64::MIN_POSITIVE) >= -tolerance
