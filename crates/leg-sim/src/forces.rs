@@ -709,8 +709,8 @@ impl Program {
         };
         let fast = settings == Settings::Fast;
         // By the builder, not a struct literal: cargo-mutants deletes a literal's fields one
-        // by one, and its exclusions do not reach those mutants (the tuning's are equivalent:
-        // .cargo/mutants.toml).
+        // by one and cannot exclude those mutants, and deleting the tuning changes no answer
+        // to 1e-9 (RELIABILITY.md).
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .tol_feas(1e-10)
