@@ -316,13 +316,14 @@ fn waypoints_are_moves_from_one_to_the_next() {
             let t = t0 + f * (t1 - t0);
             let r = w.at(t);
             assert_eq!(r, single.at(t), "segment {i}, t = {t}");
-            for j in 0..3 {
-                let (lo, hi) = (q[i][j].min(q[i + 1][j]), q[i][j].max(q[i + 1][j]));
-                assert!(
-                    r.q[j] > lo && r.q[j] < hi,
-                    "segment {i}, t = {t}, joint {j}"
-                );
-            }
+            let (lo, hi) = (q[i].inf(&q[i + 1]), q[i].sup(&q[i + 1]));
+            assert!(
+                r.q.iter()
+                    .zip(lo.iter().zip(&hi))
+                    .all(|(x, (l, h))| x > l && x < h),
+                "segment {i}, t = {t}: {} not between {lo} and {hi}",
+                r.q
+            );
         }
     }
     for (k, t) in times.iter().enumerate() {
