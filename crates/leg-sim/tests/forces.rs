@@ -8,6 +8,8 @@ use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use leg_sim::forces::{
     ConeModel, Constraint, ForceError, ForceProblem, Load, StanceFoot, distribute, load_margin,
 };
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 const WEIGHT: f64 = 13.0 * 9.81;
 const NAMES: [&str; 4] = ["FR", "FL", "HR", "HL"];
@@ -687,13 +689,8 @@ fn inside_hull(points: &[(f64, f64)], p: (f64, f64), slack: f64) -> Option<bool>
 /// pressure `(−m_y, m_x) / f_z` in the feet's hull, computed here.
 #[test]
 fn the_support_polygon_shortcut_answers_as_the_solver_and_the_centre_of_pressure() {
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut uniform = |lo: f64, hi: f64| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut uniform = |lo: f64, hi: f64| rng.random_range(lo..hi);
     let (mut shortcut, mut by_cop) = (0, 0);
     // Loads held with the centre of mass outside the feet's polygon: by a moment, by a
     // tilt, on feet at different heights.

@@ -12,6 +12,8 @@ use std::collections::HashMap;
 use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
 use leg_dynamics::{BodyPose, Leg, LegId, LegParams, Quadruped, QuadrupedParams};
 use leg_sim::model_files::{leg_mjcf, leg_urdf, quadruped_mjcf, quadruped_urdf};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use roxmltree::{Document, Node};
 
 /// One body of the tree, its frame given in its parent's by a translation and a rotation, then
@@ -436,14 +438,10 @@ fn distinct_quadruped() -> Quadruped<f64> {
 
 /// Joint angles spread over and beyond the limits (a fixed sequence).
 fn samples() -> Vec<[f64; 3]> {
-    let mut state = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
-    };
-    (0..24).map(|_| [next(), next(), next()]).collect()
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    (0..24)
+        .map(|_| [0; 3].map(|_| rng.random_range(-3.0..3.0)))
+        .collect()
 }
 
 fn assert_close(what: &str, file: &[f64], model: &[f64], tol: f64) {
