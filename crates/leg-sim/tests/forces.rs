@@ -6,7 +6,8 @@
 use leg_dynamics::FrictionCone;
 use leg_dynamics::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use leg_sim::forces::{
-    ConeModel, Constraint, ForceError, ForceProblem, Load, StanceFoot, distribute, load_margin,
+    ConeModel, Constraint, Distribution, ForceError, ForceProblem, Load, StanceFoot, distribute,
+    load_margin,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -412,7 +413,6 @@ fn the_support_polygon_shortcut_agrees_with_the_solver() {
     // A vanishing moment makes the solver decide; without it, a centre of mass outside the
     // support polygon is answered without solving. Both must agree, on tripods and squares
     // shifted every way.
-    let mut disagreements = Vec::new();
     let mut outside = 0;
     for shift_x in [-0.3, -0.15, -0.05, 0.0, 0.07, 0.16, 0.25] {
         for shift_y in [-0.25, -0.1, 0.03, 0.12, 0.3] {
@@ -426,31 +426,37 @@ fn the_support_polygon_shortcut_agrees_with_the_solver() {
                     feet.remove(i);
                 }
                 let p = problem(feet, contact(0.5, 100.0), Vector3::new(0.0, 0.0, WEIGHT));
-                let mut solved = p.clone();
-                solved.moment = Vector3::new(0.0, 0.0, 1e-200);
-                let (fast, slow) = (
-                    load_margin(&p, ConeModel::Exact).unwrap().factor,
-                    load_margin(&solved, ConeModel::Exact).unwrap().factor,
-                );
-                outside += usize::from(fast.is_none());
-                let agree = match (fast, slow) {
-                    (None, None) => true,
-                    (Some(a), Some(b)) => relative_eq(a, b),
-                    _ => false,
-                };
-                if !agree {
-                    disagreements.push((shift_x, shift_y, lifted, fast, slow));
-                }
-                let d = distribute(&p, ConeModel::Exact).unwrap();
-                assert_eq!(
-                    d.feasible,
-                    distribute(&solved, ConeModel::Exact).unwrap().feasible
-                );
+                let what = format!("shift ({shift_x}, {shift_y}), lifted {lifted:?}");
+                let (margin, _) = answered_as_by_the_solver(&p, &what);
+                outside += usize::from(margin.is_none());
             }
         }
     }
-    assert!(disagreements.is_empty(), "{disagreements:?}");
     assert!(outside > 20, "{outside}");
+}
+
+/// `p`'s load margin and distribution, checked against those of `p` with a vanishing moment,
+/// which keeps the support-polygon shortcut out and makes the solver decide: the same margin
+/// (to 1e-6) and the same feasibility.
+fn answered_as_by_the_solver(p: &ForceProblem, what: &str) -> (Option<f64>, Distribution) {
+    let mut solved = p.clone();
+    solved.moment.z += 1e-200;
+    let (fast, slow) = (
+        load_margin(p, ConeModel::Exact).unwrap().factor,
+        load_margin(&solved, ConeModel::Exact).unwrap().factor,
+    );
+    match (fast, slow) {
+        (None, None) => {}
+        (Some(a), Some(b)) => assert!(a == b || relative_eq(a, b), "{what}: {a} against {b}"),
+        _ => panic!("{what}: {fast:?} against {slow:?}"),
+    }
+    let d = distribute(p, ConeModel::Exact).unwrap();
+    assert_eq!(
+        d.feasible,
+        distribute(&solved, ConeModel::Exact).unwrap().feasible,
+        "{what}"
+    );
+    (fast, d)
 }
 
 #[test]
@@ -568,8 +574,7 @@ fn a_torque_limit_binds_at_either_end_by_its_bias_and_every_column_of_its_map() 
             let mut f = foot(0, Vector3::new(4.0, 10.0, 50.0) * (0.11 / 50.0));
             // Only joint 2's row (index 1) turns with `sign`; the others stay far from their
             // limits.
-            let row = |r: f64| [0.02 * r, 0.03 * r, 0.05 * r];
-            let [a, b, c] = row(sign);
+            let [a, b, c] = [0.02, 0.03, 0.05].map(|m| m * sign);
             f.torque_map = Matrix3::new(0.002, -0.001, 0.0001, a, b, c, -0.003, 0.001, -0.0002);
             f.torque_bias = Vector3::new(0.3, 0.4, -0.2) * (sign * scale);
             // u1 = sign (0.4 + 0.02·4 + 0.03·10 + 0.05·50) = sign · 3.28 (times the scale).
@@ -662,6 +667,14 @@ fn a_foot_that_carries_nothing_is_at_its_least_normal_force_of_zero() {
     }
 }
 
+/// The feet's positions projected on the ground, `(x, y)`.
+fn footprint(p: &ForceProblem) -> Vec<(f64, f64)> {
+    p.feet
+        .iter()
+        .map(|f| (f.position.x, f.position.y))
+        .collect()
+}
+
 /// Whether `p` is inside the convex hull of `points` (2-D): `Some(true)` if every angular
 /// gap between the points seen from `p` is under π by `slack`, `Some(false)` if one exceeds
 /// π by it, `None` near the boundary. An independent test of the solver's geometry.
@@ -733,25 +746,8 @@ fn the_support_polygon_shortcut_answers_as_the_solver_and_the_centre_of_pressure
             force,
             moment,
         };
-        // A vanishing moment makes the solver decide.
-        let mut solved = p.clone();
-        solved.moment.z += 1e-200;
         let what = format!("case {case}: {p:?}");
-        let (fast, slow) = (
-            load_margin(&p, ConeModel::Exact).unwrap().factor,
-            load_margin(&solved, ConeModel::Exact).unwrap().factor,
-        );
-        match (fast, slow) {
-            (None, None) => {}
-            (Some(a), Some(b)) => assert!(a == b || relative_eq(a, b), "{what}: {a} against {b}"),
-            _ => panic!("{what}: {fast:?} against {slow:?}"),
-        }
-        let d = distribute(&p, ConeModel::Exact).unwrap();
-        assert_eq!(
-            d.feasible,
-            distribute(&solved, ConeModel::Exact).unwrap().feasible,
-            "{what}"
-        );
+        let (_, d) = answered_as_by_the_solver(&p, &what);
         if d.feasible {
             let (f, m) = residual(&p, &d.forces);
             assert!(
@@ -759,11 +755,7 @@ fn the_support_polygon_shortcut_answers_as_the_solver_and_the_centre_of_pressure
                 "{what}: residual {f}, {m}"
             );
         }
-        let points: Vec<_> = p
-            .feet
-            .iter()
-            .map(|f| (f.position.x, f.position.y))
-            .collect();
+        let points = footprint(&p);
         let com_inside = inside_hull(&points, (0.0, 0.0), 1e-3);
         shortcut += usize::from(level && kind == 0 && com_inside == Some(false));
         if d.feasible && com_inside == Some(false) {
@@ -818,11 +810,7 @@ fn a_tripod_around_the_centre_of_mass_holds_it_and_no_load_needs_no_force() {
                 .map(|i| foot(i, corners[i] - com + Vector3::new(0.0, 0.0, 0.11)))
                 .collect();
             let p = problem(feet, contact, Vector3::new(0.0, 0.0, WEIGHT));
-            let points: Vec<_> = p
-                .feet
-                .iter()
-                .map(|f| (f.position.x, f.position.y))
-                .collect();
+            let points = footprint(&p);
             assert_eq!(
                 inside_hull(&points, (0.0, 0.0), 0.05),
                 Some(true),
