@@ -579,29 +579,31 @@ fn mjcf_gravity(text: &str) -> Vector3<f64> {
     .expect("gravity")
 }
 
+/// A leg's file read back: three joints with the leg's data, its mass, and its dynamics
+/// under `gravity` (the file's, or the caller's for URDF).
+fn check_leg_file(tree: &Tree, leg: &Leg<f64>, gravity: &Vector3<f64>, urdf: bool) {
+    let p = leg.params();
+    assert_eq!(tree.joints.len(), 3);
+    check_leg_dynamics(tree, leg, gravity);
+    check_joint_data(&tree.joints, p, "", urdf);
+    assert_close("mass", &[tree.total_mass()], &[p.m1 + p.m2 + p.m3], 1e-15);
+}
+
 #[test]
 fn the_leg_urdf_has_the_legs_kinematics_mass_matrix_and_gravity() {
     let leg = distinct_leg();
-    let text = leg_urdf(&leg);
-    let tree = Tree::from_urdf(&text);
-    assert_eq!(tree.joints.len(), 3);
-    check_leg_dynamics(&tree, &leg, &leg.params().gravity);
-    check_joint_data(&tree.joints, leg.params(), "", true);
+    let tree = Tree::from_urdf(&leg_urdf(&leg));
+    check_leg_file(&tree, &leg, &leg.params().gravity, true);
     // A leg alone has no speed limit: the largest float.
     assert!(tree.joints.iter().all(|j| j.velocity == Some(f64::MAX)));
-    assert_close("mass", &[tree.total_mass()], &[0.23 + 0.41 + 0.17], 1e-15);
 }
 
 #[test]
 fn the_leg_mjcf_has_the_legs_kinematics_mass_matrix_and_gravity() {
     let leg = distinct_leg();
     let text = leg_mjcf(&leg);
-    let tree = Tree::from_mjcf(&text);
-    assert_eq!(tree.joints.len(), 3);
-    check_leg_dynamics(&tree, &leg, &mjcf_gravity(&text));
-    check_joint_data(&tree.joints, leg.params(), "", false);
+    check_leg_file(&Tree::from_mjcf(&text), &leg, &mjcf_gravity(&text), false);
     check_motors(&text, leg.params(), &[""]);
-    assert_close("mass", &[tree.total_mass()], &[0.23 + 0.41 + 0.17], 1e-15);
 }
 
 /// Each foot in the body's frame from the file at `q` on every leg, against the quadruped's
