@@ -10,7 +10,8 @@ use leg_dynamics::control::{
 };
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{KneeBend, Leg, Model};
-use leg_sim::study::force::{ForceSettings, envelope, force_study, stance, table1_loads};
+use leg_sim::study::controllers::GaitPath;
+use leg_sim::study::force::{ForceSettings, envelope, force_study, stance};
 use leg_sim::{LoopConfig, Plant, State, simulate};
 
 fn impedance(settings: &ForceSettings, force: Vector3<f64>) -> ImpedanceGains<f64> {
@@ -31,7 +32,32 @@ fn stance_forces_hold_the_leg_and_the_simplified_error_is_j_inverse_transpose_g(
     let settings = ForceSettings::default();
     let q = Vector3::from(settings.stance_q);
     let results = stance(&leg, &settings).unwrap();
-    assert_eq!(results.len(), table1_loads().len());
+    // Table 1: the foot supports 4.5 g N, alone or with 1.0 g N along x or 0.5 g N along y,
+    // each way (ground forces on the foot, z down, so the support is negative).
+    let g = leg_sim::study::force::G_N;
+    let cases: Vec<(String, [f64; 3])> = results
+        .iter()
+        .map(|r| (r.load.clone(), r.demand_n.map(|f| f / g)))
+        .collect();
+    let table1 = [
+        ("supporting", [0.0, 0.0, -4.5]),
+        ("supporting + longitudinal", [1.0, 0.0, -4.5]),
+        ("supporting − longitudinal", [-1.0, 0.0, -4.5]),
+        ("supporting + lateral", [0.0, 0.5, -4.5]),
+        ("supporting − lateral", [0.0, -0.5, -4.5]),
+    ];
+    assert_eq!(cases.len(), table1.len());
+    for ((name, demand), (expected_name, expected)) in cases.iter().zip(table1) {
+        assert_eq!(name, expected_name);
+        assert!(
+            demand
+                .iter()
+                .zip(expected)
+                .all(|(a, b)| (a - b).abs() < 1e-12),
+            "{name}: {demand:?}"
+        );
+    }
+    assert_eq!(g, 9.81);
     let j = leg.jacobian(&q);
     let predicted = j.transpose().lu().solve(&leg.gravity_torque(&q)).unwrap();
     let rest = JointState {
@@ -63,10 +89,11 @@ fn stance_forces_hold_the_leg_and_the_simplified_error_is_j_inverse_transpose_g(
         );
         assert!((Vector3::from(r.predicted_error_n) - predicted).norm() < 1e-9);
         assert!(
-            (r.simplified_error_pct - 100.0 * predicted.norm() / demand.norm()).abs() < 5.0,
+            (r.simplified_error_pct - 100.0 * predicted.norm() / demand.norm()).abs() < 1e-9,
             "{}",
             r.load
         );
+        assert!(r.full_error_pct < 1e-9, "{}", r.load);
     }
 }
 
@@ -84,6 +111,62 @@ fn swing_with_the_simplified_model_misses_the_foot_path_by_millimetres() {
         simplified.rms_error_mm > 10.0 * full.rms_error_mm,
         "{simplified:?} {full:?}"
     );
+}
+
+/// The swing's errors are the foot's distances from the gait path over the swing
+/// (`0.6 ≤ t/T < 1`) of a run of the impedance law with inverse-dynamics feed-forward.
+#[test]
+fn swing_errors_summarise_the_simulated_swing() {
+    let leg = Leg::paper_default();
+    let settings = ForceSettings::default();
+    let config = LoopConfig::default();
+    let swing = leg_sim::study::force::swing(&leg, &settings, config).unwrap();
+    let path = GaitPath::table1(&leg);
+    let ticks = 1000;
+    let references: Vec<_> = (0..=ticks)
+        .map(|k| {
+            path.joint_reference(&leg, k as f64 * config.period())
+                .unwrap()
+        })
+        .collect();
+    let gains = ImpedanceGains::new(
+        Vector3::from(settings.stiffness),
+        Vector3::from(settings.damping),
+        ImpedanceFeedforward::InverseDynamics,
+        Vector3::new(0.7, 0.7, 0.12),
+    )
+    .unwrap();
+    let plant = Plant::unloaded(&leg, Model::Full);
+    assert_eq!(swing.len(), 2);
+    for (result, model) in swing.iter().zip([Model::Full, Model::Simplified]) {
+        assert_eq!(result.model, model);
+        let run = simulate(
+            &plant,
+            &Impedance::new(&leg, model, gains),
+            |k, _| references[k],
+            State::at_rest(references[0].q),
+            ticks,
+            config,
+        );
+        let errors: Vec<f64> = (0..=ticks)
+            .filter(|&k| (600..1000).contains(&k))
+            .map(|k| (leg.forward_kinematics(&run.q[k]) - path.foot(run.t[k])).norm() * 1e3)
+            .collect();
+        let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+        let peak = errors.iter().copied().fold(0.0, f64::max);
+        assert!(
+            (result.rms_error_mm - rms).abs() < 1e-9 * rms,
+            "{model}: {result:?}"
+        );
+        assert!(
+            (result.peak_error_mm - peak).abs() < 1e-9 * peak,
+            "{model}: {result:?}"
+        );
+        if model == Model::Simplified {
+            // The missed C q̇ + G is largest mid-swing, not where the swing starts or ends.
+            assert!(peak > errors[0] && peak > errors[errors.len() - 1]);
+        }
+    }
 }
 
 /// A leg held in the air by the simplified impedance law sags under gravity until its spring
@@ -160,4 +243,125 @@ fn cli_writes_the_force_study() {
             .contains("Validity envelope")
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The envelope computed again from its definition by other means: the missed torque
+/// `C q̇ + G` as the full model's inverse dynamics less the simplified one's (friction and
+/// inertia cancel), `C q̇` alone on a leg without gravity, `J⁻ᵀ` by an LU of `Jᵀ`, and every
+/// speed direction of the 3×3×3 cube, both signs. The grid runs past the leg's reach, so
+/// that a point left out at its edge shows.
+#[test]
+fn envelope_is_its_definition_over_the_whole_reachable_grid() {
+    let leg = Leg::paper_default();
+    let weightless = leg.with_gravity(Vector3::zeros()).unwrap();
+    // Tolerances loose enough that the simplified model holds at rest over part of the grid
+    // (at the study's 5 % and 1 mm it holds nowhere in this leg's sagittal plane).
+    let settings = ForceSettings {
+        speeds: 9,
+        force_tolerance: 0.3,
+        position_tolerance: 5e-3,
+        ..ForceSettings::default()
+    };
+    let points = envelope(&leg, &settings);
+    let p = leg.params();
+    let load = 4.5 * leg_sim::study::force::G_N;
+    let speeds: Vec<f64> = (0..settings.speeds)
+        .map(|i| settings.max_speed * i as f64 / (settings.speeds - 1) as f64)
+        .collect();
+    let mut directions = Vec::new();
+    for x in [-1.0, 0.0, 1.0] {
+        for y in [-1.0, 0.0, 1.0] {
+            for z in [-1.0, 0.0, 1.0] {
+                let v: Vector3<f64> = Vector3::new(x, y, z);
+                if v != Vector3::zeros() {
+                    directions.push(v / v.norm());
+                }
+            }
+        }
+    }
+    let mut expected = Vec::new();
+    let beyond = ((p.a2 + p.a3) / settings.grid_step) as usize + 3;
+    for iz in 0..beyond {
+        for ix in 0..beyond {
+            let (x, z) = (
+                ix as f64 * settings.grid_step,
+                p.d1 + iz as f64 * settings.grid_step,
+            );
+            let Ok(q) = leg.inverse_kinematics(&Vector3::new(x, 0.0, z), KneeBend::Positive) else {
+                continue;
+            };
+            if leg.at(&q).static_foot_force(&Vector3::zeros()).is_err() {
+                continue;
+            }
+            expected.push((x, z, q));
+        }
+    }
+    assert_eq!(points.len(), expected.len());
+    let mut valid = 0;
+    for (point, (x, z, q)) in points.iter().zip(&expected) {
+        assert_eq!((point.x, point.z), (*x, *z));
+        let jt = leg.jacobian(q).transpose().lu();
+        let errors = |b: Vector3<f64>| {
+            let f = jt.solve(&b).unwrap();
+            let sag = Vector3::from(settings.stiffness)
+                .map(|k| 1.0 / k)
+                .component_mul(&f);
+            (f.norm() / load, sag.norm())
+        };
+        let within = |(force, position): (f64, f64)| {
+            force <= settings.force_tolerance && position <= settings.position_tolerance
+        };
+        let zero = Vector3::zeros();
+        let with_gravity = |qd: Vector3<f64>| {
+            leg.inverse_dynamics(q, &qd, &zero, None, Model::Full)
+                - leg.inverse_dynamics(q, &qd, &zero, None, Model::Simplified)
+        };
+        let coriolis = |qd: Vector3<f64>| {
+            weightless.inverse_dynamics(q, &qd, &zero, None, Model::Full)
+                - weightless.inverse_dynamics(q, &qd, &zero, None, Model::Simplified)
+        };
+        let rest = errors(with_gravity(zero));
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        assert!(
+            close(point.force_error_at_rest_pct, 100.0 * rest.0),
+            "{point:?}"
+        );
+        assert!(
+            close(point.position_error_at_rest_mm, 1e3 * rest.1),
+            "{point:?}"
+        );
+        let largest = |missed: &dyn Fn(Vector3<f64>) -> Vector3<f64>| {
+            let holds = |s: f64| directions.iter().all(|u| within(errors(missed(u * s))));
+            speeds.iter().take_while(|&&s| holds(s)).last().copied()
+        };
+        assert_eq!(point.max_speed_rad_s, largest(&with_gravity), "{point:?}");
+        assert_eq!(
+            point.max_speed_without_coriolis_rad_s,
+            largest(&coriolis),
+            "{point:?}"
+        );
+        valid += usize::from(within(rest));
+    }
+    // Both kinds of point are on the grid, and each envelope ends between rest and the
+    // largest speed somewhere.
+    assert!(
+        valid > 0 && valid < points.len(),
+        "{valid} of {}",
+        points.len()
+    );
+    let inside = |s: Option<f64>| s.is_some_and(|s| s > 0.0 && s < settings.max_speed);
+    assert!(points.iter().any(|p| inside(p.max_speed_rad_s)));
+    assert!(
+        points
+            .iter()
+            .any(|p| inside(p.max_speed_without_coriolis_rad_s))
+    );
+    let share = valid as f64 / points.len() as f64;
+    let study = leg_sim::study::force::ForceStudy {
+        settings,
+        stance: Vec::new(),
+        swing: Vec::new(),
+        envelope: points,
+    };
+    assert_eq!(study.share_valid_at_rest(), share);
 }
