@@ -1,7 +1,7 @@
 //! The controllers comparison: the gait path, and what the internal model buys.
 
 use leg_dynamics::{Leg, Model};
-use leg_sim::study::controllers::{GaitPath, LIFT, STRIDE, compare_controllers};
+use leg_sim::study::controllers::{GaitPath, LIFT, STANCE_SHARE, STRIDE, compare_controllers};
 use leg_sim::{ControllerKind, LoopConfig};
 
 #[test]
@@ -131,6 +131,53 @@ fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
             (leg.jacobian(&r.q) * r.qd - foot_velocity).norm() < 1e-5,
             "velocity at {t}"
         );
+        // q̈_d is the rate of q̇_d, away from the jumps.
+        if [0.0, 0.6, 1.0].iter().any(|b| (phase - b).abs() < 2e-3) {
+            continue;
+        }
+        let delta = 2e-4;
+        let qd = |t: f64| gait.joint_reference(&leg, t).unwrap().qd;
+        let rate = (qd(t + delta) - qd(t - delta)) / (2.0 * delta);
+        assert!(
+            (r.qdd - rate).norm() < 1e-3 * (1.0 + r.qdd.norm()),
+            "acceleration at {t}: {} against {rate}",
+            r.qdd
+        );
+    }
+}
+
+#[test]
+fn a_gait_cycle_lasts_its_period_in_control_ticks() {
+    let leg = Leg::paper_default();
+    for (period, rate, ticks) in [(1.0, 1000.0, 1000), (0.5, 1000.0, 500), (0.8, 250.0, 200)] {
+        let gait = GaitPath {
+            period,
+            ..GaitPath::table1(&leg)
+        };
+        assert_eq!(gait.cycle_ticks(rate), ticks, "{period} s at {rate} Hz");
+    }
+    // A cycle of half the period is the same path twice as fast.
+    let table1 = GaitPath::table1(&leg);
+    let fast = GaitPath {
+        period: 0.5,
+        ..table1
+    };
+    for t in [-0.3, 0.0, 0.1, 0.29, 0.31, 0.45, 0.6, 1.7] {
+        assert!(
+            (fast.phase(t) - table1.phase(2.0 * t)).abs() < 1e-12,
+            "at {t}"
+        );
+        assert!(
+            (fast.foot(t) - table1.foot(2.0 * t)).norm() < 1e-12,
+            "at {t}"
+        );
+    }
+    assert!((fast.phase(0.4) - 0.8).abs() < 1e-12 && (fast.phase(-0.1) - 0.8).abs() < 1e-12);
+    // The foot is on the ground (at the centre's height) in stance, above it in swing.
+    for k in 0..100 {
+        let t = f64::from(k) / 100.0;
+        let lifted = table1.foot(t).z < table1.centre.z - 1e-9;
+        assert_eq!(lifted, table1.phase(t) > STANCE_SHARE, "at {t}");
     }
 }
 

@@ -23,7 +23,10 @@ pub const LIFT: f64 = 0.10;
 /// Table 1's longitudinal displacement (m).
 pub const STRIDE: f64 = 0.08;
 
-/// A gait-like foot path in H: stance (60 % of the cycle) pushes the foot back by
+/// The share of the gait cycle in stance; the swing is the rest.
+pub const STANCE_SHARE: f64 = 0.6;
+
+/// A gait-like foot path in H: stance ([`STANCE_SHARE`], 60 % of the cycle) pushes the foot back by
 /// [`STRIDE`] on the ground, swing lifts it by [`LIFT`] and brings it forward, each phase
 /// with a minimum-jerk profile so that the foot is at rest at touch-down and lift-off.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,21 +47,31 @@ impl GaitPath {
         }
     }
 
+    /// Where `t` (s) falls in its cycle, from 0 (touch-down, the foot ahead) to 1: below
+    /// [`STANCE_SHARE`] the foot is in stance, from it on in swing.
+    pub fn phase(&self, t: f64) -> f64 {
+        (t / self.period).rem_euclid(1.0)
+    }
+
     /// Foot position (m, in H) at time `t` (s).
     pub fn foot(&self, t: f64) -> Vector3<f64> {
-        let phase = (t / self.period).rem_euclid(1.0);
+        let phase = self.phase(t);
         let mj = |s: f64| minimum_jerk(s).0;
-        let stance = 0.6;
-        let (dx, dz) = if phase < stance {
-            (STRIDE / 2.0 - STRIDE * mj(phase / stance), 0.0)
+        let (dx, dz) = if phase < STANCE_SHARE {
+            (STRIDE / 2.0 - STRIDE * mj(phase / STANCE_SHARE), 0.0)
         } else {
-            let s = (phase - stance) / (1.0 - stance);
+            let s = (phase - STANCE_SHARE) / (1.0 - STANCE_SHARE);
             (
                 -STRIDE / 2.0 + STRIDE * mj(s),
                 -LIFT * 16.0 * s * s * (1.0 - s) * (1.0 - s),
             )
         };
         self.centre + Vector3::new(dx, 0.0, dz)
+    }
+
+    /// The control ticks of one cycle at `rate` (Hz): `round(period · rate)`.
+    pub fn cycle_ticks(&self, rate: f64) -> usize {
+        (self.period * rate).round() as usize
     }
 
     /// The joint reference at `t` by inverse kinematics, with velocity and acceleration by

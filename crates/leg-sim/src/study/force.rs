@@ -26,7 +26,7 @@ use serde::Serialize;
 
 use crate::integrate::{Plant, State};
 use crate::simulate::{LoopConfig, simulate};
-use crate::study::controllers::GaitPath;
+use crate::study::controllers::{GaitPath, STANCE_SHARE};
 
 /// Standard gravity for Table 1's loads, given in g N (m/s²).
 pub const G_N: f64 = 9.81;
@@ -252,7 +252,7 @@ pub fn swing(
     config: LoopConfig,
 ) -> Result<Vec<SwingResult>, LegError> {
     let path = GaitPath::table1(leg);
-    let ticks = (path.period * config.rate).round() as usize;
+    let ticks = path.cycle_ticks(config.rate);
     let period = config.period();
     let references = (0..=ticks)
         .map(|k| path.joint_reference(leg, k as f64 * period))
@@ -274,7 +274,7 @@ pub fn swing(
             .t
             .iter()
             .zip(&run.q)
-            .filter(|(t, _)| (*t / path.period).rem_euclid(1.0) >= 0.6)
+            .filter(|(t, _)| path.phase(**t) >= STANCE_SHARE)
             .map(|(t, q)| (leg.forward_kinematics(q) - path.foot(*t)).norm() * 1e3)
             .collect();
         let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len().max(1) as f64).sqrt();
