@@ -1,11 +1,29 @@
 //! The simulator against analytic solutions and the paper's study against its prediction.
 
+use std::sync::OnceLock;
+
 use leg_dynamics::control::{ControlOutput, Controller, JointReference, JointState, Pd, PdGains};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegParams, Model};
 use leg_sim::simulate::simulate_lanes;
-use leg_sim::study::paper::measure_forward_dynamics;
-use leg_sim::{Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, paper_study, simulate};
+use leg_sim::study::paper::{Timing, measure_forward_dynamics};
+use leg_sim::timing::median_ns_per_call;
+use leg_sim::{
+    Integrator, LoopConfig, PAPER_MANOEUVRES, Plant, State, Study, paper_study, rest_point, settle,
+    simulate,
+};
+
+/// The paper's study, run once for the tests that read it.
+fn the_paper_study() -> &'static Study {
+    static STUDY: OnceLock<Study> = OnceLock::new();
+    STUDY.get_or_init(|| {
+        paper_study(
+            &Leg::paper_default(),
+            &PdGains::paper_default(),
+            LoopConfig::default(),
+        )
+    })
+}
 
 /// A leg with viscous friction on the yaw joint only.
 fn viscous_yaw_leg(b: f64) -> Leg<f64> {
@@ -141,11 +159,7 @@ fn yaw_step_of_simplified_model_matches_exact_zero_order_hold_solution() {
 
 #[test]
 fn paper_study_steady_state_matches_the_analytic_prediction() {
-    let study = paper_study(
-        &Leg::paper_default(),
-        &PdGains::paper_default(),
-        LoopConfig::default(),
-    );
+    let study = the_paper_study();
     assert_eq!(study.steps.len(), 2 * PAPER_MANOEUVRES.len());
     for s in study.steps.iter().map(|s| &s.metrics) {
         for j in 0..3 {
@@ -178,6 +192,150 @@ fn paper_study_steady_state_matches_the_analytic_prediction() {
     }
     let timing = measure_forward_dynamics(&Leg::paper_default());
     assert!(timing.full_ns > timing.simplified_ns);
+}
+
+/// Each step of the study from its definition, on single runs: each manoeuvre settled and
+/// run alone on each plant (not in the study's lockstep lanes), its commands, the largest
+/// difference of the two plants over the step, and the difference of their 90 % times
+/// (the first crossing of 90 % of the commanded change, between samples linearly).
+#[test]
+fn paper_study_steps_are_their_definitions_on_single_runs() {
+    let leg = Leg::paper_default();
+    let gains = PdGains::paper_default();
+    let config = LoopConfig::default();
+    let study = the_paper_study();
+    let pd = Pd::new(&leg, gains);
+    let radians = |deg: [f64; 3]| Vector3::from(deg.map(f64::to_radians));
+    let t90 = |t: &[f64], q: &[f64], start: f64, target: f64| {
+        let progress: Vec<f64> = q.iter().map(|x| (x - start) / (target - start)).collect();
+        let k = progress.iter().position(|p| *p >= 0.9)?;
+        Some(if k == 0 {
+            t[0]
+        } else {
+            let (p0, p1) = (progress[k - 1], progress[k]);
+            t[k - 1] + (t[k] - t[k - 1]) * (0.9 - p0) / (p1 - p0)
+        })
+    };
+    for (i, m) in PAPER_MANOEUVRES.iter().enumerate() {
+        let (from, to) = (radians(m.from_deg), radians(m.to_deg));
+        let mut runs = Vec::new();
+        for model in [Model::Full, Model::Simplified] {
+            let plant = Plant::unloaded(&leg, model);
+            let start = settle(
+                &plant,
+                &pd,
+                &from,
+                &rest_point(&plant, &gains, &from),
+                config,
+            );
+            let out = simulate(
+                &plant,
+                &pd,
+                |_, _| JointReference::hold(to),
+                start,
+                1000,
+                config,
+            );
+            let back_start = out.final_state().unwrap();
+            let back = simulate(
+                &plant,
+                &pd,
+                |_, _| JointReference::hold(from),
+                back_start,
+                1000,
+                config,
+            );
+            runs.push([(start, out), (back_start, back)]);
+        }
+        for (step, (command_from, command_to)) in [(m.from_deg, m.to_deg), (m.to_deg, m.from_deg)]
+            .into_iter()
+            .enumerate()
+        {
+            let result = &study.steps[2 * i + step];
+            let metrics = &result.metrics;
+            assert_eq!(
+                (metrics.manoeuvre, metrics.step),
+                (m.number, step as u32 + 1)
+            );
+            assert_eq!(
+                (metrics.from_deg, metrics.to_deg),
+                (command_from, command_to)
+            );
+            let [(full_start, full), (simplified_start, simplified)] =
+                [&runs[0][step], &runs[1][step]];
+            assert_eq!(
+                result.full.q,
+                full.q,
+                "manoeuvre {} step {}",
+                m.number,
+                step + 1
+            );
+            assert_eq!(result.simplified.q, simplified.q);
+            let target = radians(command_to);
+            for j in 0..3 {
+                let largest = full
+                    .q
+                    .iter()
+                    .zip(&simplified.q)
+                    .map(|(a, b)| (a[j] - b[j]).to_degrees().abs())
+                    .fold(0.0, f64::max);
+                assert!((metrics.max_abs_diff_deg[j] - largest).abs() < 1e-12);
+                let end =
+                    (full.q.last().unwrap()[j] - simplified.q.last().unwrap()[j]).to_degrees();
+                assert!((metrics.steady_state_diff_deg[j] - end).abs() < 1e-12);
+                let joint = |run: &leg_sim::Trajectory, start: &State| {
+                    let q: Vec<f64> = run.q.iter().map(|q| q[j]).collect();
+                    t90(&run.t, &q, start.q[j], target[j]).unwrap()
+                };
+                let lag = metrics.lag_ms[j];
+                if command_from[j] == command_to[j] {
+                    assert_eq!(lag, None);
+                } else {
+                    let expected =
+                        (joint(full, full_start) - joint(simplified, simplified_start)) * 1e3;
+                    assert!(
+                        (lag.unwrap() - expected).abs() < 1e-9,
+                        "manoeuvre {} step {} joint {}: {lag:?} against {expected}",
+                        m.number,
+                        step + 1,
+                        j + 1
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The timer's median and per-call division on batches of known length: sleeps, which last
+/// at least what they are asked (the bounds above them are loose, for a busy machine).
+#[test]
+fn the_timer_gives_the_median_batch_per_call() {
+    use std::time::Duration;
+    let sleeps = |lengths_ms: &'static [u64], calls: usize| {
+        let mut next = lengths_ms.iter().cycle();
+        median_ns_per_call(lengths_ms.len(), calls, move || {
+            std::thread::sleep(Duration::from_millis(*next.next().unwrap()));
+        })
+    };
+    let ms = 1e6;
+    // The middle of five batches is 20 ms, whatever their order (here neither the third
+    // nor the second batch).
+    let median = sleeps(&[60, 2, 1, 40, 20], 1);
+    assert!((20.0 * ms..40.0 * ms).contains(&median), "{median} ns");
+    let median = sleeps(&[40, 1, 20, 2, 60], 4);
+    assert!(
+        (5.0 * ms..20.0 * ms).contains(&median),
+        "{median} ns per call"
+    );
+    // No call counts as one; no batch has no median.
+    let median = sleeps(&[20], 0);
+    assert!((20.0 * ms..40.0 * ms).contains(&median), "{median} ns");
+    assert!(median_ns_per_call(0, 1, || {}).is_nan());
+    let timing = Timing::of(10.0, 4.0);
+    assert_eq!(
+        (timing.full_ns, timing.simplified_ns, timing.saving_percent),
+        (10.0, 4.0, 60.0)
+    );
 }
 
 /// Zero torque: the leg left to itself.

@@ -93,6 +93,17 @@ pub struct Timing {
     pub saving_percent: f64,
 }
 
+impl Timing {
+    /// The costs `full_ns` and `simplified_ns` (ns) and what the simplified model saves.
+    pub fn of(full_ns: f64, simplified_ns: f64) -> Self {
+        Self {
+            full_ns,
+            simplified_ns,
+            saving_percent: 100.0 * (full_ns - simplified_ns) / full_ns,
+        }
+    }
+}
+
 /// The whole study: its setting and the six steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
@@ -320,11 +331,5 @@ pub fn measure_forward_dynamics(leg: &Leg<f64>) -> Timing {
             }
         })
     };
-    let full_ns = measure(Model::Full);
-    let simplified_ns = measure(Model::Simplified);
-    Timing {
-        full_ns,
-        simplified_ns,
-        saving_percent: 100.0 * (full_ns - simplified_ns) / full_ns,
-    }
+    Timing::of(measure(Model::Full), measure(Model::Simplified))
 }
