@@ -306,6 +306,44 @@ fn paper_study_steps_are_their_definitions_on_single_runs() {
     }
 }
 
+/// Where PD holds the full plant: the rest point balances the spring against gravity, and a
+/// leg settled from elsewhere is at rest on it; the simplified plant rests on its reference.
+/// Lanes settle as each would alone, bit for bit, a lane that starts still among them.
+#[test]
+fn settling_brings_the_leg_to_rest_where_pd_balances_gravity() {
+    let leg = Leg::paper_default();
+    let gains = PdGains::paper_default();
+    let pd = Pd::new(&leg, gains);
+    let config = LoopConfig::default();
+    let q_d = Vector3::new(0.3, 0.4, 1.2);
+    let full = Plant::unloaded(&leg, Model::Full);
+    let simplified = Plant::unloaded(&leg, Model::Simplified);
+    let rest = leg_sim::pd_equilibrium(&leg, &gains, &q_d).unwrap();
+    let balance = gains.kp().component_mul(&(q_d - rest)) - leg.gravity_torque(&rest);
+    assert!(balance.amax() < 1e-10, "K_p (q_d − q) − G(q) = {balance}");
+    assert!((rest - q_d).amax() > 1e-2, "gravity moves the rest point");
+    assert_eq!(rest_point(&full, &gains, &q_d), rest);
+    assert_eq!(rest_point(&simplified, &gains, &q_d), q_d);
+    let start = Vector3::new(0.0, 0.0, 1.5);
+    let alone = [
+        settle(&full, &pd, &q_d, &start, config),
+        settle(&simplified, &pd, &q_d, &start, config),
+        settle(&full, &pd, &q_d, &rest, config),
+    ];
+    for (state, at) in alone.iter().zip([rest, q_d, rest]) {
+        assert!(state.qd.amax() < 1e-9, "still: {}", state.qd);
+        assert!((state.q - at).amax() < 1e-8, "at {at}: {}", state.q);
+    }
+    let together = leg_sim::settle_lanes(
+        [full, simplified, full],
+        &pd,
+        [q_d; 3],
+        [start, start, rest],
+        config,
+    );
+    assert_eq!(together, alone);
+}
+
 /// The timer's median and per-call division on batches of known length: sleeps, which last
 /// at least what they are asked (the bounds above them are loose, for a busy machine).
 #[test]
