@@ -313,9 +313,38 @@ fn syntax_errors_give_line_and_column() {
     )
     .unwrap_err();
     match &err {
-        ScenarioError::Syntax { position, .. } => assert_eq!(position.map(|p| p.0), Some(3)),
+        ScenarioError::Syntax { position, .. } => assert_eq!(*position, Some((3, 1))),
         other => panic!("{other:?}"),
     }
+    // A value of the wrong type, mid-line and several lines down: its own line and column
+    // (the value starts at column 11 of line 5, counted from 1).
+    let text = "duration = 0.05\n[initial]\nq_deg = [0.0, 0.0, 90.0]\n[loop]\nrate_hz = \"fast\"\n\
+                [reference]\nkind = \"step\"\nq_deg = [10.0, 0.0, 90.0]\n";
+    match Scenario::from_toml(text, Path::new(".")) {
+        Err(ScenarioError::Syntax { position, .. }) => assert_eq!(position, Some((5, 11))),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A settled scenario starts at rest where the controller holds its first reference with no
+/// foot force, even when a force is scheduled from the start.
+#[test]
+fn settling_leaves_the_scheduled_foot_force_out() {
+    let text = format!("{MINIMAL}\n[[foot_force]]\nt = 0.0\nforce = [0.0, 0.0, -20.0]\n")
+        .replace("q_deg = [0.0, 0.0, 90.0]", "settled = true");
+    let s = parse(&text).unwrap();
+    let run = s.run().unwrap();
+    let q_d = s.reference.at(0.0).q;
+    let gains = leg_dynamics::control::PdGains::paper_default();
+    let rest = leg_sim::pd_equilibrium(&s.leg, &gains, &q_d).unwrap();
+    assert!(
+        (run.q[0] - rest).amax() < 1e-8,
+        "{} against {rest}",
+        run.q[0]
+    );
+    assert!(run.qd[0].amax() < 1e-8);
+    // The force then moves it.
+    assert!((run.q.last().unwrap() - rest).amax() > 1e-3);
 }
 
 #[test]
