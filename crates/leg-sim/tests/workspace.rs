@@ -259,3 +259,71 @@ fn the_requirements_monte_carlo_is_reproducible_and_consistent() {
     // Table 1's loads are inside the cone for every draw within ± 10 %.
     assert_eq!(a.per_requirement[5].1, 1.0);
 }
+
+/// The grid against its definition: points from `lower` to `upper`, x fastest, one point at
+/// the middle of a one-point axis, each point's neighbours the points one step away along
+/// an axis, and its errors naming what is wrong.
+#[test]
+fn grid_points_neighbours_and_errors_are_its_definition() {
+    let grid = Grid::new([-1.0, 0.0, 2.0], [1.0, 3.0, 2.5], [5, 4, 1]).unwrap();
+    assert_eq!((grid.len(), grid.is_empty()), (20, false));
+    assert_eq!(grid.spacing(), [0.5, 1.0, 0.0]);
+    assert_eq!(grid.cell_volume(), 0.5);
+    let mut seen = Vec::new();
+    for index in 0..grid.len() {
+        let [i, j, k] = grid.indices(index);
+        assert_eq!((i + 5 * j, k), (index, 0));
+        let p = grid.point(index);
+        let expected = Vector3::new(-1.0 + 0.5 * i as f64, j as f64, 2.25);
+        assert!((p - expected).norm() < 1e-15, "{index}: {p}");
+        seen.push([i, j]);
+        let neighbours: Vec<usize> = grid.neighbours(index).collect();
+        let expected: Vec<usize> = (0..grid.len())
+            .filter(|&n| (grid.point(n) - p).norm() > 0.0 && (grid.point(n) - p).amax() <= 1.0)
+            .filter(|&n| {
+                let d = grid.point(n) - p;
+                let steps = [0.5, 1.0];
+                (0..2).filter(|&a| d[a] != 0.0).count() == 1
+                    && (0..2).all(|a| d[a] == 0.0 || (d[a].abs() - steps[a]).abs() < 1e-12)
+            })
+            .collect();
+        let mut sorted = neighbours.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, expected, "neighbours of {index}");
+    }
+    seen.sort_unstable();
+    seen.dedup();
+    assert_eq!(seen.len(), 20, "every (i, j) once");
+    // A grid around a centre spans centre ± half; a three-axis cell is a box.
+    let around = Grid::around(Vector3::new(1.0, 2.0, 3.0), [0.5, 1.0, 1.5], [3, 3, 4]).unwrap();
+    assert_eq!(
+        (around.lower, around.upper),
+        ([0.5, 1.0, 1.5], [1.5, 3.0, 4.5])
+    );
+    assert_eq!(around.cell_volume(), 0.5 * 1.0 * 1.0);
+    assert_eq!(around.point(around.len() - 1), Vector3::new(1.5, 3.0, 4.5));
+    assert_eq!(around.neighbours(13).count(), 6, "an inner point has six");
+    // What is wrong is named: the axis, the bounds, the count.
+    let error = |lower, upper, counts| Grid::new(lower, upper, counts).unwrap_err().message;
+    let e = error([0.0, 1.0, 0.0], [1.0, 0.5, 1.0], [2, 2, 2]);
+    assert!(e.contains("axis y") && e.contains("[1, 0.5]"), "{e}");
+    let e = error([0.0, 0.0, f64::NAN], [1.0; 3], [2, 2, 2]);
+    assert!(e.contains("axis z"), "{e}");
+    let e = error([0.0; 3], [f64::INFINITY, 1.0, 1.0], [2, 2, 2]);
+    assert!(e.contains("axis x"), "{e}");
+    let e = error([0.0; 3], [1.0; 3], [2, 0, 2]);
+    assert!(
+        e.contains("axis y") && e.contains("at least one point"),
+        "{e}"
+    );
+    let limit = leg_sim::workspace::MAX_GRID_POINTS;
+    assert!(Grid::new([0.0; 3], [1.0; 3], [limit, 1, 1]).is_ok());
+    let e = error([0.0; 3], [1.0; 3], [limit, 2, 1]);
+    assert!(e.contains("exceeds the limit"), "{e}");
+    let e = error([0.0; 3], [1.0; 3], [usize::MAX, 2, 1]);
+    assert!(e.contains("exceeds the limit"), "an overflowing count: {e}");
+    assert!(
+        Grid::new([1.0; 3], [1.0; 3], [1, 1, 1]).is_ok(),
+        "a point is a grid"
+    );
+}
