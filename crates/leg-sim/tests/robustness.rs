@@ -152,6 +152,37 @@ fn angles_and_speeds_beyond_the_envelope_are_refused() {
         "",
     );
     assert_eq!(key_of(&text), "initial.qd[1]");
+    // At the envelope's edge (10⁴ rad/s, 10⁴ rad = 572 958° to the degree) and just beyond:
+    // a refusal reports the value as written and the limit in its unit.
+    let initial = |q_deg: &str, qd: &str| {
+        let text = scenario(
+            &[(
+                "q_deg = [0.0, 0.0, 90.0]",
+                &format!("q_deg = [0.0, 0.0, {q_deg}]\nqd = [0.0, {qd}, 0.0]"),
+            )],
+            "",
+        );
+        Scenario::from_toml(&text, Path::new("."))
+    };
+    let edge_deg = leg_sim::simulate::MAX_STATE.to_degrees();
+    assert!((edge_deg - 572_957.795).abs() < 1e-3, "{edge_deg}");
+    assert!(initial("572957.7", "1e4").is_ok());
+    match initial("572958.0", "0.0") {
+        Err(ScenarioError::OutOfRange { key, value, limit }) => {
+            assert_eq!((key.as_str(), value), ("initial.q_deg[2]", 572_958.0));
+            assert!((limit - edge_deg).abs() < 1e-6 * edge_deg, "{limit}");
+        }
+        other => panic!("{other:?}"),
+    }
+    match initial("90.0", "10000.000001") {
+        Err(ScenarioError::OutOfRange { key, value, limit }) => {
+            assert_eq!(
+                (key.as_str(), value, limit),
+                ("initial.qd[1]", 10_000.000_001, 1e4)
+            );
+        }
+        other => panic!("{other:?}"),
+    }
     let text = scenario(
         &[("kind = \"step\"", "kind = \"step\"")],
         "[loop]\nrate_hz = 1000.0",

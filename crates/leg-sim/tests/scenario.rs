@@ -267,6 +267,14 @@ fn every_invalid_value_names_its_key_path() {
         (with("[leg]\na2 = 0.0"), "leg.a2"),
         (with("[leg]\ninertia3 = [1.0, 0.1, 0.1]"), "leg.inertia3[0]"),
         (with("[leg]\nviscous = [0.0, -1.0, 0.0]"), "leg.viscous[1]"),
+        (with("[leg]\ngravity = [0.0, nan, -9.81]"), "leg.gravity[1]"),
+        (with("[leg]\nfriction_smoothing = 0.0"), "leg.friction_smoothing"),
+        (with("[leg]\ntorque_limit = [5.0, 0.0, 3.0]"), "leg.torque_limit[1]"),
+        (
+            with("[leg]\njoint_lower = [-1.0, -1.0, 2.0]\njoint_upper = [1.0, 1.0, 1.0]"),
+            "leg.joint_lower[2]",
+        ),
+        (with("[leg]\nm3 = 1e9"), "leg.m3"),
         (with("[leg]\npreset = \"dog\""), "leg.preset"),
         (with("[leg]\nm4 = 1.0"), "leg.m4"),
         (with("[leg]\nm2 = \"heavy\""), "leg.m2"),
@@ -285,6 +293,18 @@ fn every_invalid_value_names_its_key_path() {
         let (found, err) = error_key(&text);
         assert!(found == key, "expected {key}, got {found}: {err}");
     }
+    // The heavy foot is refused by the dynamics' bounds, not by a parameter's own check.
+    let (_, err) = error_key(&with("[leg]\nm3 = 1e9"));
+    assert!(
+        matches!(
+            err,
+            ScenarioError::Leg {
+                error: leg_dynamics::LegError::DynamicsOutOfRange { .. },
+                ..
+            }
+        ),
+        "{err:?}"
+    );
 }
 
 #[test]
