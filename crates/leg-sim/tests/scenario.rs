@@ -213,6 +213,18 @@ fn waypoints_from_csv_and_their_errors() {
         err.contains("line 3") && err.contains("does not increase"),
         "{err}"
     );
+    // A row that is not four numbers, named by its line in the file (the header is line 1).
+    std::fs::write(
+        dir.join("w.csv"),
+        "t_s,q1_deg,q2_deg,q3_deg\n0.0,0,0,90\n0.02,1,x,1\n",
+    )
+    .unwrap();
+    match Scenario::from_toml(text, &dir).unwrap_err() {
+        ScenarioError::Waypoints { error, .. } => {
+            assert_eq!(error, leg_sim::scenario::WaypointsError::Row { line: 3 });
+        }
+        other => panic!("{other:?}"),
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
