@@ -160,9 +160,10 @@ fn time_to_fraction(t: &[f64], q: &[f64], start: f64, target: f64, fraction: f64
     for (&ti, &qi) in t.iter().zip(q) {
         let p = progress(qi);
         if p >= fraction {
+            // The previous sample fell short of `fraction`, so `p0 < fraction <= p`.
             return Some(match previous {
-                Some((t0, p0)) if p > p0 => t0 + (ti - t0) * (fraction - p0) / (p - p0),
-                _ => ti,
+                Some((t0, p0)) => t0 + (ti - t0) * (fraction - p0) / (p - p0),
+                None => ti,
             });
         }
         previous = Some((ti, p));
