@@ -276,9 +276,9 @@ fn step_result(
             max_abs[j] = max_abs[j].max(d.abs());
         }
     }
-    let commanded_from = radians(&start_cmd);
     let lag_ms = [0usize, 1, 2].map(|j| {
-        if (target[j] - commanded_from[j]).abs() < 1e-12 {
+        // A joint the step does not command to move has no 90 % time.
+        if start_cmd[j] == target_deg[j] {
             return None;
         }
         let t90 = |run: &Trajectory, start: &State| {
