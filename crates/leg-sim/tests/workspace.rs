@@ -304,7 +304,11 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
     assert_eq!(around.point(around.len() - 1), Vector3::new(1.5, 3.0, 4.5));
     assert_eq!(around.neighbours(13).count(), 6, "an inner point has six");
     // What is wrong is named: the axis, the bounds, the count.
-    let error = |lower, upper, counts| Grid::new(lower, upper, counts).unwrap_err().message;
+    let error = |lower, upper, counts| {
+        let e = Grid::new(lower, upper, counts).unwrap_err();
+        assert_eq!(e.to_string(), e.message, "the error prints its message");
+        e.message
+    };
     let e = error([0.0, 1.0, 0.0], [1.0, 0.5, 1.0], [2, 2, 2]);
     assert!(e.contains("axis y") && e.contains("[1, 0.5]"), "{e}");
     let e = error([0.0, 0.0, f64::NAN], [1.0; 3], [2, 2, 2]);
