@@ -137,6 +137,149 @@ fn every_run_has_a_bounded_cost_checked_before_it_starts() {
     assert_eq!(config.ticks(0.1), Ok(100_000));
 }
 
+/// Each loop limit holds at its edge and refuses the next value, with the value in the
+/// error and the limit in its message.
+#[test]
+fn loop_limits_are_inclusive_at_their_edges() {
+    use leg_sim::simulate::{MAX_STEPS, MAX_SUBSTEPS, MAX_TICKS, RATE_RANGE};
+    let rk4 = |substeps| Integrator::Rk4 { substeps };
+    let (low, high) = RATE_RANGE;
+    assert!(LoopConfig::new(low, rk4(1)).is_ok() && LoopConfig::new(high, rk4(1)).is_ok());
+    for rate in [low * (1.0 - 1e-12), high * (1.0 + 1e-12), f64::NAN] {
+        match LoopConfig::new(rate, rk4(1)) {
+            Err(e @ LoopError::Rate { rate: r }) => {
+                assert!(
+                    r.to_bits() == rate.to_bits() && e.to_string().contains("[0.001, 10000000]"),
+                    "{e}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    assert!(LoopConfig::new(1.0, rk4(MAX_SUBSTEPS)).is_ok());
+    let euler = Integrator::SemiImplicitEuler {
+        substeps: MAX_SUBSTEPS + 1,
+    };
+    match LoopConfig::new(1.0, euler) {
+        Err(e @ LoopError::Substeps { substeps }) => {
+            assert_eq!(substeps, MAX_SUBSTEPS + 1);
+            assert!(e.to_string().contains("1 to 10000"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let dp = |rtol, atol| LoopConfig::new(1.0, Integrator::DormandPrince { rtol, atol });
+    assert!(dp(1e-300, f64::MAX).is_ok());
+    for (rtol, atol, name) in [
+        (0.0, 1.0, "rtol"),
+        (1.0, -1.0, "atol"),
+        (1.0, f64::INFINITY, "atol"),
+    ] {
+        match dp(rtol, atol) {
+            Err(LoopError::Tolerance { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{other:?}"),
+        }
+    }
+    // A run of exactly MAX_TICKS ticks, and of exactly MAX_STEPS steps, may run.
+    let one_step = LoopConfig::new(1.0, rk4(1)).unwrap();
+    assert_eq!(one_step.ticks(MAX_TICKS as f64), Ok(MAX_TICKS));
+    assert_eq!(one_step.ticks(0.0), Ok(0));
+    match one_step.ticks(MAX_TICKS as f64 + 1.0) {
+        Err(e @ LoopError::TooLong { ticks }) => {
+            assert_eq!(ticks, MAX_TICKS as f64 + 1.0);
+            assert!(e.to_string().contains("1000000 a run may have"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let hundred = LoopConfig::new(1.0, rk4(100)).unwrap();
+    assert_eq!(hundred.steps_per_tick(), 100);
+    assert_eq!(hundred.ticks(MAX_STEPS / 100.0), Ok(1_000_000));
+    let dormand_prince = dp(1e-6, 1e-9).unwrap();
+    // An adaptive tick may take up to DORMAND_PRINCE_MAX_STEPS steps: that is its cost.
+    assert_eq!(
+        dormand_prince.steps_per_tick(),
+        leg_sim::simulate::DORMAND_PRINCE_MAX_STEPS
+    );
+    assert_eq!(dormand_prince.ticks(1e5), Ok(100_000));
+    match dormand_prince.ticks(1e5 + 1.0) {
+        Err(e @ LoopError::TooMuchWork { steps }) => {
+            assert_eq!(steps, (1e5 + 1.0) * 1000.0);
+            assert!(e.to_string().contains("100000000 a run may take"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    for duration in [-1e-300, f64::NAN, f64::INFINITY] {
+        match one_step.ticks(duration) {
+            Err(LoopError::Duration { duration: d }) => assert_eq!(d.to_bits(), duration.to_bits()),
+            other => panic!("{other:?}"),
+        }
+    }
+    assert_eq!(one_step.period(), 1.0);
+    assert_eq!(
+        LoopConfig::new(400.0, rk4(1)).unwrap().period(),
+        1.0 / 400.0
+    );
+}
+
+/// A state on the envelope's edge is recorded; one beyond it stops the run at that tick,
+/// saying which bound it crossed.
+#[test]
+fn the_state_envelope_holds_at_its_edge() {
+    use leg_dynamics::control::{JointReference, Pd, PdGains};
+    use leg_dynamics::nalgebra::Vector3;
+    use leg_dynamics::{Leg, Model};
+    use leg_sim::simulate::MAX_STATE;
+    use leg_sim::{Plant, State, simulate};
+    let leg = Leg::paper_default();
+    let plant = Plant::unloaded(&leg, Model::Full);
+    let pd = Pd::new(&leg, PdGains::paper_default());
+    let first = |q: Vector3<f64>, qd: Vector3<f64>| {
+        simulate(
+            &plant,
+            &pd,
+            |_, _| JointReference::hold(Vector3::zeros()),
+            State { q, qd },
+            0,
+            LoopConfig::default(),
+        )
+    };
+    let zero = Vector3::zeros();
+    let edge = first(
+        Vector3::new(0.0, -MAX_STATE, 0.0),
+        Vector3::new(0.0, 0.0, MAX_STATE),
+    );
+    assert_eq!((edge.t.len(), edge.stopped), (1, None));
+    let beyond = MAX_STATE * (1.0 + 1e-12);
+    for (q, qd, why) in [
+        (
+            Vector3::new(0.0, 0.0, -beyond),
+            zero,
+            "an angle beyond 1e4 rad",
+        ),
+        (
+            zero,
+            Vector3::new(beyond, 0.0, 0.0),
+            "a joint speed beyond 1e4 rad/s",
+        ),
+        (Vector3::new(f64::NAN, 0.0, 0.0), zero, "a non-finite state"),
+        (
+            zero,
+            Vector3::new(0.0, f64::INFINITY, 0.0),
+            "a non-finite state",
+        ),
+    ] {
+        let run = first(q, qd);
+        assert_eq!(run.t.len(), 0, "{why}");
+        assert_eq!(
+            run.stopped,
+            Some(Stop::Diverged {
+                tick: 0,
+                t: 0.0,
+                what: why
+            })
+        );
+    }
+}
+
 #[test]
 fn angles_and_speeds_beyond_the_envelope_are_refused() {
     let text = scenario(
