@@ -260,6 +260,25 @@ fn the_requirements_monte_carlo_is_reproducible_and_consistent() {
     assert_eq!(a.per_requirement[5].1, 1.0);
 }
 
+/// The neighbours `grid` gives point `index`, in increasing order.
+fn neighbours_of(grid: &Grid, index: usize) -> Vec<usize> {
+    let mut found: Vec<usize> = grid.neighbours(index).collect();
+    found.sort_unstable();
+    found
+}
+
+/// The points one grid step from point `index` along one axis, found by their positions.
+fn by_distance(grid: &Grid, index: usize) -> Vec<usize> {
+    let (p, h) = (grid.point(index), grid.spacing());
+    (0..grid.len())
+        .filter(|&n| {
+            let d = grid.point(n) - p;
+            let moved: Vec<usize> = (0..3).filter(|&a| d[a] != 0.0).collect();
+            moved.len() == 1 && (d[moved[0]].abs() - h[moved[0]]).abs() < 1e-12
+        })
+        .collect()
+}
+
 /// The grid against its definition: points from `lower` to `upper`, x fastest, one point at
 /// the middle of a one-point axis, each point's neighbours the points one step away along
 /// an axis, and its errors naming what is wrong.
@@ -277,19 +296,11 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
         let expected = Vector3::new(-1.0 + 0.5 * i as f64, j as f64, 2.25);
         assert!((p - expected).norm() < 1e-15, "{index}: {p}");
         seen.push([i, j]);
-        let neighbours: Vec<usize> = grid.neighbours(index).collect();
-        let expected: Vec<usize> = (0..grid.len())
-            .filter(|&n| (grid.point(n) - p).norm() > 0.0 && (grid.point(n) - p).amax() <= 1.0)
-            .filter(|&n| {
-                let d = grid.point(n) - p;
-                let steps = [0.5, 1.0];
-                (0..2).filter(|&a| d[a] != 0.0).count() == 1
-                    && (0..2).all(|a| d[a] == 0.0 || (d[a].abs() - steps[a]).abs() < 1e-12)
-            })
-            .collect();
-        let mut sorted = neighbours.clone();
-        sorted.sort_unstable();
-        assert_eq!(sorted, expected, "neighbours of {index}");
+        assert_eq!(
+            neighbours_of(&grid, index),
+            by_distance(&grid, index),
+            "of {index}"
+        );
     }
     seen.sort_unstable();
     seen.dedup();
@@ -303,6 +314,18 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
     assert_eq!(around.cell_volume(), 0.5 * 1.0 * 1.0);
     assert_eq!(around.point(around.len() - 1), Vector3::new(1.5, 3.0, 4.5));
     assert_eq!(around.neighbours(13).count(), 6, "an inner point has six");
+    for index in 0..around.len() {
+        let [i, j, k] = around.indices(index);
+        assert!(
+            i < 3 && j < 3 && k < 4 && i + 3 * j + 9 * k == index,
+            "{index}"
+        );
+        assert_eq!(
+            neighbours_of(&around, index),
+            by_distance(&around, index),
+            "of {index}"
+        );
+    }
     // What is wrong is named: the axis, the bounds, the count.
     let error = |lower, upper, counts| {
         let e = Grid::new(lower, upper, counts).unwrap_err();
