@@ -217,6 +217,21 @@ fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_lo
         torque.pass && relative(torque.margin, 4.0 - worst[2]) < 1e-9,
         "{torque:?}"
     );
+    // The preset's one shortfall is its foot speed (the README's Table 1 check); with joints three
+    // times as fast it meets every requirement.
+    let failing = |report: &requirements::Table1Report| {
+        let names = report
+            .requirements
+            .iter()
+            .filter(|r| !r.pass)
+            .map(|r| r.name);
+        names.collect::<Vec<_>>()
+    };
+    assert!(!report.pass() && failing(&report) == [report.requirements[1].name]);
+    let mut fast = QuadrupedParams::preset();
+    fast.joint_speed_limit *= 3.0;
+    let fast = requirements::check(&Quadruped::new(fast).unwrap(), [1.0; 3]);
+    assert!(fast.pass(), "{:?}", failing(&fast));
     // A hip-pitch actuator of 7 N m no longer carries the loads, by 0.15 N m.
     let mut weak = QuadrupedParams::preset();
     weak.leg.torque_limit.y = 7.0;
@@ -226,6 +241,33 @@ fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_lo
         !torque.pass && (torque.margin - (7.0 - worst[1])).abs() < 1e-9,
         "{torque:?}"
     );
+    assert_eq!(failing(&report).len(), 2, "speed and torque");
+}
+
+/// The lift requirement: the foot raised 0.10 m above its nominal stance, in eleven
+/// steps, is within the joint limits all the way, with the least margin of those stances.
+#[test]
+fn the_lift_requirement_is_the_least_margin_up_the_lift() {
+    use leg_sim::workspace::kinematic::leg_stance;
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    let least = (0..=10)
+        .map(|k| {
+            // z_H points down: up is −z.
+            let foot = nominal - Vector3::new(0.0, 0.0, 0.01 * f64::from(k));
+            leg_stance(&quad, LegId::FR, &pose, &foot).unwrap().margin
+        })
+        .fold(f64::INFINITY, f64::min);
+    let lift = &requirements::check(&quad, [1.0; 3]).requirements[3];
+    assert!(lift.name.contains("0.10 m lift") && lift.pass, "{lift:?}");
+    assert!(
+        (lift.margin - least).abs() < 1e-12,
+        "{} against {least}",
+        lift.margin
+    );
+    let report = requirements::check(&quad, [1.0; 3]);
+    assert_eq!(report.points, 9 * 7 * 7 + 11);
 }
 
 #[test]
@@ -353,4 +395,230 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
         Grid::new([1.0; 3], [1.0; 3], [1, 1, 1]).is_ok(),
         "a point is a grid"
     );
+}
+
+/// Every sample of a leg's workspace against the bound it names, each found again here:
+/// `leg_stance` first, then the feet's separation, the speed and the acceleration, in the
+/// documented order; inside, the margin is the least slack of the angles to their limits.
+/// Three robots between them meet every kind of bound: the preset, one whose joints turn
+/// freely (so that a foot reaches its neighbour's) and one with weak actuators.
+#[test]
+fn every_sample_of_a_leg_workspace_is_where_its_bound_says() {
+    let mut free = QuadrupedParams::preset();
+    free.leg.joint_lower = Vector3::repeat(-10.0);
+    free.leg.joint_upper = Vector3::repeat(10.0);
+    let mut weak = QuadrupedParams::preset();
+    weak.leg.torque_limit *= 0.05;
+    let mut kinds = std::collections::BTreeMap::new();
+    for params in [QuadrupedParams::preset(), free, weak] {
+        let quad = Quadruped::new(params).unwrap();
+        let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+        check_leg_workspace(
+            &quad,
+            &Grid::around(nominal, [0.25; 3], [17; 3]).unwrap(),
+            &mut kinds,
+        );
+    }
+    // Around a neighbour's foot, on a narrow robot whose legs all point ahead and turn
+    // freely.
+    let narrow = QuadrupedParams {
+        side: 0.06,
+        mounting_yaw: [0.0; 4],
+        ..free
+    };
+    let quad = Quadruped::new(narrow).unwrap();
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    for other in [LegId::FL, LegId::HR] {
+        let there = quad.foot_in_hip(LegId::FR, &pose, &other.of(&feet));
+        check_leg_workspace(
+            &quad,
+            &Grid::around(there, [0.03; 3], [7; 3]).unwrap(),
+            &mut kinds,
+        );
+    }
+    for kind in [
+        "Feet",
+        "Speed",
+        "Acceleration",
+        "JointLimit",
+        "Unreachable",
+        "Ground",
+    ] {
+        assert!(
+            kinds.contains_key(&(kind.to_string(), false)),
+            "no {kind}: {kinds:?}"
+        );
+    }
+}
+
+/// One robot's leg workspace sample by sample (see above), counting the kinds of bound.
+fn check_leg_workspace(
+    quad: &Quadruped<f64>,
+    grid: &Grid,
+    kinds: &mut std::collections::BTreeMap<(String, bool), usize>,
+) {
+    use leg_dynamics::MIN_FOOT_SEPARATION;
+    use leg_sim::workspace::kinematic::{REQUIRED_ACCELERATION, REQUIRED_SPEED, leg_stance};
+    let pose = nominal_pose(quad);
+    let ws = leg_workspace(quad, LegId::FR, grid, &ProgressBar::hidden());
+    let under = quad.leg_under(LegId::FR, &pose).unwrap();
+    let p = quad.leg().params();
+    for (index, sample) in ws.samples.iter().enumerate() {
+        let foot = grid.point(index);
+        assert_eq!(sample.position, [foot.x, foot.y, foot.z]);
+        let kind = format!("{:?}", sample.bound);
+        let kind = kind.split([' ', '{']).next().unwrap().to_string();
+        *kinds.entry((kind, sample.inside)).or_insert(0) += 1;
+        let stance = match leg_stance(quad, LegId::FR, &pose, &foot) {
+            Err(bound) => {
+                assert!(
+                    !sample.inside && sample.bound == bound,
+                    "{index}: {sample:?}"
+                );
+                continue;
+            }
+            Ok(stance) => stance,
+        };
+        let mut feet = quad.nominal_feet(&pose);
+        feet[LegId::FR.index()] = quad.foot_in_world(LegId::FR, &pose, &stance.q);
+        let separation = quad.adjacent_feet_distance(&feet).0;
+        let at = under.at(&stance.q);
+        let speed = at.velocity_capability(&quad.params().joint_speed_limit);
+        let acceleration = at.acceleration_capability(&under.params().torque_limit);
+        let expected = if separation < MIN_FOOT_SEPARATION {
+            Some("Feet")
+        } else if speed < REQUIRED_SPEED {
+            Some("Speed")
+        } else if acceleration < REQUIRED_ACCELERATION {
+            Some("Acceleration")
+        } else {
+            None
+        };
+        match expected {
+            Some(kind) => {
+                assert!(!sample.inside, "{index}: {sample:?}");
+                assert!(
+                    format!("{:?}", sample.bound).starts_with(kind),
+                    "{index}: {sample:?}"
+                );
+                assert!(sample.margin.is_nan());
+            }
+            None => {
+                assert!(sample.inside, "{index}: {sample:?}");
+                let least = (0..3)
+                    .flat_map(|j| {
+                        [
+                            p.joint_upper[j] - stance.q[j],
+                            stance.q[j] - p.joint_lower[j],
+                        ]
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!((sample.margin, sample.bound), (least, stance.nearest));
+            }
+        }
+    }
+}
+
+/// `leg_stance` names the side of the joint limit the inverse kinematics crossed, finds
+/// the knee below the ground, and gives the least slack to a limit as the margin.
+#[test]
+fn a_leg_stance_names_the_limit_side_and_the_ground() {
+    use leg_sim::workspace::kinematic::leg_stance;
+    let mut tight = QuadrupedParams::preset();
+    let nominal_q = tight.nominal_stance;
+    tight.leg.joint_lower.x = nominal_q.x - 0.1;
+    tight.leg.joint_upper.x = nominal_q.x + 0.1;
+    let quad = Quadruped::new(tight).unwrap();
+    let pose = nominal_pose(&quad);
+    let foot = |dq1: f64| {
+        quad.leg()
+            .forward_kinematics(&(nominal_q + Vector3::new(dq1, 0.0, 0.0)))
+    };
+    for (dq1, upper) in [(0.3, true), (-0.3, false)] {
+        assert_eq!(
+            leg_stance(&quad, LegId::FR, &pose, &foot(dq1)),
+            Err(Bound::JointLimit {
+                leg: "FR",
+                joint: 0,
+                upper
+            }),
+            "q1 moved by {dq1}"
+        );
+    }
+    // 0.04 rad inside the upper limit of q1, the least slack of all.
+    let stance = leg_stance(&quad, LegId::FR, &pose, &foot(0.06)).unwrap();
+    assert!((stance.margin - 0.04).abs() < 1e-9, "{stance:?}");
+    assert_eq!(
+        stance.nearest,
+        Bound::JointLimit {
+            leg: "FR",
+            joint: 0,
+            upper: true
+        }
+    );
+    let stance = leg_stance(&quad, LegId::FR, &pose, &foot(-0.07)).unwrap();
+    assert!((stance.margin - 0.03).abs() < 1e-9, "{stance:?}");
+    assert_eq!(
+        stance.nearest,
+        Bound::JointLimit {
+            leg: "FR",
+            joint: 0,
+            upper: false
+        }
+    );
+    // A foot the leg reaches with its knee below the ground (and clear of the platform).
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    let grid = Grid::around(nominal, [0.2; 3], [17; 3]).unwrap();
+    let mut grounded = 0;
+    for index in 0..grid.len() {
+        let foot = grid.point(index);
+        let Ok(q) = quad.leg().inverse_kinematics(&foot, KneeBend::Positive) else {
+            continue;
+        };
+        let interference = quad.interference(LegId::FR, &pose, &q);
+        let stance = leg_stance(&quad, LegId::FR, &pose, &foot);
+        if interference.platform {
+            assert_eq!(stance, Err(Bound::Platform { leg: "FR" }));
+        } else if interference.knee_clearance < 0.0 {
+            assert_eq!(stance, Err(Bound::Ground { leg: "FR" }));
+            grounded += 1;
+        } else {
+            assert!(stance.is_ok());
+        }
+    }
+    assert!(grounded > 0, "no knee below the ground on this grid");
+}
+
+/// Whether a workspace touches its grid's boundary, found from the positions: an inside
+/// sample on a face of the grid's box (an axis with one point has no faces).
+#[test]
+fn a_workspace_touches_its_boundary_where_an_inside_sample_is_on_a_face() {
+    let quad = preset();
+    let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    for (half, counts) in [
+        ([0.25; 3], [11; 3]),
+        ([0.05; 3], [5; 3]),
+        ([0.05, 0.3, 0.0], [5, 9, 1]),
+    ] {
+        let grid = Grid::around(nominal, half, counts).unwrap();
+        let ws = leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden());
+        let on_a_face = ws.samples.iter().any(|s| {
+            s.inside
+                && (0..3).any(|k| {
+                    grid.counts[k] > 1
+                        && (s.position[k] == grid.lower[k] || s.position[k] == grid.upper[k])
+                })
+        });
+        assert_eq!(ws.touches_boundary(0), on_a_face, "{half:?} {counts:?}");
+        // The frontier: inside samples with an outside neighbour.
+        let frontier: Vec<usize> = (0..grid.len())
+            .filter(|&i| ws.samples[i].inside && grid.neighbours(i).any(|j| !ws.samples[j].inside))
+            .collect();
+        assert_eq!(ws.frontier(0), frontier);
+    }
+    let small = Grid::around(nominal, [0.05; 3], [5; 3]).unwrap();
+    assert!(leg_workspace(&quad, LegId::FR, &small, &ProgressBar::hidden()).touches_boundary(0));
 }
