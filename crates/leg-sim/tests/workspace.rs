@@ -622,3 +622,42 @@ fn a_workspace_touches_its_boundary_where_an_inside_sample_is_on_a_face() {
     let small = Grid::around(nominal, [0.05; 3], [5; 3]).unwrap();
     assert!(leg_workspace(&quad, LegId::FR, &small, &ProgressBar::hidden()).touches_boundary(0));
 }
+
+/// Standing on the nominal feet in the nominal pose, the four legs of the symmetric preset
+/// have the same least margin, to the bit; the sample names the first of them in
+/// `LegId::ALL` order, FR. The same goes within a leg: with q1 at the middle of its range,
+/// its upper limit is named before its lower.
+#[test]
+fn a_tie_names_the_first_leg_and_the_first_limit() {
+    use leg_sim::workspace::kinematic::leg_stance;
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    let margins = LegId::ALL.map(|leg| {
+        let foot = quad.foot_in_hip(leg, &pose, &leg.of(&feet));
+        leg_stance(&quad, leg, &pose, &foot).unwrap().margin
+    });
+    assert!(margins.iter().all(|m| *m == margins[0]), "{margins:?}");
+    let one = Grid::around(pose.position, [0.0; 3], [1; 3]).unwrap();
+    let sample = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden()).samples[0];
+    assert!(sample.inside && sample.margin == margins[0]);
+    assert!(
+        matches!(sample.bound, Bound::JointLimit { leg: "FR", .. }),
+        "{sample:?}"
+    );
+    let mut centred = QuadrupedParams::preset();
+    centred.leg.joint_lower = Vector3::new(-0.05, -3.0, -1.0);
+    centred.leg.joint_upper = Vector3::new(0.05, 3.0, 3.0);
+    let quad = Quadruped::new(centred).unwrap();
+    let foot = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    let stance = leg_stance(&quad, LegId::FR, &nominal_pose(&quad), &foot).unwrap();
+    assert_eq!(stance.margin, 0.05);
+    assert_eq!(
+        stance.nearest,
+        Bound::JointLimit {
+            leg: "FR",
+            joint: 0,
+            upper: true
+        }
+    );
+}
