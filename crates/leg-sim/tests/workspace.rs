@@ -270,6 +270,71 @@ fn the_lift_requirement_is_the_least_margin_up_the_lift() {
     assert_eq!(report.points, 9 * 7 * 7 + 11);
 }
 
+/// The speed and acceleration requirements: the least capability over the displacement box
+/// less what Table 1 asks, each found again here at the box's 9 × 7 × 7 points.
+#[test]
+fn speed_and_acceleration_margins_are_the_least_capability_over_the_box() {
+    use leg_sim::workspace::kinematic::{REQUIRED_ACCELERATION, REQUIRED_SPEED, leg_stance};
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let under = quad.leg_under(LegId::FR, &pose).unwrap();
+    let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
+    let (mut speed, mut acceleration) = (f64::INFINITY, f64::INFINITY);
+    for i in 0..9 {
+        for j in 0..7 {
+            for k in 0..7 {
+                let offset = Vector3::new(
+                    BOX_HALF[0] * (f64::from(i) / 4.0 - 1.0),
+                    BOX_HALF[1] * (f64::from(j) / 3.0 - 1.0),
+                    BOX_HALF[2] * (f64::from(k) / 3.0 - 1.0),
+                );
+                let q = leg_stance(&quad, LegId::FR, &pose, &(nominal + offset))
+                    .unwrap()
+                    .q;
+                let at = under.at(&q);
+                speed = speed.min(at.velocity_capability(&quad.params().joint_speed_limit));
+                acceleration =
+                    acceleration.min(at.acceleration_capability(&quad.leg().params().torque_limit));
+            }
+        }
+    }
+    let report = requirements::check(&quad, [1.0; 3]);
+    let (v, a) = (&report.requirements[1], &report.requirements[2]);
+    assert!((v.margin - (speed - REQUIRED_SPEED)).abs() < 1e-12, "{v:?}");
+    assert!(
+        (a.margin - (acceleration - REQUIRED_ACCELERATION)).abs() < 1e-12,
+        "{a:?}"
+    );
+    assert!(
+        v.detail.starts_with(&format!("{speed:.3} m/s at foot")),
+        "{v:?}"
+    );
+    assert!(
+        a.detail
+            .starts_with(&format!("{acceleration:.2} m/s^2 at foot")),
+        "{a:?}"
+    );
+    let torque = &report.requirements[4];
+    assert!(torque.detail.starts_with("q3 needs"), "{torque:?}");
+}
+
+/// A box that leaves the workspace fails the reach requirement, naming the bound it meets,
+/// and the torque requirement with it, as not computed over the whole box.
+#[test]
+fn a_box_out_of_reach_fails_reach_and_torque() {
+    let mut tight = QuadrupedParams::preset();
+    tight.leg.joint_lower.x = -0.05;
+    tight.leg.joint_upper.x = 0.05;
+    let report = requirements::check(&Quadruped::new(tight).unwrap(), [1.0; 3]);
+    let (reach, torque) = (&report.requirements[0], &report.requirements[4]);
+    assert!(!reach.pass && reach.margin.is_nan(), "{reach:?}");
+    assert!(reach.detail.starts_with("FR q1"), "{reach:?}");
+    assert!(!torque.pass && torque.margin.is_nan(), "{torque:?}");
+    assert_eq!(torque.detail, "part of the box is out of the workspace");
+    let lift = &report.requirements[3];
+    assert!(lift.pass, "the lift keeps q1 at zero: {lift:?}");
+}
+
 #[test]
 fn the_friction_requirement_is_mu_times_the_supporting_load_less_the_horizontal_one() {
     let report = requirements::check(&preset(), [1.0; 3]);
