@@ -86,7 +86,8 @@ pub fn leg_stance(
     if interference.platform {
         return Err(Bound::Platform { leg: name });
     }
-    if interference.knee_clearance < 0.0 {
+    // A knee touching the ground is clear; a clearance that is not a number is not.
+    if !(interference.knee_clearance >= 0.0) {
         return Err(Bound::Ground { leg: name });
     }
     Ok(LegStance { q, margin, nearest })
@@ -201,7 +202,7 @@ fn robot_stance(
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
 ) -> Result<(f64, Bound), Bound> {
-    if quad.platform_clearance(pose) < 0.0 {
+    if !(quad.platform_clearance(pose) >= 0.0) {
         return Err(Bound::Body);
     }
     let stance = |leg: LegId| {
@@ -262,7 +263,7 @@ pub fn leg_workspace(
                 let mut feet = nominal_feet;
                 feet[leg.index()] = quad.foot_in_world(leg, &pose, &stance.q);
                 let (separation, (a, b)) = quad.adjacent_feet_distance(&feet);
-                if separation < MIN_FOOT_SEPARATION {
+                if !(separation >= MIN_FOOT_SEPARATION) {
                     return Err(Bound::Feet {
                         leg: a.name(),
                         other: b.name(),
@@ -273,11 +274,12 @@ pub fn leg_workspace(
                     .as_ref()
                     .map_err(|_| Bound::Unreachable { leg: name })?;
                 let at = leg_model.at(&stance.q);
-                if at.velocity_capability(&quad.params().joint_speed_limit) < REQUIRED_SPEED {
+                // Each requirement is met at its value ("at least").
+                if !(at.velocity_capability(&quad.params().joint_speed_limit) >= REQUIRED_SPEED) {
                     return Err(Bound::Speed { leg: name });
                 }
-                if at.acceleration_capability(&leg_model.params().torque_limit)
-                    < REQUIRED_ACCELERATION
+                if !(at.acceleration_capability(&leg_model.params().torque_limit)
+                    >= REQUIRED_ACCELERATION)
                 {
                     return Err(Bound::Acceleration { leg: name });
                 }
