@@ -5,8 +5,9 @@
 
 use indicatif::ProgressBar;
 use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{BodyPose, KneeBend, LegId, Model, Quadruped, QuadrupedParams};
+use leg_dynamics::{BodyPose, KneeBend, LegId, LegParams, Model, Quadruped, QuadrupedParams};
 use leg_sim::forces::ConeModel;
+use leg_sim::study::montecarlo::{Spread, TABLE1_TOLERANCE};
 use leg_sim::workspace::kinematic::{Workspace, leg_workspace, robot_workspace};
 use leg_sim::workspace::requirements::{self, BOX_HALF, LOAD_MASSES};
 use leg_sim::workspace::statics::{STANCES, static_workspace};
@@ -348,6 +349,120 @@ fn the_friction_requirement_is_mu_times_the_supporting_load_less_the_horizontal_
     let report = requirements::check(&preset(), [1.1, 1.1, 0.9]);
     let expected = 9.81 * (0.5 * 4.5 * 0.9 - (1.21f64 + 0.25 * 1.21).sqrt());
     assert!((report.requirements[5].margin - expected).abs() < 1e-9);
+}
+
+#[test]
+fn table1_foot_loads_are_each_horizontal_load_either_way_with_the_support() {
+    let loads = requirements::foot_loads(10.0, [1.0, 2.0, 0.5]);
+    let expected = [(10.0, 10.0), (10.0, -10.0), (-10.0, 10.0), (-10.0, -10.0)]
+        .map(|(x, y)| Vector3::new(x, y, -22.5));
+    assert_eq!(loads, expected);
+    assert_eq!(LOAD_MASSES, [1.0, 0.5, 4.5]);
+}
+
+/// A design of the Monte Carlo is the drawn leg with the robot's limits and gravity, and a
+/// load scale of its own within ±10 %, drawn apart from the leg (even for the seed that
+/// the loads' stream is derived with).
+#[test]
+fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
+    use leg_sim::study::montecarlo::sample_params;
+    let mut params = QuadrupedParams::preset();
+    params.leg.gravity = Vector3::new(0.5, 0.0, 9.8);
+    params.leg.torque_limit = Vector3::new(2.0, 8.0, 3.5);
+    let mut scales = Vec::new();
+    for seed in [7, 0x7ab1e1] {
+        for index in 0..20 {
+            let (quad, scale) = requirements::design(&params, seed, index).unwrap();
+            let drawn = sample_params(seed, index, Spread::Uniform).unwrap();
+            let leg = quad.leg().params();
+            assert_eq!(
+                (leg.a2, leg.m3, leg.inertia2),
+                (drawn.a2, drawn.m3, drawn.inertia2)
+            );
+            assert_eq!(
+                (
+                    leg.torque_limit,
+                    leg.joint_lower,
+                    leg.joint_upper,
+                    leg.gravity
+                ),
+                (
+                    params.leg.torque_limit,
+                    params.leg.joint_lower,
+                    params.leg.joint_upper,
+                    params.leg.gravity
+                )
+            );
+            assert_eq!(
+                (quad.params().side, quad.params().mu),
+                (params.side, params.mu)
+            );
+            assert!(
+                scale.iter().all(|f| (f - 1.0).abs() <= TABLE1_TOLERANCE),
+                "{scale:?}"
+            );
+            // Not the leg's own first three factors (d1, a2, a3).
+            let nominal = LegParams::<f64>::paper_default();
+            let leg_factors = [
+                leg.d1 / nominal.d1,
+                leg.a2 / nominal.a2,
+                leg.a3 / nominal.a3,
+            ];
+            assert!(
+                scale
+                    .iter()
+                    .zip(leg_factors)
+                    .all(|(a, b)| (a - b).abs() > 1e-12)
+            );
+            scales.push(scale);
+        }
+    }
+    let mean = scales.iter().map(|s| s[0] + s[1] + s[2]).sum::<f64>() / (3.0 * scales.len() as f64);
+    let spread = scales
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, f| m.max((f - 1.0).abs()));
+    assert!(
+        (mean - 1.0).abs() < 0.02 && spread > 0.08,
+        "mean {mean}, spread {spread}"
+    );
+}
+
+/// The Monte Carlo's summary against the designs it is made of: the share passing all and
+/// each requirement, and the 95th percentile (nearest rank) of each joint's sizing.
+#[test]
+fn the_requirements_monte_carlo_summarises_its_designs() {
+    let mut params = QuadrupedParams::preset();
+    // Joints fast enough that the speed requirement is met by some designs and not others.
+    params.joint_speed_limit *= 0.3 / 0.126;
+    let samples = 12;
+    let run = requirements::monte_carlo(&params, samples, 5, &ProgressBar::hidden()).unwrap();
+    let reports: Vec<_> = (0..samples as u64)
+        .map(|i| {
+            let (quad, scale) = requirements::design(&params, 5, i).unwrap();
+            requirements::check(&quad, scale)
+        })
+        .collect();
+    let share = |pass: &dyn Fn(&requirements::Table1Report) -> bool| {
+        reports.iter().filter(|r| pass(r)).count() as f64 / samples as f64
+    };
+    assert_eq!((run.samples, run.seed), (samples, 5));
+    assert_eq!(run.pass_share, share(&|r| r.pass()));
+    for (k, (name, passing)) in run.per_requirement.iter().enumerate() {
+        assert_eq!(*name, reports[0].requirements[k].name);
+        assert_eq!(*passing, share(&|r| r.requirements[k].pass), "{name}");
+    }
+    let speed = run.per_requirement[1].1;
+    assert!(
+        speed > 0.0 && speed < 1.0,
+        "the speed requirement splits the designs: {speed}"
+    );
+    for j in 0..3 {
+        let mut sizing: Vec<f64> = reports.iter().map(|r| r.sizing[j]).collect();
+        sizing.sort_by(f64::total_cmp);
+        // Nearest rank of 95 % among 12: the 11th of 12 (index round(11 × 0.95) = 10).
+        assert_eq!(run.sizing_p95[j], sizing[10], "joint {}", j + 1);
+    }
 }
 
 #[test]

@@ -69,8 +69,9 @@ impl Table1Report {
 }
 
 /// The Table 1 loads on the foot (N, in H: the ground's force on it) for the gravity
-/// magnitude `g`, scaled by `scale` per component: both signs of each horizontal one.
-fn loads(g: f64, scale: [f64; 3]) -> [Vector3<f64>; 4] {
+/// magnitude `g`, scaled by `scale` per component: [`LOAD_MASSES`] times `g` along x, y and
+/// up, each horizontal one either way (x and y signs `++`, `+−`, `−+`, `−−`).
+pub fn foot_loads(g: f64, scale: [f64; 3]) -> [Vector3<f64>; 4] {
     let [x, y, z] = [0, 1, 2].map(|k| LOAD_MASSES[k] * scale[k] * g);
     [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
         .map(|(sx, sy)| Vector3::new(sx * x, sy * y, -z))
@@ -93,7 +94,7 @@ pub fn check(quad: &Quadruped<f64>, load_scale: [f64; 3]) -> Table1Report {
     let speed_limit = quad.params().joint_speed_limit;
     let tau = quad.leg().params().torque_limit;
     let g = quad.params().gravity.norm();
-    let loads = loads(g, load_scale);
+    let loads = foot_loads(g, load_scale);
 
     let mut reach = Least::new(
         "the displacement box within the joint limits, clear of body and ground",
@@ -262,6 +263,34 @@ pub struct RequirementsMonteCarlo {
     pub sizing_p95: [f64; 3],
 }
 
+/// Design number `index` of the Monte Carlo drawn with `seed` around `params`: the leg
+/// drawn within Table 1's tolerances ([`sample_params`], uniform) with `params`' torque and
+/// joint limits and gravity, on `params`' platform; and the loads' scale, each component
+/// drawn uniformly within ±[`TABLE1_TOLERANCE`] of 1 from a stream of its own.
+///
+/// # Errors
+/// The drawn design's [`LegError`] if it is invalid.
+pub fn design(
+    params: &QuadrupedParams<f64>,
+    seed: u64,
+    index: u64,
+) -> Result<(Quadruped<f64>, [f64; 3]), LegError> {
+    let drawn = sample_params(seed, index, Spread::Uniform)?;
+    let leg = LegParams {
+        torque_limit: params.leg.torque_limit,
+        joint_lower: params.leg.joint_lower,
+        joint_upper: params.leg.joint_upper,
+        gravity: params.leg.gravity,
+        ..drawn
+    };
+    let quad = Quadruped::new(QuadrupedParams { leg, ..*params })?;
+    // The loads' own stream, apart from the leg's.
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7ab1e1);
+    rng.set_stream(index);
+    let scale = [0; 3].map(|_| 1.0 + rng.random_range(-TABLE1_TOLERANCE..=TABLE1_TOLERANCE));
+    Ok((quad, scale))
+}
+
 /// Runs the Table 1 Monte Carlo on `samples` designs drawn with `seed` around `params`
 /// (its joint and torque limits, platform and contact kept).
 ///
@@ -277,20 +306,7 @@ pub fn monte_carlo(
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
-            let drawn = sample_params(seed, index, Spread::Uniform)?;
-            let leg = LegParams {
-                torque_limit: params.leg.torque_limit,
-                joint_lower: params.leg.joint_lower,
-                joint_upper: params.leg.joint_upper,
-                gravity: params.leg.gravity,
-                ..drawn
-            };
-            let quad = Quadruped::new(QuadrupedParams { leg, ..*params })?;
-            // The loads' own stream, apart from the leg's.
-            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7ab1e1);
-            rng.set_stream(index);
-            let scale =
-                [0; 3].map(|_| 1.0 + rng.random_range(-TABLE1_TOLERANCE..=TABLE1_TOLERANCE));
+            let (quad, scale) = design(params, seed, index)?;
             Ok(check(&quad, scale))
         })
         .collect::<Result<Vec<_>, LegError>>()?;
