@@ -700,6 +700,15 @@ fn check_leg_workspace(
     }
 }
 
+/// FR's hip-yaw limit, the upper one or the lower.
+fn fr_q1_limit(upper: bool) -> Bound {
+    Bound::JointLimit {
+        leg: "FR",
+        joint: 0,
+        upper,
+    }
+}
+
 /// `leg_stance` names the side of the joint limit the inverse kinematics crossed, finds
 /// the knee below the ground, and gives the least slack to a limit as the margin.
 #[test]
@@ -718,35 +727,17 @@ fn a_leg_stance_names_the_limit_side_and_the_ground() {
     for (dq1, upper) in [(0.3, true), (-0.3, false)] {
         assert_eq!(
             leg_stance(&quad, LegId::FR, &pose, &foot(dq1)),
-            Err(Bound::JointLimit {
-                leg: "FR",
-                joint: 0,
-                upper
-            }),
+            Err(fr_q1_limit(upper)),
             "q1 moved by {dq1}"
         );
     }
     // 0.04 rad inside the upper limit of q1, the least slack of all.
     let stance = leg_stance(&quad, LegId::FR, &pose, &foot(0.06)).unwrap();
     assert!((stance.margin - 0.04).abs() < 1e-9, "{stance:?}");
-    assert_eq!(
-        stance.nearest,
-        Bound::JointLimit {
-            leg: "FR",
-            joint: 0,
-            upper: true
-        }
-    );
+    assert_eq!(stance.nearest, fr_q1_limit(true));
     let stance = leg_stance(&quad, LegId::FR, &pose, &foot(-0.07)).unwrap();
     assert!((stance.margin - 0.03).abs() < 1e-9, "{stance:?}");
-    assert_eq!(
-        stance.nearest,
-        Bound::JointLimit {
-            leg: "FR",
-            joint: 0,
-            upper: false
-        }
-    );
+    assert_eq!(stance.nearest, fr_q1_limit(false));
     // A foot the leg reaches with its knee below the ground (and clear of the platform).
     let quad = preset();
     let pose = nominal_pose(&quad);
@@ -832,12 +823,5 @@ fn a_tie_names_the_first_leg_and_the_first_limit() {
     let foot = quad.leg().forward_kinematics(&quad.params().nominal_stance);
     let stance = leg_stance(&quad, LegId::FR, &nominal_pose(&quad), &foot).unwrap();
     assert_eq!(stance.margin, 0.05);
-    assert_eq!(
-        stance.nearest,
-        Bound::JointLimit {
-            leg: "FR",
-            joint: 0,
-            upper: true
-        }
-    );
+    assert_eq!(stance.nearest, fr_q1_limit(true));
 }
