@@ -193,7 +193,10 @@ fn paper_study_steady_state_matches_the_analytic_prediction() {
     // Which model is faster is a benchmark's question (benches/), not a test's: on a busy
     // machine the two costs can come out either way. The measurement gives two costs.
     let timing = measure_forward_dynamics(&Leg::paper_default());
-    assert!(timing.full_ns > 0.0 && timing.simplified_ns > 0.0, "{timing:?}");
+    assert!(
+        timing.full_ns > 0.0 && timing.simplified_ns > 0.0,
+        "{timing:?}"
+    );
     assert!(timing.saving_percent.is_finite());
 }
 
@@ -337,6 +340,24 @@ fn settling_brings_the_leg_to_rest_where_pd_balances_gravity() {
         assert!(state.qd.amax() < 1e-9, "still: {}", state.qd);
         assert!((state.q - at).amax() < 1e-8, "at {at}: {}", state.q);
     }
+    // Settling is its definition: 0.1 s chunks from rest at the start, until the first
+    // chunk that ends with every speed below 1e-10 rad/s and no angle moved by 1e-12 rad
+    // over it; bit for bit.
+    let mut state = State::at_rest(start);
+    let hold = JointReference::hold(q_d);
+    let mut chunks = 0;
+    loop {
+        let run = simulate(&full, &pd, |_, _| hold, state, 100, config);
+        let end = run.final_state().unwrap();
+        let still = end.qd.amax() < 1e-10 && (end.q - state.q).amax() < 1e-12;
+        state = end;
+        chunks += 1;
+        if still {
+            break;
+        }
+    }
+    assert_eq!(state, alone[0], "after {chunks} chunks");
+    assert!(chunks > 3 && chunks < 300, "{chunks} chunks");
     let together = leg_sim::settle_lanes(
         [full, simplified, full],
         &pd,
