@@ -280,6 +280,43 @@ fn the_state_envelope_holds_at_its_edge() {
     }
 }
 
+/// A run whose samples cannot be reserved stops before its first tick with the memory it
+/// asked for, whatever its state, with a ground or without.
+#[test]
+fn a_run_too_long_for_memory_stops_before_it_starts() {
+    use leg_dynamics::control::{JointReference, Pd, PdGains};
+    use leg_dynamics::nalgebra::Vector3;
+    use leg_dynamics::{Leg, Model};
+    use leg_sim::{Ground, Plant, State, simulate};
+    let leg = Leg::paper_default();
+    let pd = Pd::new(&leg, PdGains::paper_default());
+    let ground = Ground::level(0.16).unwrap();
+    let bare = Plant::unloaded(&leg, Model::Full);
+    let grounded = Plant {
+        ground: Some(ground),
+        ..bare
+    };
+    for plant in [bare, grounded] {
+        // Diverged at tick 0, if it were let start.
+        let nan = State::at_rest(Vector3::new(f64::NAN, 0.0, 1.5));
+        let run = simulate(
+            &plant,
+            &pd,
+            |_, _| JointReference::hold(Vector3::zeros()),
+            nan,
+            usize::MAX,
+            LoopConfig::default(),
+        );
+        assert_eq!(
+            run.stopped,
+            Some(Stop::Memory {
+                samples: usize::MAX
+            })
+        );
+        assert!(run.t.is_empty() && run.q.is_empty() && run.contact_force.is_empty());
+    }
+}
+
 #[test]
 fn angles_and_speeds_beyond_the_envelope_are_refused() {
     let text = scenario(
