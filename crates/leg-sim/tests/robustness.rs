@@ -449,6 +449,60 @@ fn output_is_all_or_nothing() {
     std::fs::remove_dir_all(&root).unwrap();
 }
 
+/// A file is written beside where it goes, so that the rename cannot cross file systems,
+/// and a result folder is staged beside its folder; a bare file name is written in the
+/// working folder.
+#[test]
+fn temporaries_are_written_beside_their_destination() {
+    let root = std::env::temp_dir().join(format!("leg-sim-beside-{}", std::process::id()));
+    std::fs::create_dir_all(&root).unwrap();
+    let partial = |folder: &Path| {
+        std::fs::read_dir(folder)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with(".leg-sim-partial-")
+            })
+            .count()
+    };
+    leg_sim::output::write_atomically(&root.join("a.txt"), |file| {
+        assert_eq!(partial(&root), 1, "the temporary file is beside a.txt");
+        std::io::Write::write_all(file, b"a").unwrap();
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(
+        (
+            std::fs::read_to_string(root.join("a.txt")).unwrap(),
+            partial(&root)
+        ),
+        ("a".into(), 0)
+    );
+    let staging = Staging::new(&root.join("out")).unwrap();
+    assert_eq!(
+        staging.path("x.csv").parent().unwrap().parent().unwrap(),
+        root
+    );
+    drop(staging);
+    std::fs::remove_dir_all(&root).unwrap();
+    let bare = format!("leg-sim-bare-{}.txt", std::process::id());
+    write_text(Path::new(&bare), "here").unwrap();
+    assert_eq!(std::fs::read_to_string(&bare).unwrap(), "here");
+    std::fs::remove_file(&bare).unwrap();
+    let bare_folder = format!("leg-sim-bare-{}", std::process::id());
+    let staging = Staging::new(Path::new(&bare_folder)).unwrap();
+    write_text(&staging.path("b.txt"), "b").unwrap();
+    staging.commit().unwrap();
+    assert_eq!(
+        std::fs::read_to_string(Path::new(&bare_folder).join("b.txt")).unwrap(),
+        "b"
+    );
+    std::fs::remove_dir_all(&bare_folder).unwrap();
+}
+
 #[test]
 fn scenario_errors_are_typed() {
     let err =
