@@ -207,3 +207,45 @@ fn a_cancelled_run_returns_nothing() {
         (1, Spread::Normal, 0)
     );
 }
+
+/// `montecarlo.json` is the summary and `montecarlo.md` its table: a row per step with each
+/// joint's mean and percentiles, and "–" for a joint the step does not move.
+#[test]
+fn the_monte_carlo_files_are_its_summary() {
+    use leg_sim::output::{markdown, write_monte_carlo};
+    let run = reference_run();
+    let summary = run.summary();
+    let dir = std::env::temp_dir().join(format!("leg-sim-mc-files-{}", std::process::id()));
+    write_monte_carlo(&dir, run).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("montecarlo.json")).unwrap())
+            .unwrap();
+    assert_eq!(json, serde_json::to_value(&summary).unwrap());
+    let md = std::fs::read_to_string(dir.join("montecarlo.md")).unwrap();
+    assert_eq!(md, markdown::monte_carlo(&summary));
+    assert!(md.contains("6 samples, seed 42, Uniform spread"), "{md}");
+    let rows: Vec<&str> = md
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| manoeuvre"))
+        .collect();
+    assert_eq!(rows.len(), 6);
+    for (row, step) in rows.iter().zip(&summary.steps) {
+        assert!(
+            row.starts_with(&format!("| {} | {} | ", step.manoeuvre, step.step)),
+            "{row}"
+        );
+        for d in step
+            .steady_state_diff_deg
+            .iter()
+            .chain(&step.max_abs_diff_deg)
+            .flatten()
+        {
+            assert!(
+                row.contains(&format!("{:.2} [{:.2}, {:.2}]", d.mean, d.p5, d.p95)),
+                "{row}"
+            );
+        }
+        assert!(row.contains("–"), "an unmoved joint has no lag: {row}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
