@@ -111,6 +111,30 @@ fn swing_with_the_simplified_model_misses_the_foot_path_by_millimetres() {
         simplified.rms_error_mm > 10.0 * full.rms_error_mm,
         "{simplified:?} {full:?}"
     );
+    // force.md: one gain for three equal ones, the stance rows without a "-0.00", and the
+    // envelope's medians (the middle of the sorted values).
+    let md = leg_sim::output::markdown::force(&study);
+    assert!(md.contains("K_c = 2000 N/m, B_c = 50 N s/m"), "{md}");
+    assert!(!md.contains("-0.00"), "{md}");
+    assert!(md.contains("| supporting | (0.00, 0.00, -44.15) |"), "{md}");
+    let mut force: Vec<f64> = study
+        .envelope
+        .iter()
+        .map(|p| p.force_error_at_rest_pct)
+        .collect();
+    force.sort_by(f64::total_cmp);
+    let median = force[force.len() / 2];
+    assert!(
+        md.contains(&format!("{median:.1} % at the median position")),
+        "{md}"
+    );
+    let mut uneven = study.clone();
+    uneven.settings.stiffness = [1000.0, 2000.0, 3000.0];
+    let md = leg_sim::output::markdown::force(&uneven);
+    assert!(
+        md.contains("K_c = 1000 / 2000 / 3000 N/m, B_c = 50 N s/m"),
+        "{md}"
+    );
 }
 
 /// The swing's errors are the foot's distances from the gait path over the swing
