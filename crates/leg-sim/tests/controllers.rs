@@ -222,4 +222,37 @@ fn the_full_internal_model_tracks_better() {
                 .all(|r| r.cost_ns > 0.0 && r.cost_ns.is_finite())
         );
     }
+    // The files: the results as JSON, a table row per result (with its cost when the costs
+    // are given), and the costs apart.
+    let dir = std::env::temp_dir().join(format!("leg-sim-controllers-{}", std::process::id()));
+    for with_costs in [true, false] {
+        let costs = with_costs.then_some(&timing);
+        leg_sim::output::write_controllers(&dir, &comparison, costs).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("controllers.json")).unwrap())
+                .unwrap();
+        assert_eq!(json, serde_json::to_value(&comparison).unwrap());
+        let md = std::fs::read_to_string(dir.join("controllers.md")).unwrap();
+        assert!(md.contains("Kp = 900 s⁻², Kd = 60 s⁻¹"), "{md}");
+        let rows: Vec<&str> = md
+            .lines()
+            .filter(|l| l.starts_with("| manoeuvre") || l.starts_with("| gait"))
+            .collect();
+        assert_eq!(rows.len(), results.len());
+        for ((row, r), cost) in rows.iter().zip(results).zip(&timing.results) {
+            let model = r.internal_model.map_or("none", Model::name);
+            let expected = format!(
+                "| {} | {} | {model} | {:.3} | {:.3} |",
+                r.task, r.controller, r.rms_error_deg, r.peak_error_deg
+            );
+            let expected = if with_costs {
+                format!("{expected} {:.1} |", cost.cost_ns)
+            } else {
+                expected
+            };
+            assert_eq!(*row, expected);
+        }
+        assert_eq!(dir.join("controllers_timing.json").exists(), with_costs);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
