@@ -518,3 +518,84 @@ fn lockstep_simulation_is_bit_for_bit_the_single_one() {
         }
     }
 }
+
+/// The files a run is written to, read back: a trajectory's columns (angles in degrees,
+/// speeds and torques as they are, the ground's force only for a run with a ground) at ten
+/// significant digits, and the paper's summary table with each step's numbers.
+#[test]
+fn written_trajectories_and_the_summary_read_back() {
+    use leg_sim::output::{csv, markdown};
+    let leg = Leg::paper_default();
+    let pd = Pd::new(&leg, PdGains::paper_default());
+    let ground = leg_sim::Ground::level(0.16).unwrap();
+    let dir = std::env::temp_dir().join(format!("leg-sim-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for with_ground in [false, true] {
+        let plant = Plant {
+            ground: with_ground.then_some(ground),
+            ..Plant::unloaded(&leg, Model::Full)
+        };
+        let start = State::at_rest(Vector3::new(0.1, 0.2, 1.4));
+        let target = JointReference::hold(Vector3::new(0.3, 0.5, 1.2));
+        let run = simulate(&plant, &pd, |_, _| target, start, 20, LoopConfig::default());
+        let path = dir.join("run.csv");
+        csv::write_trajectory_csv(&path, &run).unwrap();
+        let mut reader = ::csv::Reader::from_path(&path).unwrap();
+        let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(header.len(), if with_ground { 16 } else { 13 });
+        assert_eq!(
+            header[15.min(header.len() - 1)],
+            if with_ground {
+                "fz_contact_n"
+            } else {
+                "q3_des_deg"
+            }
+        );
+        let rows: Vec<Vec<f64>> = reader
+            .records()
+            .map(|r| r.unwrap().iter().map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 21);
+        for (i, row) in rows.iter().enumerate() {
+            let mut expected = vec![run.t[i]];
+            expected.extend(run.q[i].iter().map(|x| x.to_degrees()));
+            expected.extend(run.qd[i].iter());
+            expected.extend(run.tau[i].iter());
+            expected.extend(run.q_des[i].iter().map(|x| x.to_degrees()));
+            if with_ground {
+                expected.extend(run.contact_force[i].iter());
+            }
+            for (got, want) in row.iter().zip(&expected) {
+                assert!(
+                    (got - want).abs() <= 1e-9 * want.abs(),
+                    "row {i}: {got} against {want}"
+                );
+            }
+            assert_eq!(row.len(), expected.len());
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    let summary = the_paper_study().summary();
+    let md = markdown::summary(&summary, None);
+    for s in &summary.steps {
+        let three = |x: &[f64; 3]| format!("{:.3} / {:.3} / {:.3}", x[0], x[1], x[2]);
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} | {} |", s.manoeuvre, s.step)))
+            .unwrap();
+        for x in [
+            &s.steady_state_diff_deg,
+            &s.predicted_steady_state_diff_deg,
+            &s.max_abs_diff_deg,
+        ] {
+            assert!(row.contains(&three(x)), "{row}");
+        }
+        assert!(row.contains("–"), "{row}");
+    }
+    assert!(!md.contains("measured in this run"));
+    let timed = markdown::summary(&summary, Some(&Timing::of(10.0, 9.0)));
+    assert!(
+        timed.contains("full 10.0 ns, simplified 9.0 ns, saving 10 %"),
+        "{timed}"
+    );
+}
