@@ -543,14 +543,12 @@ fn written_trajectories_and_the_summary_read_back() {
         let mut reader = ::csv::Reader::from_path(&path).unwrap();
         let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
         assert_eq!(header.len(), if with_ground { 16 } else { 13 });
-        assert_eq!(
-            header[15.min(header.len() - 1)],
-            if with_ground {
-                "fz_contact_n"
-            } else {
-                "q3_des_deg"
-            }
-        );
+        let last = if with_ground {
+            "fz_contact_n"
+        } else {
+            "q3_des_deg"
+        };
+        assert_eq!(header.last().map(String::as_str), Some(last));
         let rows: Vec<Vec<f64>> = reader
             .records()
             .map(|r| r.unwrap().iter().map(|x| x.parse().unwrap()).collect())
