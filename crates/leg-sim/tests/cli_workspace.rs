@@ -183,9 +183,25 @@ fn small_grids_write_every_file_with_the_library_s_numbers() {
     let statics = records(&dir.join("static_workspace.csv"), &header);
     assert_eq!(statics.len(), 25);
     for (k, _) in STANCES.iter().enumerate() {
-        let inside = statics.iter().filter(|r| number(&r[4 + k]) >= 1.0).count();
-        assert_eq!(json["statics"]["stances"][k]["inside"], inside);
+        let inside: Vec<_> = statics
+            .iter()
+            .filter(|r| number(&r[4 + k]) >= 1.0)
+            .collect();
+        let stance = &json["statics"]["stances"][k];
+        assert_eq!(stance["inside"], inside.len());
+        assert_eq!(stance["inside_share"], inside.len() as f64 / 25.0);
+        // On the boundary: x or y at an edge of the body box (z has one point).
+        let edge = |v: f64| (v.abs() - 0.15).abs() < 1e-12;
+        let touches = inside
+            .iter()
+            .any(|r| edge(number(&r[0])) || edge(number(&r[1])));
+        assert_eq!(stance["touches_boundary"], touches, "stance {k}");
     }
+    let reachable = statics.iter().filter(|r| &r[3] == "true").count();
+    assert_eq!(json["statics"]["reachable"], reachable);
+    assert_eq!(json["statics"]["reachable_share"], reachable as f64 / 25.0);
+    // The robot's workspace at the body yaws of the design: ±15° and level.
+    assert_eq!(YAWS_DEG, [-15.0, 0.0, 15.0]);
     for row in &statics {
         assert_eq!(number(&row[2]), -0.11, "the nominal height");
         if &row[3] == "false" {
