@@ -61,12 +61,10 @@ pub fn create_dir(dir: &Path) -> Result<(), WriteError> {
     fs::create_dir_all(dir).map_err(|e| WriteError::new(dir, e))
 }
 
-/// The folder `path` is in (`.` for a bare name).
+/// The folder `path` is in: empty for a bare name, which the file system calls read as the
+/// working folder; `.` for a root, which has none.
 fn folder_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    }
+    path.parent().unwrap_or(Path::new("."))
 }
 
 /// Writes `path` through `write`, which is given a temporary file in the same folder; the
