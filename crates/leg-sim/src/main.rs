@@ -281,24 +281,25 @@ fn run_workspace(settings: Settings, out: &std::path::Path) -> Result<WorkspaceR
     // A folder that cannot be written fails now, not after the analyses.
     drop(output::Staging::new(out).map_err(|e| Run(e.to_string()))?);
 
-    let bar = |len: usize, message: &'static str| {
-        let bar = montecarlo::progress_bar(len);
+    // Each analysis sets its bar's length to its count of samples.
+    let bar = |message: &'static str| {
+        let bar = montecarlo::progress_bar(0);
         bar.set_message(message);
         bar
     };
     let yaws = ws_out::yaws();
     let feet = quad.nominal_feet(&workspace::nominal_pose(&quad));
-    let progress = bar(robot_grid.len() * yaws.len(), "robot workspace");
+    let progress = bar("robot workspace");
     let robot = kinematic::robot_workspace(&quad, &feet, &robot_grid, &yaws, &progress);
     progress.finish();
-    let progress = bar(leg_grid.len(), "leg workspace");
+    let progress = bar("leg workspace");
     let leg = kinematic::leg_workspace(&quad, ws_out::LEG, &leg_grid, &progress);
     progress.finish();
-    let progress = bar(static_grid.len(), "static workspace");
+    let progress = bar("static workspace");
     let statics = statics::static_workspace(&quad, &feet, &static_grid, settings.cone, &progress);
     progress.finish();
     let report = requirements::check(&quad, [1.0; 3]);
-    let progress = bar(settings.samples, "Table 1 Monte Carlo");
+    let progress = bar("Table 1 Monte Carlo");
     let monte_carlo =
         requirements::monte_carlo(quad.params(), settings.samples, settings.seed, &progress)
             .map_err(|e| {

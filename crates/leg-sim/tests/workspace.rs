@@ -53,6 +53,28 @@ fn the_robot_workspace_volume_converges_as_the_grid_is_refined() {
     assert!(at_nominal.samples[0].inside);
 }
 
+/// Each analysis counts its own samples on the progress bar it is given: positions times
+/// yaws, grid points, designs.
+#[test]
+fn every_analysis_shows_all_its_samples_as_progress() {
+    let quad = preset();
+    let feet = quad.nominal_feet(&nominal_pose(&quad));
+    let grid = body_grid(3);
+    let done = |bar: &ProgressBar| (bar.length(), bar.position());
+    let bar = ProgressBar::hidden();
+    robot_workspace(&quad, &feet, &grid, &[0.0, 0.1], &bar);
+    assert_eq!(done(&bar), (Some(54), 54));
+    let bar = ProgressBar::hidden();
+    leg_workspace(&quad, LegId::FR, &grid, &bar);
+    assert_eq!(done(&bar), (Some(27), 27));
+    let bar = ProgressBar::hidden();
+    static_workspace(&quad, &feet, &grid, ConeModel::Exact, &bar);
+    assert_eq!(done(&bar), (Some(27), 27));
+    let bar = ProgressBar::hidden();
+    requirements::monte_carlo(quad.params(), 2, 1, &bar).unwrap();
+    assert_eq!(done(&bar), (Some(2), 2));
+}
+
 #[test]
 fn every_frontier_sample_bounded_by_a_joint_is_within_a_grid_step_of_its_limit() {
     let quad = preset();
@@ -514,6 +536,11 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
     for index in 0..grid.len() {
         let [i, j, k] = grid.indices(index);
         assert_eq!((i + 5 * j, k), (index, 0));
+        // z has one point, so no face: only x's and y's ends are on the boundary.
+        assert_eq!(
+            grid.on_boundary(index),
+            i == 0 || i == 4 || j == 0 || j == 3
+        );
         let p = grid.point(index);
         let expected = Vector3::new(-1.0 + 0.5 * i as f64, j as f64, 2.25);
         assert!((p - expected).norm() < 1e-15, "{index}: {p}");
@@ -542,6 +569,9 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
             i < 3 && j < 3 && k < 4 && i + 3 * j + 9 * k == index,
             "{index}"
         );
+        let p = around.point(index);
+        let on_a_face = (0..3).any(|a| p[a] == around.lower[a] || p[a] == around.upper[a]);
+        assert_eq!(around.on_boundary(index), on_a_face, "{index}");
         assert_eq!(
             neighbours_of(&around, index),
             by_distance(&around, index),

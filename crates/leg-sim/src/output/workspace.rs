@@ -267,10 +267,6 @@ impl StaticSummary {
     /// The summary of `samples`, one per point of `grid`.
     pub fn of(grid: &Grid, samples: &[StaticSample]) -> Self {
         let share = |count: usize| count as f64 / samples.len().max(1) as f64;
-        let on_boundary = |index: usize| {
-            let ijk = grid.indices(index);
-            (0..3).any(|k| grid.counts[k] > 1 && (ijk[k] == 0 || ijk[k] + 1 == grid.counts[k]))
-        };
         let reachable = samples.iter().filter(|s| s.reachable).count();
         let stances = STANCES
             .iter()
@@ -283,7 +279,7 @@ impl StaticSummary {
                     stance,
                     inside: inside.len(),
                     inside_share: share(inside.len()),
-                    touches_boundary: inside.iter().any(|&i| on_boundary(i)),
+                    touches_boundary: inside.iter().any(|&i| grid.on_boundary(i)),
                 }
             })
             .collect();

@@ -146,21 +146,15 @@ impl Workspace {
     /// does not enclose the workspace and its volume is a lower bound.
     pub fn touches_boundary(&self, yaw: usize) -> bool {
         let samples = self.at_yaw(yaw);
-        (0..samples.len()).any(|i| {
-            let ijk = self.grid.indices(i);
-            samples[i].inside
-                && (0..3).any(|k| {
-                    self.grid.counts[k] > 1 && (ijk[k] == 0 || ijk[k] + 1 == self.grid.counts[k])
-                })
-        })
+        (0..samples.len()).any(|i| samples[i].inside && self.grid.on_boundary(i))
     }
 }
 
 /// The robot's kinematic workspace (Fig. 3): the body positions of `grid` (m, in W), at each
 /// yaw of `yaws` (rad, level body), for which all four legs reach `feet` (m, in W, fixed on
 /// the ground) within their joint limits without interference, the platform above the
-/// ground. Progress goes to
-/// `progress`.
+/// ground. Progress goes to `progress`, its length set to the samples' count (positions
+/// times yaws).
 pub fn robot_workspace(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
@@ -171,7 +165,9 @@ pub fn robot_workspace(
     let (separation, (a, b)) = quad.adjacent_feet_distance(feet);
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
-    let samples = (0..n * yaws.len())
+    let total = n * yaws.len();
+    progress.set_length(total as u64);
+    let samples = (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
@@ -254,6 +250,7 @@ pub fn leg_workspace(
     let pose = nominal_pose(quad);
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
+    progress.set_length(grid.len() as u64);
     let samples = (0..grid.len())
         .into_par_iter()
         .progress_with(progress.clone())

@@ -149,6 +149,13 @@ impl Grid {
         }))
     }
 
+    /// Whether point `index` lies on a face of the grid's box: first or last along an axis
+    /// with more than one point (a one-point axis has no faces).
+    pub fn on_boundary(&self, index: usize) -> bool {
+        let ijk = self.indices(index);
+        (0..3).any(|k| self.counts[k] > 1 && (ijk[k] == 0 || ijk[k] + 1 == self.counts[k]))
+    }
+
     /// The indices of the up to six neighbours of point `index` along the axes.
     pub fn neighbours(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
         let ijk = self.indices(index);

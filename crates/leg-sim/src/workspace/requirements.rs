@@ -302,6 +302,7 @@ pub fn monte_carlo(
     seed: u64,
     progress: &ProgressBar,
 ) -> Result<RequirementsMonteCarlo, LegError> {
+    progress.set_length(samples as u64);
     let reports = (0..samples as u64)
         .into_par_iter()
         .progress_with(progress.clone())

@@ -45,6 +45,7 @@ pub fn static_workspace(
     cone: ConeModel,
     progress: &ProgressBar,
 ) -> Vec<StaticSample> {
+    progress.set_length(grid.len() as u64);
     (0..grid.len())
         .into_par_iter()
         .progress_with(progress.clone())
