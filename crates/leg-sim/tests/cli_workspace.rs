@@ -405,7 +405,21 @@ fn the_markdown_reports_every_part_of_the_summary() {
     for r in &report.requirements {
         assert!(md.contains(r.name), "{}", r.name);
         assert!(md.contains(&format!("| {} | 75.0 % |", r.name)));
+        // Its row: the verdict and the margin to four decimals with its unit.
+        let verdict = if r.pass { "pass" } else { "fail" };
+        let row = format!("| {verdict} | {:.4} {} |", r.margin, r.unit);
+        assert!(md.contains(&row), "{row}");
     }
+    // A margin that could not be evaluated is a dash.
+    let mut unevaluated = summary.clone();
+    unevaluated.requirements.requirements[0].margin = f64::NAN;
+    unevaluated.requirements.requirements[0].pass = false;
+    let md_nan = markdown::workspace(&unevaluated);
+    let name = report.requirements[0].name;
+    assert!(
+        md_nan.contains(&format!("| {name} | fail | – |")),
+        "{md_nan}"
+    );
     // A pipe in a detail (`|f_t| = …`) is escaped: every row has as many cells as its header.
     assert!(md.contains("\\|f_t\\|"), "{md}");
     let mut columns = None;
