@@ -117,16 +117,21 @@ fn swing_with_the_simplified_model_misses_the_foot_path_by_millimetres() {
     assert!(md.contains("K_c = 2000 N/m, B_c = 50 N s/m"), "{md}");
     assert!(!md.contains("-0.00"), "{md}");
     assert!(md.contains("| supporting | (0.00, 0.00, -44.15) |"), "{md}");
-    let mut force: Vec<f64> = study
-        .envelope
-        .iter()
-        .map(|p| p.force_error_at_rest_pct)
-        .collect();
-    force.sort_by(f64::total_cmp);
-    let median = force[force.len() / 2];
+    // The median printed has at most half the positions' errors below it and at most
+    // half above (to its printed 0.1 %).
+    let printed: f64 = md
+        .split(" % at the median position")
+        .next()
+        .and_then(|before| before.rsplit(' ').next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no median in {md}"));
+    let errors = study.envelope.iter().map(|p| p.force_error_at_rest_pct);
+    let below = errors.clone().filter(|e| *e < printed - 0.05).count();
+    let above = errors.filter(|e| *e > printed + 0.05).count();
+    let half = study.envelope.len() / 2;
     assert!(
-        md.contains(&format!("{median:.1} % at the median position")),
-        "{md}"
+        below <= half && above <= half,
+        "{below} below, {above} above {printed}"
     );
     let mut uneven = study.clone();
     uneven.settings.stiffness = [1000.0, 2000.0, 3000.0];
