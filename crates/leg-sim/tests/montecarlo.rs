@@ -102,6 +102,9 @@ fn percentiles_interpolate() {
     assert_eq!((d.mean, d.p5, d.p95), (-2.0, -2.0, -2.0));
 }
 
+/// One number of a leg's parameters.
+type Quantity = fn(&LegParams<f64>) -> f64;
+
 /// A drawn leg is one that could be built to Table 1's drawing: links of the drawn lengths
 /// with their centres of mass at mid-link, thigh and shank bars of one drawn square section
 /// (their moments those of a bar), the hip link's inertia scaled with its mass, and the
@@ -143,6 +146,23 @@ fn drawn_legs_are_bars_of_one_section() {
     }
     for (k, a) in drawn.iter().enumerate() {
         assert!(drawn[..k].iter().all(|b| b != a), "leg {k} drawn twice");
+    }
+    // Each drawn quantity spreads over the tolerance on its own.
+    let legs: Vec<LegParams<f64>> = (0..50)
+        .map(|i| sample_params(11, i, Spread::Uniform).unwrap())
+        .collect();
+    let quantities: [(&str, Quantity); 6] = [
+        ("d1", |p| p.d1),
+        ("a2", |p| p.a2),
+        ("a3", |p| p.a3),
+        ("m1", |p| p.m1),
+        ("m2", |p| p.m2),
+        ("m3", |p| p.m3),
+    ];
+    for (name, of) in quantities {
+        let factors: Vec<f64> = legs.iter().map(|p| of(p) / of(&nominal)).collect();
+        let spread = factors.iter().fold(0.0f64, |m, f| m.max((f - 1.0).abs()));
+        assert!(spread > 0.08 && spread <= 0.1 + 1e-12, "{name}: {spread}");
     }
 }
 
