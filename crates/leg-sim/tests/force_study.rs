@@ -14,11 +14,16 @@ use leg_sim::study::controllers::GaitPath;
 use leg_sim::study::force::{ForceSettings, envelope, force_study, stance};
 use leg_sim::{LoopConfig, Plant, State, simulate};
 
-fn impedance(settings: &ForceSettings, force: Vector3<f64>) -> ImpedanceGains<f64> {
+/// The study's impedance gains with `feedforward`, asking the ground for `force`.
+fn impedance(
+    settings: &ForceSettings,
+    feedforward: ImpedanceFeedforward,
+    force: Vector3<f64>,
+) -> ImpedanceGains<f64> {
     ImpedanceGains::new(
         Vector3::from(settings.stiffness),
         Vector3::from(settings.damping),
-        ImpedanceFeedforward::Gravity,
+        feedforward,
         Vector3::new(0.7, 0.7, 0.12),
     )
     .unwrap()
@@ -70,9 +75,13 @@ fn stance_forces_hold_the_leg_and_the_simplified_error_is_j_inverse_transpose_g(
             (Model::Full, Vector3::from(r.full_n)),
             (Model::Simplified, Vector3::from(r.simplified_n)),
         ] {
-            let u = Impedance::new(&leg, model, impedance(&settings, -demand))
-                .torque(&rest, &JointReference::hold(q))
-                .torque;
+            let u = Impedance::new(
+                &leg,
+                model,
+                impedance(&settings, ImpedanceFeedforward::Gravity, -demand),
+            )
+            .torque(&rest, &JointReference::hold(q))
+            .torque;
             let qdd = leg.forward_dynamics(&q, &Vector3::zeros(), &u, Some(&ground), Model::Full);
             assert!(qdd.norm() < 1e-9, "{}, {model}: q̈ = {qdd}", r.load);
         }
@@ -158,13 +167,11 @@ fn swing_errors_summarise_the_simulated_swing() {
                 .unwrap()
         })
         .collect();
-    let gains = ImpedanceGains::new(
-        Vector3::from(settings.stiffness),
-        Vector3::from(settings.damping),
+    let gains = impedance(
+        &settings,
         ImpedanceFeedforward::InverseDynamics,
-        Vector3::new(0.7, 0.7, 0.12),
-    )
-    .unwrap();
+        Vector3::zeros(),
+    );
     let plant = Plant::unloaded(&leg, Model::Full);
     assert_eq!(swing.len(), 2);
     for (result, model) in swing.iter().zip([Model::Full, Model::Simplified]) {
@@ -215,7 +222,7 @@ fn envelope_position_error_is_the_sag_of_a_simulated_leg() {
     let controller = Impedance::new(
         &leg,
         Model::Simplified,
-        impedance(&settings, Vector3::zeros()),
+        impedance(&settings, ImpedanceFeedforward::Gravity, Vector3::zeros()),
     );
     for (x, z) in [(0.12, 0.11), (0.08, 0.15), (0.15, 0.06)] {
         let p = points

@@ -112,9 +112,10 @@ type Quantity = fn(&LegParams<f64>) -> f64;
 #[test]
 fn drawn_legs_are_bars_of_one_section() {
     let nominal = LegParams::<f64>::paper_default();
-    let mut drawn = Vec::new();
-    for i in 0..50 {
-        let p = sample_params(11, i, Spread::Uniform).unwrap();
+    let legs: Vec<LegParams<f64>> = (0..50)
+        .map(|i| sample_params(11, i, Spread::Uniform).unwrap())
+        .collect();
+    for &p in &legs {
         assert!(Leg::new(p).is_ok());
         assert_eq!((p.r2, p.r3), (p.a2 / 2.0, p.a3 / 2.0));
         // A bar of mass m, length l, section t × t: I_xx = m t²/6, I_yy = I_zz = m (l² + t²)/12.
@@ -142,15 +143,12 @@ fn drawn_legs_are_bars_of_one_section() {
                 nominal.torque_limit
             )
         );
-        drawn.push((p.a2, p.a3, p.m2));
     }
+    let drawn: Vec<_> = legs.iter().map(|p| (p.a2, p.a3, p.m2)).collect();
     for (k, a) in drawn.iter().enumerate() {
         assert!(drawn[..k].iter().all(|b| b != a), "leg {k} drawn twice");
     }
     // Each drawn quantity spreads over the tolerance on its own.
-    let legs: Vec<LegParams<f64>> = (0..50)
-        .map(|i| sample_params(11, i, Spread::Uniform).unwrap())
-        .collect();
     let quantities: [(&str, Quantity); 6] = [
         ("d1", |p| p.d1),
         ("a2", |p| p.a2),

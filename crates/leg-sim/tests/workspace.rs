@@ -190,6 +190,27 @@ fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() 
     );
 }
 
+/// Table 1's displacement box around the foot `nominal` (m, in H): 9 × 7 × 7 points over
+/// ±[`BOX_HALF`], laid out here rather than by the library's grid.
+fn box_feet(nominal: Vector3<f64>) -> Vec<Vector3<f64>> {
+    let mut feet = Vec::new();
+    for i in 0..9 {
+        for j in 0..7 {
+            for k in 0..7 {
+                feet.push(
+                    nominal
+                        + Vector3::new(
+                            BOX_HALF[0] * (f64::from(i) / 4.0 - 1.0),
+                            BOX_HALF[1] * (f64::from(j) / 3.0 - 1.0),
+                            BOX_HALF[2] * (f64::from(k) / 3.0 - 1.0),
+                        ),
+                );
+            }
+        }
+    }
+    feet
+}
+
 #[test]
 fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_loads() {
     let quad = preset();
@@ -198,29 +219,18 @@ fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_lo
     let nominal = leg.forward_kinematics(&quad.params().nominal_stance);
     let g = 9.81;
     let mut worst = [0.0f64; 3];
-    for i in 0..9 {
-        for j in 0..7 {
-            for k in 0..7 {
-                let offset = Vector3::new(
-                    BOX_HALF[0] * (i as f64 / 4.0 - 1.0),
-                    BOX_HALF[1] * (j as f64 / 3.0 - 1.0),
-                    BOX_HALF[2] * (k as f64 / 3.0 - 1.0),
-                );
-                let q = leg
-                    .inverse_kinematics(&(nominal + offset), KneeBend::Positive)
-                    .unwrap();
-                for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-                    let f = Vector3::new(
-                        sx * LOAD_MASSES[0] * g,
-                        sy * LOAD_MASSES[1] * g,
-                        -LOAD_MASSES[2] * g,
-                    );
-                    let zero = Vector3::zeros();
-                    let u = leg.inverse_dynamics(&q, &zero, &zero, Some(&f), Model::Full);
-                    for (w, x) in worst.iter_mut().zip(u.iter()) {
-                        *w = w.max(x.abs());
-                    }
-                }
+    for foot in box_feet(nominal) {
+        let q = leg.inverse_kinematics(&foot, KneeBend::Positive).unwrap();
+        for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            let f = Vector3::new(
+                sx * LOAD_MASSES[0] * g,
+                sy * LOAD_MASSES[1] * g,
+                -LOAD_MASSES[2] * g,
+            );
+            let zero = Vector3::zeros();
+            let u = leg.inverse_dynamics(&q, &zero, &zero, Some(&f), Model::Full);
+            for (w, x) in worst.iter_mut().zip(u.iter()) {
+                *w = w.max(x.abs());
             }
         }
     }
@@ -303,23 +313,12 @@ fn speed_and_acceleration_margins_are_the_least_capability_over_the_box() {
     let under = quad.leg_under(LegId::FR, &pose).unwrap();
     let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
     let (mut speed, mut acceleration) = (f64::INFINITY, f64::INFINITY);
-    for i in 0..9 {
-        for j in 0..7 {
-            for k in 0..7 {
-                let offset = Vector3::new(
-                    BOX_HALF[0] * (f64::from(i) / 4.0 - 1.0),
-                    BOX_HALF[1] * (f64::from(j) / 3.0 - 1.0),
-                    BOX_HALF[2] * (f64::from(k) / 3.0 - 1.0),
-                );
-                let q = leg_stance(&quad, LegId::FR, &pose, &(nominal + offset))
-                    .unwrap()
-                    .q;
-                let at = under.at(&q);
-                speed = speed.min(at.velocity_capability(&quad.params().joint_speed_limit));
-                acceleration =
-                    acceleration.min(at.acceleration_capability(&quad.leg().params().torque_limit));
-            }
-        }
+    for foot in box_feet(nominal) {
+        let q = leg_stance(&quad, LegId::FR, &pose, &foot).unwrap().q;
+        let at = under.at(&q);
+        speed = speed.min(at.velocity_capability(&quad.params().joint_speed_limit));
+        acceleration =
+            acceleration.min(at.acceleration_capability(&quad.leg().params().torque_limit));
     }
     let report = requirements::check(&quad, [1.0; 3]);
     let (v, a) = (&report.requirements[1], &report.requirements[2]);
@@ -570,8 +569,11 @@ fn grid_points_neighbours_and_errors_are_its_definition() {
             "{index}"
         );
         let p = around.point(index);
-        let on_a_face = (0..3).any(|a| p[a] == around.lower[a] || p[a] == around.upper[a]);
-        assert_eq!(around.on_boundary(index), on_a_face, "{index}");
+        assert_eq!(
+            around.on_boundary(index),
+            on_a_face(&around, &p.into()),
+            "{index}"
+        );
         assert_eq!(
             neighbours_of(&around, index),
             by_distance(&around, index),
@@ -793,6 +795,14 @@ fn a_leg_stance_names_the_limit_side_and_the_ground() {
     assert!(grounded > 0, "no knee below the ground on this grid");
 }
 
+/// Whether `position` lies on a face of `grid`'s box, by its coordinates: at a bound of an
+/// axis with more than one point.
+fn on_a_face(grid: &Grid, position: &[f64; 3]) -> bool {
+    (0..3).any(|k| {
+        grid.counts[k] > 1 && (position[k] == grid.lower[k] || position[k] == grid.upper[k])
+    })
+}
+
 /// Whether a workspace touches its grid's boundary, found from the positions: an inside
 /// sample on a face of the grid's box (an axis with one point has no faces).
 #[test]
@@ -806,14 +816,11 @@ fn a_workspace_touches_its_boundary_where_an_inside_sample_is_on_a_face() {
     ] {
         let grid = Grid::around(nominal, half, counts).unwrap();
         let ws = leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden());
-        let on_a_face = ws.samples.iter().any(|s| {
-            s.inside
-                && (0..3).any(|k| {
-                    grid.counts[k] > 1
-                        && (s.position[k] == grid.lower[k] || s.position[k] == grid.upper[k])
-                })
-        });
-        assert_eq!(ws.touches_boundary(0), on_a_face, "{half:?} {counts:?}");
+        let touches = ws
+            .samples
+            .iter()
+            .any(|s| s.inside && on_a_face(&grid, &s.position));
+        assert_eq!(ws.touches_boundary(0), touches, "{half:?} {counts:?}");
         // The frontier: inside samples with an outside neighbour.
         let frontier: Vec<usize> = (0..grid.len())
             .filter(|&i| ws.samples[i].inside && grid.neighbours(i).any(|j| !ws.samples[j].inside))
