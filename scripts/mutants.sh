@@ -95,9 +95,14 @@ for crate in "${crates[@]}"; do
         first_caught=$(count "$crate-first" caught) first_unviable=$(count "$crate-first" unviable)
         iterate=(--iterate)
     fi
-    mutants "${tests[@]}" ${iterate[@]+"${iterate[@]}"} || status=$?
-    caught=$((first_caught + $(count "$crate" caught))) missed=$(count "$crate" missed)
-    timeouts=$(count "$crate" timeout) unviable=$((first_unviable + $(count "$crate" unviable)))
+    caught=$first_caught missed=0 timeouts=0 unviable=$first_unviable
+    # With nothing let through, a second pass would test nothing and leave the first pass's
+    # lists in its folder, to be counted twice.
+    if [ -z "$first" ] || [ $(($(count "$crate-first" missed) + $(count "$crate-first" timeout))) -gt 0 ]; then
+        mutants "${tests[@]}" ${iterate[@]+"${iterate[@]}"} || status=$?
+        caught=$((caught + $(count "$crate" caught))) missed=$(count "$crate" missed)
+        timeouts=$(count "$crate" timeout) unviable=$((unviable + $(count "$crate" unviable)))
+    fi
     built=$((caught + missed + timeouts))
     score=$(awk -v c="$caught" -v b="$built" 'BEGIN { if (b > 0) printf "%.1f %%", 100 * c / b; else print "n/a" }')
     summary+=("$crate: $score caught ($caught caught, $missed missed, $timeouts timeouts, $unviable unviable) in $(($(date +%s) - start)) s")
