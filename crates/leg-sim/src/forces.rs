@@ -1029,3 +1029,35 @@ fn stance_program(
     let problem = stance_problem(quad, pose, &q, stance, load).map_err(StanceError::Leg)?;
     Ok((q, problem))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A conclusion is a solution or a certificate of infeasibility; a solve that ran out of
+    /// iterations, time or progress is not one, and goes to the robust settings.
+    #[test]
+    fn only_a_solution_or_a_certificate_is_a_conclusion() {
+        use SolverStatus::*;
+        for status in [
+            Solved,
+            AlmostSolved,
+            PrimalInfeasible,
+            AlmostPrimalInfeasible,
+            DualInfeasible,
+            AlmostDualInfeasible,
+        ] {
+            assert!(concluded(status), "{status:?} is a conclusion");
+        }
+        for status in [
+            Unsolved,
+            MaxIterations,
+            MaxTime,
+            NumericalError,
+            InsufficientProgress,
+            CallbackTerminated,
+        ] {
+            assert!(!concluded(status), "{status:?} is not a conclusion");
+        }
+    }
+}
