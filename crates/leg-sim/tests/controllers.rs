@@ -1,6 +1,6 @@
 //! The controllers comparison: the gait path, and what the internal model buys.
 
-use leg_dynamics::{Leg, Model};
+use leg_dynamics::{KneeBend, Leg, Model};
 use leg_sim::study::controllers::{GaitPath, LIFT, STANCE_SHARE, STRIDE, compare_controllers};
 use leg_sim::{ControllerKind, LoopConfig};
 
@@ -98,6 +98,21 @@ fn a_law_reports_what_it_was_built_from() {
 fn gait_path_follows_table1_and_inverse_kinematics_reproduces_it() {
     let leg = Leg::paper_default();
     let gait = GaitPath::table1(&leg);
+    // Mid-stride, the foot is 0.08 m ahead of the hip, 0.02 m beside it and 0.14 m below hip
+    // pitch: the leg's own reach (ρ, ζ) at the joint angles that put it there.
+    let q = leg
+        .inverse_kinematics(&gait.centre, KneeBend::Positive)
+        .unwrap();
+    let (a2, a3) = (leg.params().a2, leg.params().a3);
+    let reach = a2 * q.y.cos() + a3 * (q.y + q.z).cos();
+    let below_pitch = a2 * q.y.sin() + a3 * (q.y + q.z).sin();
+    for (got, want, what) in [
+        (q.x.cos() * reach, 0.08, "ahead"),
+        (q.x.sin() * reach, 0.02, "beside"),
+        (below_pitch, 0.14, "below hip pitch"),
+    ] {
+        assert!((got - want).abs() < 1e-12, "{what}: {got}");
+    }
     let samples: Vec<f64> = (0..=1000).map(|k| f64::from(k) / 1000.0).collect();
     let feet: Vec<_> = samples.iter().map(|&t| gait.foot(t)).collect();
     let (min_x, max_x) = feet
