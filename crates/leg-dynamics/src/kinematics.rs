@@ -158,9 +158,10 @@ pub(crate) fn limit_slack<T: Real>() -> T {
 }
 
 /// `angle` (rad) as the representative, among `angle + 2πk`, that lies within
-/// `[lower, upper]`: first the one in `(−π, π]`, then the ones 2π above and below it; one
-/// within [`limit_slack`] of a limit is put on it. `Err` with the `(−π, π]` representative
-/// if none is within the limits.
+/// `[lower, upper]`: the one in `(−π, π]` if it does, else the one nearest it (the lowest
+/// one above the limits' lower end when they lie above it, the highest below their upper
+/// end when they lie below); one within [`limit_slack`] of a limit is put on it. `Err` with
+/// the `(−π, π]` representative if none is within the limits.
 fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
     let pi = T::pi();
     let two_pi = T::two_pi();
@@ -171,12 +172,21 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
         principal += two_pi;
     }
     let slack = limit_slack::<T>();
-    for candidate in [principal, principal + two_pi, principal - two_pi] {
-        if candidate >= lower - slack && candidate <= upper + slack {
-            return Ok(candidate.max(lower).min(upper));
-        }
+    let (low, high) = (lower - slack, upper + slack);
+    let within = |x: T| x >= low && x <= high;
+    let candidate = if within(principal) {
+        principal
+    } else if principal < low {
+        // Limits above it: the lowest representative at or above their lower end.
+        principal + two_pi * ((low - principal) / two_pi).ceil()
+    } else {
+        principal + two_pi * ((high - principal) / two_pi).floor()
+    };
+    if within(candidate) {
+        Ok(candidate.max(lower).min(upper))
+    } else {
+        Err(principal)
     }
-    Err(principal)
 }
 
 /// Whether [`within_limits`] would take `angle` (rad, at most π: an arc tangent or `q1`) as
@@ -191,8 +201,8 @@ fn within_as_it_is<T: Real>(angle: T, lower: T, upper: T) -> bool {
 
 /// `angle` (rad, from an arc tangent, at most π) as [`within_limits`] puts it within joint
 /// `joint`'s limits, or the error naming that joint. The common case, an angle within the
-/// limits as it is, is inline; the others (`−π`, a representative 2π away, the error) are
-/// out of line.
+/// limits as it is, is inline; the others (`−π`, a representative whole turns away, the
+/// error) are out of line.
 #[inline(always)]
 fn joint_within_limits<T: Real>(
     joint: usize,
@@ -259,8 +269,8 @@ impl<T: Real> Leg<T> {
     /// other is not, the other is taken. On the yaw axis (`ρ = 0`) every `q1` reaches the
     /// foot: `q1` is 0, or the joint-1 limit nearest 0.
     ///
-    /// Every angle is returned as its representative in `(−π, π]`, or that ± 2π if only
-    /// that is within the limits. Within rounding (a few `ε`) of full extension or full
+    /// Every angle is returned as its representative in `(−π, π]`, or, if that is beyond
+    /// the limits, as the representative (`+ 2πk`) within them nearest it. Within rounding (a few `ε`) of full extension or full
     /// fold the knee is put there (`s3 = 0`), and an angle within 64 `ε` of a limit is put
     /// on it, so that `IK(FK(q)) = q` for `q` on a limit or at full extension. For a foot
     /// away from the yaw axis and from the knee's singularities, `FK(IK(p)) = p` and
@@ -408,34 +418,42 @@ mod tests {
     }
 
     /// `within_limits` for any angle, not only the arc tangents inverse kinematics gives it:
-    /// the representative in `(−π, π]` if it is within the limits, else the one 2π above or
-    /// below it that is, else an error carrying the one in `(−π, π]`.
+    /// the representative in `(−π, π]` if it is within the limits, else the one within them
+    /// nearest it, however many turns away, else an error carrying the one in `(−π, π]`.
     #[test]
     fn an_angle_is_taken_as_its_representative_within_the_limits() {
         let tolerance = |x: f64| 1e-13 * (1.0 + x.abs());
+        let close = |got: f64, want: f64, angle: f64| (got - want).abs() <= tolerance(angle);
         for i in -120..=120 {
             let angle = f64::from(i) * 0.337;
             let p = principal(angle);
-            for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
-                let centre = p + k * TAU;
-                let got = within_limits(angle, centre - 0.25, centre + 0.25);
-                if k.abs() <= 1.0 {
-                    let got = got.unwrap_or_else(|e| panic!("{angle} in {centre} ± 0.25: {e}"));
-                    assert!(
-                        (got - centre).abs() <= tolerance(angle),
-                        "{angle}: {got} for {centre}"
+            for k in -4_i32..=4 {
+                let centre = p + f64::from(k) * TAU;
+                let got = within_limits(angle, centre - 0.25, centre + 0.25)
+                    .unwrap_or_else(|e| panic!("{angle} in {centre} ± 0.25: {e}"));
+                assert!(close(got, centre, angle), "{angle}: {got} for {centre}");
+                // Limits between two representatives hold none.
+                let between = centre + PI;
+                let e = within_limits(angle, between - 0.25, between + 0.25)
+                    .expect_err("between two turns");
+                assert!(close(e, p, angle), "{angle}: {e} for {p}");
+                // Limits over more than a turn, wholly above or below the representative:
+                // the one nearest it, at their near end.
+                if k != 0 {
+                    let (near, far) = (
+                        centre - 0.25 * f64::from(k.signum()),
+                        centre + 1.2 * TAU * f64::from(k.signum()),
                     );
-                } else {
-                    let e = got.expect_err("two turns away");
-                    assert!((e - p).abs() <= tolerance(angle), "{angle}: {e} for {p}");
+                    let got = within_limits(angle, near.min(far), near.max(far)).unwrap();
+                    assert!(
+                        close(got, centre, angle),
+                        "{angle}: {got} for {centre} (wide)"
+                    );
                 }
             }
             // Limits that hold the representative and the one a turn above it: the first.
             let got = within_limits(angle, p - 0.25, p + TAU + 0.25).unwrap();
-            assert!(
-                (got - p).abs() <= tolerance(angle),
-                "{angle}: {got} for {p}"
-            );
+            assert!(close(got, p, angle), "{angle}: {got} for {p}");
         }
         // −π is taken as π where the limits hold both.
         assert_eq!(within_limits(-PI, -4.0, 4.0), Ok(PI));

@@ -404,10 +404,11 @@ fn knee_bend_names_round_trip() {
 
 #[test]
 fn every_answer_reaches_the_foot_within_limits_of_either_sign() {
-    // Random joint limits over [−2π, 2π] (wholly negative, wholly positive or across zero)
-    // and random states in (−π, π]³: every answer reaches the foot and keeps every limit, and
-    // a state within the limits, away from the yaw axis and the knee's singularities, is
-    // always found (it is one of the two yaw solutions, or the other is within the limits).
+    // Random joint limits over [−5π, 5π] (wholly negative, wholly positive or across zero,
+    // some whole turns from zero) and random states in (−π, π]³: every answer reaches the
+    // foot and keeps every limit, and a state with a representative (`q + 2πk` per joint)
+    // within the limits, away from the yaw axis and the knee's singularities, is always
+    // found (it is one of the two yaw solutions, or the other is within the limits).
     let mut rng = Rng(0x1f2e_3d4c_5b6a_7988);
     let (mut answered, mut refused) = (0, 0);
     for _ in 0..2_000 {
@@ -415,8 +416,8 @@ fn every_answer_reaches_the_foot_within_limits_of_either_sign() {
         for j in 0..3 {
             let width = rng.uniform(0.2, 2.0 * std::f64::consts::PI);
             let lower = rng.uniform(
-                -2.0 * std::f64::consts::PI,
-                2.0 * std::f64::consts::PI - width,
+                -5.0 * std::f64::consts::PI,
+                5.0 * std::f64::consts::PI - width,
             );
             p.joint_lower[j] = lower;
             p.joint_upper[j] = lower + width;
@@ -443,9 +444,15 @@ fn every_answer_reaches_the_foot_within_limits_of_either_sign() {
                 }
                 Err(e) => {
                     refused += 1;
+                    let turned = (0..3).all(|j| {
+                        (-3..=3).any(|k| {
+                            let r = q[j] + f64::from(k) * std::f64::consts::TAU;
+                            r >= p.joint_lower[j] && r <= p.joint_upper[j]
+                        })
+                    });
                     assert!(
-                        !(regular && within_limits(&q, &p)),
-                        "{q} is within the limits and was refused: {e}"
+                        !(regular && turned),
+                        "{q} is within the limits, whole turns apart, and was refused: {e}"
                     );
                     assert!(matches!(e, LegError::BeyondJointLimit { .. }), "{e}");
                 }
