@@ -210,6 +210,13 @@ fn the_full_internal_model_tracks_better() {
             .find(|r| r.task == task && r.controller == controller && r.internal_model == model)
             .unwrap()
     };
+    // Every run lasted its whole task: a manoeuvre's 0.5 s move and 0.5 s hold, two gait
+    // cycles.
+    let cycle = GaitPath::table1(&Leg::paper_default()).period;
+    for r in results {
+        let length = if r.task == "gait" { 2.0 * cycle } else { 1.0 };
+        assert!((r.duration_s - length).abs() < 1e-9, "{r:?}");
+    }
     for task in ["manoeuvre 1", "manoeuvre 2", "manoeuvre 3", "gait"] {
         let pd = find(task, "pd", None);
         for controller in ["feedforward", "computed_torque"] {
@@ -257,8 +264,8 @@ fn the_full_internal_model_tracks_better() {
         for ((row, r), cost) in rows.iter().zip(results).zip(&timing.results) {
             let model = r.internal_model.map_or("none", Model::name);
             let expected = format!(
-                "| {} | {} | {model} | {:.3} | {:.3} |",
-                r.task, r.controller, r.rms_error_deg, r.peak_error_deg
+                "| {} | {} | {model} | {:.3} | {:.3} | {:.3} |",
+                r.task, r.controller, r.rms_error_deg, r.peak_error_deg, r.duration_s
             );
             let expected = if with_costs {
                 format!("{expected} {:.1} |", cost.cost_ns)

@@ -106,10 +106,11 @@ pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -
     };
     let mut md = format!(
         "# Controllers on the full plant: full against simplified internal model\n\n\
-         RMS of ‖q − q_d‖ and peak |qᵢ − q_d,i| in degrees{cost_note}. PD gains are the paper's; \
+         RMS of ‖q − q_d‖ and peak |qᵢ − q_d,i| in degrees, over the simulated time given \
+         (less than the task's if the run stopped early){cost_note}. PD gains are the paper's; \
          computed torque uses Kp = {} s⁻², Kd = {} s⁻¹.\n\n\
-         | task | controller | internal model | RMS error (deg) | peak error (deg) |{cost_header}\n\
-         |---|---|---|---:|---:|{cost_rule}\n",
+         | task | controller | internal model | RMS error (deg) | peak error (deg) | over (s) |{cost_header}\n\
+         |---|---|---|---:|---:|---:|{cost_rule}\n",
         per_joint(&ct.kp),
         per_joint(&ct.kd)
     );
@@ -117,8 +118,8 @@ pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -
         let model = r.internal_model.map_or("none", |m| m.name());
         let _ = write!(
             md,
-            "| {} | {} | {model} | {:.3} | {:.3} |",
-            r.task, r.controller, r.rms_error_deg, r.peak_error_deg
+            "| {} | {} | {model} | {:.3} | {:.3} | {:.3} |",
+            r.task, r.controller, r.rms_error_deg, r.peak_error_deg, r.duration_s
         );
         if let Some(cost) = timing.and_then(|t| t.results.get(i)) {
             let _ = write!(md, " {:.1} |", cost.cost_ns);

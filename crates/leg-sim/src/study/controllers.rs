@@ -110,6 +110,10 @@ pub struct TrackingResult {
     pub rms_error_deg: f64,
     /// Largest `|qᵢ − q_d,i|` over the run and the joints (deg).
     pub peak_error_deg: f64,
+    /// The simulated time the errors are taken over (s): the task's whole length (1 s for a
+    /// manoeuvre, two cycles for the gait), or less if the run left the state envelope and
+    /// stopped early ([`crate::Trajectory::stopped`]).
+    pub duration_s: f64,
 }
 
 /// One controller's cost per tick on one task, measured on the run's states: a time, so
@@ -170,6 +174,8 @@ pub fn all_controllers(leg: &Leg<f64>) -> Vec<(ControllerKind, Option<Model>, An
     all
 }
 
+/// The RMS of `‖q − q_d‖` over `run`'s samples and the largest `|qᵢ − q_d,i|` (deg), the
+/// reference of sample `k` being `reference[k]`.
 fn errors(run: &Trajectory, reference: &[JointReference<f64>]) -> (f64, f64) {
     let (mut sum_sq, mut peak) = (0.0f64, 0.0f64);
     for (q, r) in run.q.iter().zip(reference) {
@@ -238,15 +244,11 @@ pub fn compare_controllers(
         for (kind, internal_model, controller) in all_controllers(leg) {
             let start_q = reference.first().map_or(Vector3::zeros(), |r| r.q);
             let start = settle(&plant, &controller, &start_q, &start_q, config);
+            // Tick k of the run (0 to the last) follows sample k of the task.
             let run = simulate(
                 &plant,
                 &controller,
-                |k, _| {
-                    reference
-                        .get(k.min(reference.len() - 1))
-                        .copied()
-                        .unwrap_or(JointReference::hold(start_q))
-                },
+                |k, _| reference[k],
                 start,
                 reference.len() - 1,
                 config,
@@ -258,6 +260,7 @@ pub fn compare_controllers(
                 internal_model,
                 rms_error_deg: rms,
                 peak_error_deg: peak,
+                duration_s: run.t.last().map_or(0.0, |end| end - run.t[0]),
             });
             costs.push(ControllerCost {
                 task: task.clone(),
@@ -273,4 +276,41 @@ pub fn compare_controllers(
         results,
     };
     Ok((comparison, ComparisonTiming { results: costs }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Errors of `k` degrees on joint 1 and `−2k` on joint 3 at sample `k` of `n`: the RMS of
+    /// their norm is `√(5 Σk² / n)`, `√(5 (n − 1)(2n − 1) / 6)`, and the peak `2 (n − 1)`.
+    #[test]
+    fn errors_are_the_rms_of_the_norm_and_the_largest_joint_error_in_degrees() {
+        for n in [1_usize, 2, 7, 100] {
+            let reference: Vec<JointReference<f64>> = (0..n)
+                .map(|k| JointReference::hold(Vector3::new(0.3, -0.2, 1.0 + 0.01 * k as f64)))
+                .collect();
+            let q = reference
+                .iter()
+                .enumerate()
+                .map(|(k, r)| {
+                    let k = k as f64;
+                    r.q + Vector3::new(k, 0.0, -2.0 * k).map(f64::to_radians)
+                })
+                .collect();
+            let run = Trajectory {
+                t: (0..n).map(|k| k as f64 * 1e-3).collect(),
+                q,
+                ..Trajectory::default()
+            };
+            let (rms, peak) = errors(&run, &reference);
+            let n = n as f64;
+            let want = (5.0 * (n - 1.0) * (2.0 * n - 1.0) / 6.0).sqrt();
+            assert!(
+                (rms - want).abs() <= 1e-9 * (1.0 + want),
+                "{n}: {rms} against {want}"
+            );
+            assert!((peak - 2.0 * (n - 1.0)).abs() <= 1e-9 * n, "{n}: {peak}");
+        }
+    }
 }

@@ -199,13 +199,16 @@ class MonteCarlo(_Record):
 
 @dataclass(frozen=True)
 class ControllerResult(_Record):
-    """One controller with one internal model on one task: RMS and peak tracking error (deg)."""
+    """One controller with one internal model on one task: RMS and peak tracking error (deg)
+    over ``duration_s`` of simulated time (the task's length, or less if the run stopped
+    early)."""
 
     task: str
     controller: str
     internal_model: str
     rms_error_deg: float
     peak_error_deg: float
+    duration_s: float
 
 
 @dataclass(frozen=True)
