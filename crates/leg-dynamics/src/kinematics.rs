@@ -150,11 +150,13 @@ impl core::str::FromStr for KneeBend {
     }
 }
 
-/// How far (rad) beyond a joint limit an angle from inverse kinematics may fall and still be
-/// taken as on the limit: the rounding of forward kinematics and `atan2`, so that
-/// `IK(FK(q)) = q` for a `q` on a limit. `64 ε`: 1.4·10⁻¹⁴ rad in `f64`, 7.6·10⁻⁶ in `f32`.
-pub(crate) fn limit_slack<T: Real>() -> T {
-    lit::<T>(64.0) * T::default_epsilon()
+/// How far (rad) beyond the joint limit `limit` (rad) an angle from inverse kinematics may
+/// fall and still be taken as on the limit: the rounding of forward kinematics, `atan2` and
+/// the whole turns added to reach the limit, so that `IK(FK(q)) = q` for a `q` on a limit.
+/// `64 ε · max(1, |limit|)`: 1.4·10⁻¹⁴ rad in `f64`, 7.6·10⁻⁶ in `f32`, for a limit within
+/// a radian of zero, and in proportion beyond (a limit whole turns away is rounded as much).
+pub(crate) fn limit_slack<T: Real>(limit: T) -> T {
+    lit::<T>(64.0) * T::default_epsilon() * limit.abs().max(T::one())
 }
 
 /// `angle` (rad) as the representative, among `angle + 2πk`, that lies within
@@ -171,8 +173,7 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
     if principal <= -pi {
         principal += two_pi;
     }
-    let slack = limit_slack::<T>();
-    let (low, high) = (lower - slack, upper + slack);
+    let (low, high) = (lower - limit_slack(lower), upper + limit_slack(upper));
     let within = |x: T| x >= low && x <= high;
     let candidate = if within(principal) {
         principal
@@ -195,8 +196,7 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
 /// the same answer.
 #[inline(always)]
 fn within_as_it_is<T: Real>(angle: T, lower: T, upper: T) -> bool {
-    let slack = limit_slack::<T>();
-    angle > -T::pi() && angle >= lower - slack && angle <= upper + slack
+    angle > -T::pi() && angle >= lower - limit_slack(lower) && angle <= upper + limit_slack(upper)
 }
 
 /// `angle` (rad, from an arc tangent, at most π) as [`within_limits`] puts it within joint
@@ -270,9 +270,9 @@ impl<T: Real> Leg<T> {
     /// foot: `q1` is 0, or the joint-1 limit nearest 0.
     ///
     /// Every angle is returned as its representative in `(−π, π]`, or, if that is beyond
-    /// the limits, as the representative (`+ 2πk`) within them nearest it. Within rounding (a few `ε`) of full extension or full
-    /// fold the knee is put there (`s3 = 0`), and an angle within 64 `ε` of a limit is put
-    /// on it, so that `IK(FK(q)) = q` for `q` on a limit or at full extension. For a foot
+    /// the limits, as the representative (`+ 2πk`) within them nearest it. Within rounding
+    /// (a few `ε`) of full extension or full fold the knee is put there (`s3 = 0`), and an
+    /// angle within `64 ε · max(1, |limit|)` of a limit is put on it, so that `IK(FK(q)) = q` for `q` on a limit or at full extension. For a foot
     /// away from the yaw axis and from the knee's singularities, `FK(IK(p)) = p` and
     /// `IK(FK(q)) = q` for every `q` within the limits with `|q1| < π/2` and `q3` of the
     /// knee's sign.
@@ -458,15 +458,17 @@ mod tests {
         // −π is taken as π where the limits hold both.
         assert_eq!(within_limits(-PI, -4.0, 4.0), Ok(PI));
         // A representative within the slack of a limit is put on it; one beyond is not.
-        let slack = limit_slack::<f64>();
         for angle in [-2.0, 0.5, 3.0] {
             let (up, down) = (angle + TAU, angle - TAU);
+            let slack = limit_slack(up);
+            assert_eq!(slack, 64.0 * f64::EPSILON * up.abs());
             let lower = up + 0.5 * slack;
             assert_eq!(within_limits(angle, lower, up + 1.0), Ok(lower), "{angle}");
             assert!(
                 within_limits(angle, up + 2.0 * slack, up + 1.0).is_err(),
                 "{angle}"
             );
+            let slack = limit_slack(down);
             let upper = down - 0.5 * slack;
             assert_eq!(
                 within_limits(angle, down - 1.0, upper),
@@ -478,5 +480,47 @@ mod tests {
                 "{angle}"
             );
         }
+    }
+
+    /// Limits whole turns from zero are rounded as much as the turns added to reach them: a
+    /// representative on such a limit, computed as the angle plus whole turns, is within the
+    /// slack of `64 ε · max(1, |limit|)` and taken, in f64 and f32.
+    #[test]
+    fn limits_whole_turns_away_are_met_on_the_limit() {
+        for turns in [1_i32, 7, 40, 79, 400, -3, -79, -400] {
+            for angle in [-3.0, -2.2213463982486714, -0.4, 0.0, 1.1, PI] {
+                let on = angle + TAU * f64::from(turns);
+                for width in [0.1, 7.0] {
+                    let (lower, upper) = if turns > 0 {
+                        (on, on + width)
+                    } else {
+                        (on - width, on)
+                    };
+                    let got = within_limits(angle, lower, upper).unwrap();
+                    assert!(
+                        (lower..=upper).contains(&got)
+                            && (got - on).abs() <= 4.0 * f64::EPSILON * on.abs(),
+                        "{angle} {turns} {width}: {got}"
+                    );
+                    let (angle, on) = (angle as f32, on as f32);
+                    let (lower, upper) = if turns > 0 {
+                        (on, on + width as f32)
+                    } else {
+                        (on - width as f32, on)
+                    };
+                    let got = within_limits(angle, lower, upper).unwrap();
+                    assert!(
+                        (lower..=upper).contains(&got)
+                            && (got - on).abs() <= 4.0 * f32::EPSILON * on.abs(),
+                        "f32 {angle} {turns} {width}: {got}"
+                    );
+                }
+            }
+        }
+        // A limit 83 turns above −2.2213…, to the bit: had the slack not grown with the limit,
+        // the quotient of turns to it would round up to 84 and miss it.
+        let (angle, lower) = (-2.2213463982486714, 519.283034097657);
+        let got = within_limits(angle, lower, lower + 0.1).unwrap();
+        assert!((got - (angle + 83.0 * TAU)).abs() < 1e-12, "{got}");
     }
 }

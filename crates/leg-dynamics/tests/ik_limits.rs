@@ -517,3 +517,51 @@ fn a_fully_folded_knee_is_at_pi_not_minus_pi() {
         );
     }
 }
+
+#[test]
+fn angles_on_limits_whole_turns_from_zero_come_back_on_them() {
+    // Joint limits set whole turns from zero (a joint that counts its turns) with random `q`
+    // on one of them: IK(FK(q)) is q on the limit, within the limits and to the rounding of
+    // the arc tangent and the turns added to it at the limit's magnitude (up to 2.5·10³ rad
+    // here), which must not make it a point beyond the limit.
+    let mut rng = Rng(0x51a7_e0f1_0c4b_9d23);
+    for _ in 0..50 {
+        let q = Vector3::new(
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(-1.2, 1.2),
+            rng.uniform(0.3, 2.8),
+        );
+        for turns in [3_i32, 40, 79, 400, -41] {
+            let t = f64::from(turns) * std::f64::consts::TAU;
+            for (on_lower, joint) in [(true, 0), (false, 1), (true, 2), (false, 2)] {
+                let mut p = LegParams::<f64> {
+                    joint_lower: Vector3::repeat(-3.0),
+                    joint_upper: Vector3::repeat(3.0),
+                    ..LegParams::paper_default()
+                };
+                let limit = q[joint] + t;
+                if on_lower {
+                    p.joint_lower[joint] = limit;
+                    p.joint_upper[joint] = limit + 1.0;
+                } else {
+                    p.joint_lower[joint] = limit - 1.0;
+                    p.joint_upper[joint] = limit;
+                }
+                let leg = Leg::new(p).unwrap();
+                let foot = leg.forward_kinematics(&q);
+                let solved = leg
+                    .inverse_kinematics(&foot, KneeBend::Positive)
+                    .unwrap_or_else(|e| panic!("{turns} turns, joint {joint}: {e}"));
+                assert!(
+                    within_limits(&solved, &p)
+                        && (solved[joint] - limit).abs() <= 16.0 * f64::EPSILON * limit.abs(),
+                    "{turns} turns, joint {joint}: {solved} for {limit}"
+                );
+                assert!(
+                    (leg.forward_kinematics(&solved) - foot).amax() < 1e-12,
+                    "{turns} turns, joint {joint}"
+                );
+            }
+        }
+    }
+}
