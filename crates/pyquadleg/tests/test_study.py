@@ -283,7 +283,7 @@ def test_study_results_are_typed_and_read_as_their_documents():
                 result.to_dataframe()
     else:
         assert study.to_dataframe().shape == (6, 2 + 6 * 3)
-        assert comparison.to_dataframe().shape == (len(comparison.results), 5)
+        assert comparison.to_dataframe().shape == (len(comparison.results), 6)
         assert len(mc.to_dataframe()) > 6
 
 

@@ -205,7 +205,9 @@ fn cost_per_tick<C: Controller<f64>>(
 }
 
 /// Runs every controller on every task against the full plant of `leg`: how each tracked,
-/// and apart from it what each step cost.
+/// and apart from it what each step cost. The tasks: the paper's three manoeuvres as 0.5 s
+/// minimum-jerk moves held to 1 s, and two cycles of [`GaitPath::table1`], each from rest
+/// at its start (settled under the controller).
 ///
 /// # Errors
 /// [`LegError::Unreachable`] if the gait path leaves this leg's reach.
@@ -214,13 +216,13 @@ pub fn compare_controllers(
     config: LoopConfig,
 ) -> Result<(Comparison, ComparisonTiming), LegError> {
     let plant = Plant::unloaded(leg, Model::Full);
-    let ticks = config.rate.round() as usize;
-    let times: Vec<f64> = (0..=2 * ticks).map(|k| k as f64 / config.rate).collect();
+    let time = |k: usize| k as f64 / config.rate;
     let gait = GaitPath::table1(leg);
-    let gait_reference: Vec<JointReference<f64>> = times
-        .iter()
-        .map(|&t| gait.joint_reference(leg, t))
+    let gait_reference: Vec<JointReference<f64>> = (0..=2 * gait.cycle_ticks(config.rate))
+        .map(|k| gait.joint_reference(leg, time(k)))
         .collect::<Result<_, _>>()?;
+    // A manoeuvre's 0.5 s move and 0.5 s hold.
+    let ticks = config.rate.round() as usize;
     // The paper's manoeuvres as 0.5 s minimum-jerk moves: a step has no finite acceleration
     // for the model-based laws to feed forward.
     let mut tasks: Vec<(String, Vec<JointReference<f64>>)> = PAPER_MANOEUVRES
@@ -234,7 +236,7 @@ pub fn compare_controllers(
             };
             (
                 format!("manoeuvre {}", m.number),
-                times[..=ticks].iter().map(|&t| path.at(t)).collect(),
+                (0..=ticks).map(|k| path.at(time(k))).collect(),
             )
         })
         .collect();
