@@ -90,7 +90,11 @@ for crate in "${crates[@]}"; do
     if [ -n "$first" ]; then
         targets=(-C --lib)
         for t in $first; do targets+=(-C --test -C "$t"); done
-        mutants --test-package "$crate" "${targets[@]}" || true
+        first_status=0
+        mutants --test-package "$crate" "${targets[@]}" || first_status=$?
+        # 2 and 3 (missed, timeouts) are for the second pass to settle; anything else (a
+        # failed baseline, 4) ends here.
+        case "$first_status" in 0 | 2 | 3) ;; *) exit "$first_status" ;; esac
         rm -rf "$out/$crate-first" && cp -r "$out/$crate" "$out/$crate-first"
         first_caught=$(count "$crate-first" caught) first_unviable=$(count "$crate-first" unviable)
         iterate=(--iterate)
