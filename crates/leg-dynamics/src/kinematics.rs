@@ -156,7 +156,12 @@ impl core::str::FromStr for KneeBend {
 /// `64 ε · max(1, |limit|)`: 1.4·10⁻¹⁴ rad in `f64`, 7.6·10⁻⁶ in `f32`, for a limit within
 /// a radian of zero, and in proportion beyond (a limit whole turns away is rounded as much).
 pub(crate) fn limit_slack<T: Real>(limit: T) -> T {
-    lit::<T>(64.0) * T::default_epsilon() * limit.abs().max(T::one())
+    least_limit_slack::<T>() * limit.abs().max(T::one())
+}
+
+/// The least [`limit_slack`], `64 ε`, that of a limit within a radian of zero.
+fn least_limit_slack<T: Real>() -> T {
+    lit::<T>(64.0) * T::default_epsilon()
 }
 
 /// `angle` (rad) as the representative, among `angle + 2πk`, that lies within
@@ -191,12 +196,14 @@ fn within_limits<T: Real>(angle: T, lower: T, upper: T) -> Result<T, T> {
 }
 
 /// Whether [`within_limits`] would take `angle` (rad, at most π: an arc tangent or `q1`) as
-/// it is, up to putting it on a limit within [`limit_slack`]: it is above `−π` (so in
-/// `(−π, π]`) and within the slack of the limits. Only picks the path: the other one gives
-/// the same answer.
+/// it is, up to putting it on a limit: it is above `−π` (so in `(−π, π]`) and within
+/// [`least_limit_slack`] of the limits, a constant within every limit's own slack (an angle
+/// beyond it but within a far limit's slack takes the other path). Only picks the path: the
+/// other one gives the same answer.
 #[inline(always)]
 fn within_as_it_is<T: Real>(angle: T, lower: T, upper: T) -> bool {
-    angle > -T::pi() && angle >= lower - limit_slack(lower) && angle <= upper + limit_slack(upper)
+    let slack = least_limit_slack::<T>();
+    angle > -T::pi() && angle >= lower - slack && angle <= upper + slack
 }
 
 /// `angle` (rad, from an arc tangent, at most π) as [`within_limits`] puts it within joint
