@@ -262,7 +262,8 @@ pub fn compare_controllers(
                 internal_model,
                 rms_error_deg: rms,
                 peak_error_deg: peak,
-                duration_s: run.t.last().map_or(0.0, |end| end - run.t[0]),
+                // A run's samples start at t = 0.
+                duration_s: run.t.last().copied().unwrap_or(0.0),
             });
             costs.push(ControllerCost {
                 task: task.clone(),
