@@ -134,6 +134,7 @@ fn swing_with_the_simplified_model_misses_the_foot_path_by_millimetres() {
         .and_then(|before| before.rsplit(' ').next())
         .and_then(|x| x.parse().ok())
         .unwrap_or_else(|| panic!("no median in {md}"));
+    assert!(printed.is_finite(), "median {printed}");
     let errors = study.envelope.iter().map(|p| p.force_error_at_rest_pct);
     let below = errors.clone().filter(|e| *e < printed - 0.05).count();
     let above = errors.filter(|e| *e > printed + 0.05).count();
