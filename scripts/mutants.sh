@@ -12,7 +12,9 @@
 # Anything after `--` goes to cargo-mutants (e.g. `-- --file crates/leg-dynamics/src/leg.rs`).
 # `--first "T ..."` makes a long run quicker: a first pass builds and runs only the crate's
 # unit tests and its integration tests T, a second (`--iterate`) runs every test on what the
-# first let pass. A mutant counts as missed only if the whole suite lets it pass.
+# first let pass (if it let nothing pass, there is no second; if its baseline failed, the
+# script stops with its status). A mutant counts as missed only if the whole suite lets it
+# pass.
 # leg-dynamics' mutants run its own tests and the Pinocchio comparison (quadleg-tests);
 # leg-sim's run leg-sim's. Equivalent mutants are excluded in .cargo/mutants.toml, each with
 # its reason. Results go to target/mutants/<crate>/mutants.out; the score printed is caught
