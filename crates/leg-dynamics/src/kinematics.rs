@@ -279,10 +279,10 @@ impl<T: Real> Leg<T> {
     /// Every angle is returned as its representative in `(−π, π]`, or, if that is beyond
     /// the limits, as the representative (`+ 2πk`) within them nearest it. Within rounding
     /// (a few `ε`) of full extension or full fold the knee is put there (`s3 = 0`), and an
-    /// angle within `64 ε · max(1, |limit|)` of a limit is put on it, so that `IK(FK(q)) = q` for `q` on a limit or at full extension. For a foot
-    /// away from the yaw axis and from the knee's singularities, `FK(IK(p)) = p` and
-    /// `IK(FK(q)) = q` for every `q` within the limits with `|q1| < π/2` and `q3` of the
-    /// knee's sign.
+    /// angle within `64 ε · max(1, |limit|)` of a limit is put on it, so that `IK(FK(q)) = q`
+    /// for `q` on a limit or at full extension. For a foot away from the yaw axis and from
+    /// the knee's singularities, `FK(IK(p)) = p` and `IK(FK(q)) = q` for every `q` within
+    /// the limits with `|q1| < π/2` and `q3` of the knee's sign.
     ///
     /// # Errors
     /// [`crate::LegError::Unreachable`] if the point is out of reach (its distance from
