@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 import pyquadleg as ql
 
 # The functions and their array arguments, as the parametrized bad-input tests list them.
-from test_leg import CALLS, LEG  # noqa: E402
+from leg_calls import CALLS, LEG  # noqa: E402
 
 finite = st.floats(-10, 10, allow_nan=False)
 bad_value = st.sampled_from([np.nan, np.inf, -np.inf])

@@ -9,12 +9,13 @@ import pytest
 
 import pyquadleg as ql
 
+# Skipped, not an error, without them: the reference generator imports Pinocchio.
+pin = pytest.importorskip("pinocchio")
+mujoco = pytest.importorskip("mujoco")
 # One Pinocchio model of the leg (docs/model.md §3) for the whole project: the reference generator's.
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
 import generate_reference as pinref  # noqa: E402
-
-pin = pytest.importorskip("pinocchio")
-mujoco = pytest.importorskip("mujoco")
+from leg_calls import CALLS, LEG  # noqa: E402
 
 RNG = np.random.default_rng(7)
 PARAMETER_SETS = [pinref.paper_default()] + [pinref.random_params(RNG, level=i % 3 == 0) for i in range(9)]
@@ -198,18 +199,7 @@ def test_a_one_row_batch_broadcasts_as_numpy_would():
         leg.coriolis_matrix(q[:5], qd[:2])
 
 
-LEG = ql.Leg(ql.LegParams.paper_default())
 GOOD = np.zeros(3)
-CALLS = {
-    "forward_kinematics": ("q",),
-    "jacobian": ("q",),
-    "mass_matrix": ("q",),
-    "coriolis_matrix": ("q", "qd"),
-    "gravity_torque": ("q",),
-    "forward_dynamics": ("q", "qd", "tau"),
-    "inverse_dynamics": ("q", "qd", "qdd"),
-    "energy": ("q", "qd"),
-}
 
 
 @pytest.mark.parametrize("name", CALLS)

@@ -12,11 +12,11 @@ import pytest
 
 import pyquadleg as ql
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
-import generate_reference as pinref  # noqa: E402
-
+# Skipped, not an error, without them: the reference generator imports Pinocchio.
 pin = pytest.importorskip("pinocchio")
 mujoco = pytest.importorskip("mujoco")
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
+import generate_reference as pinref  # noqa: E402
 
 RNG = np.random.default_rng(11)
 LEGS = [ql.LegParams.paper_default()] + [ql.LegParams(**pinref.random_params(RNG, level=i % 2 == 0)) for i in range(5)]

@@ -12,11 +12,11 @@ import pytest
 
 import pyquadleg as ql
 
+# Skipped, not an error, without them: the reference generator imports Pinocchio.
+pin = pytest.importorskip("pinocchio")
 # One Pinocchio model of the leg (docs/model.md §3) for the whole project: the reference generator's.
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "pinocchio"))
 import generate_reference as pinref  # noqa: E402
-
-pin = pytest.importorskip("pinocchio")
 
 QP = ql.QuadrupedParams.preset()
 QUAD = ql.Quadruped(QP)
