@@ -24,7 +24,11 @@ cargo build -p leg-dynamics --no-default-features --features libm --target thumb
 cargo build -p leg-dynamics --no-default-features --features libm --target thumbv7em-none-eabihf --release
 
 step "cargo test"
-cargo test --workspace
+# leg-dynamics on its own with every feature: alone its default features leave out serde and
+# with it the serde tests. Its tests run there only, once; the workspace build beside it
+# still compiles it with the features the other crates ask for.
+cargo test -p leg-dynamics --all-features
+cargo test --workspace --exclude leg-dynamics
 
 step "mutation testing of what the last commit changed (at most 40 mutants in leg-dynamics, 20 in leg-sim)"
 # A mutant takes about 8 s in leg-dynamics and 30-60 s in leg-sim (every test binary of
