@@ -118,3 +118,8 @@ pub use nalgebra;
 pub mod serde_support {
     pub use crate::params::three::array as exactly_three;
 }
+
+// The Rust guide's code blocks run as doc tests, so that the guide stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/rust.md")]
+struct RustGuide;
