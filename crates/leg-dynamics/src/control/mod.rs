@@ -2,7 +2,7 @@
 //!
 //! A controller is a *control law* ([`ControlLaw`]: the bare equation, which may return
 //! anything, NaN included) inside a [`Guard`], paired by [`Guarded`]. The pair implements
-//! [`Controller`], whose step is allocation-free and cannot panic. The crate's four
+//! [`Controller`], whose step is allocation-free and cannot panic. The crate's five
 //! controllers are such pairs:
 //!
 //! | controller          | law                        | equation (N m)                                      |
