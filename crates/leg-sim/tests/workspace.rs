@@ -250,8 +250,8 @@ fn actuator_sizing_is_the_largest_torque_of_inverse_dynamics_over_the_box_and_lo
         torque.pass && relative(torque.margin, 4.0 - worst[2]) < 1e-9,
         "{torque:?}"
     );
-    // The preset's one shortfall is its foot speed (the README's Table 1 check); with joints three
-    // times as fast it meets every requirement.
+    // The preset's one shortfall is its foot speed (the Table 1 check of docs/quadruped.md);
+    // with joints three times as fast it meets every requirement.
     let failing = |report: &requirements::Table1Report| {
         let names = report
             .requirements

@@ -19,17 +19,17 @@ def python_blocks(text):
 
 
 def documents():
-    """README.md and every guide in docs/ that has Python blocks."""
-    paths = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    """The README, the package's README and every guide in docs/ that has Python blocks."""
+    paths = [ROOT / "README.md", ROOT / "crates/pyquadleg/README.md", *sorted((ROOT / "docs").glob("*.md"))]
     return [p for p in paths if python_blocks(p.read_text(encoding="utf-8"))]
 
 
 def test_blocks_are_found_as_a_reader_sees_them():
     text = "intro\n```python\na = 1\n```\n\n```sh\nls\n```\n```python\nb = a + 1\n```\n"
     assert python_blocks(text) == ["a = 1\n", "b = a + 1\n"]
-    # The README and the Python guide are among the documents tested.
+    # The READMEs and the Python guide are among the documents tested.
     names = {p.relative_to(ROOT).as_posix() for p in documents()}
-    assert {"README.md", "docs/python.md"} <= names
+    assert {"README.md", "crates/pyquadleg/README.md", "docs/python.md"} <= names
 
 
 @pytest.mark.parametrize("document", documents(), ids=lambda p: p.relative_to(ROOT).as_posix())
