@@ -6,7 +6,9 @@ use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{Leg, Model};
 
 use crate::integrate::{Plant, State};
-use crate::simulate::{LoopConfig, simulate_lanes};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::simulate::{LoopConfig, simulate_lanes_until};
 
 /// The full model's rest point under PD toward `q_d`: the root of
 /// `K_p (q_d − q) − G(q) = 0`, by Newton's method with a central-difference Jacobian of G.
@@ -58,6 +60,20 @@ pub fn settle<C: Controller<f64>>(
     state
 }
 
+/// [`settle`], giving `None` if `cancel` is set (by another thread) before the leg is
+/// still.
+pub fn settle_until<C: Controller<f64>>(
+    plant: &Plant<'_>,
+    controller: &C,
+    q_d: &Vector3<f64>,
+    start: &Vector3<f64>,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Option<State> {
+    let [state] = settle_lanes_until([*plant], controller, [*q_d], [*start], config, cancel)?;
+    Some(state)
+}
+
 /// [`settle`] for `N` plants in lockstep, plant `i` holding `q_d[i]` from `start[i]`: each
 /// result is the one [`settle`] gives alone (a plant that is still stops changing while the
 /// others run on).
@@ -68,13 +84,39 @@ pub fn settle_lanes<C: Controller<f64>, const N: usize>(
     start: [Vector3<f64>; N],
     config: LoopConfig,
 ) -> [State; N] {
+    let never = AtomicBool::new(false);
+    settle_lanes_until(plants, controller, q_d, start, config, &never)
+        .unwrap_or(start.map(State::at_rest))
+}
+
+/// [`settle_lanes`], giving `None` if `cancel` is set (by another thread) before the plants
+/// are still: the run stops at the next tick.
+pub fn settle_lanes_until<C: Controller<f64>, const N: usize>(
+    plants: [Plant<'_>; N],
+    controller: &C,
+    q_d: [Vector3<f64>; N],
+    start: [Vector3<f64>; N],
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Option<[State; N]> {
     let mut states = start.map(State::at_rest);
     let mut still = [false; N];
     let references = q_d.map(JointReference::hold);
     let ticks = (0.1 * config.rate).round().max(1.0) as usize;
     let chunks = (MAX_SETTLE_DURATION / 0.1).round() as usize;
     for _ in 0..chunks {
-        let runs = simulate_lanes(plants, controller, |_, _| references, states, ticks, config);
+        let runs = simulate_lanes_until(
+            plants,
+            controller,
+            |_, _| references,
+            states,
+            ticks,
+            config,
+            cancel,
+        );
+        if cancel.load(Ordering::Relaxed) {
+            return None;
+        }
         for ((state, still), run) in states.iter_mut().zip(&mut still).zip(&runs) {
             if *still {
                 continue;
@@ -96,7 +138,7 @@ pub fn settle_lanes<C: Controller<f64>, const N: usize>(
             break;
         }
     }
-    states
+    Some(states)
 }
 
 /// Where PD toward `q_d` holds the plant still: `q_d` for the simplified model,

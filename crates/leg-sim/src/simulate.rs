@@ -358,6 +358,22 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
     )
 }
 
+/// [`simulate_lanes`], stopping every lane with [`Stop::Cancelled`] at the first tick after
+/// `cancel` is set (by another thread).
+pub fn simulate_lanes_until<C: Controller<f64>, const N: usize>(
+    plants: [Plant<'_>; N],
+    controller: &C,
+    reference: impl Fn(usize, f64) -> [JointReference<f64>; N],
+    initial: [State; N],
+    ticks: usize,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> [Trajectory; N] {
+    lanes_until(
+        plants, controller, reference, initial, ticks, config, cancel,
+    )
+}
+
 fn lanes_until<C: Controller<f64>, const N: usize>(
     plants: [Plant<'_>; N],
     controller: &C,

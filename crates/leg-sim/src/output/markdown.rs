@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use super::workspace::{KinematicSummary, WorkspaceSummary, describe_cone};
+use crate::control::ControllerKind;
 use crate::study::controllers::{Comparison, ComparisonTiming};
 use crate::study::force::ForceStudy;
 use crate::study::montecarlo::{Distribution3, MonteCarloSummary};
@@ -96,6 +97,16 @@ pub fn monte_carlo(mc: &MonteCarloSummary) -> String {
 /// given.
 pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -> String {
     let ct = &comparison.computed_torque_gains;
+    let pd = &comparison.pd_gains;
+    let pd_note = if *pd == ControllerKind::Pd.default_gains() {
+        "PD gains are the paper's".to_owned()
+    } else {
+        format!(
+            "PD gains are Kp = {} N m/rad, Kd = {} N m s/rad",
+            per_joint(&pd.kp),
+            per_joint(&pd.kd)
+        )
+    };
     let (cost_note, cost_header, cost_rule) = match timing {
         Some(_) => (
             "; cost is one controller step, measured in this run",
@@ -107,7 +118,7 @@ pub fn controllers(comparison: &Comparison, timing: Option<&ComparisonTiming>) -
     let mut md = format!(
         "# Controllers on the full plant: full against simplified internal model\n\n\
          RMS of ‖q − q_d‖ and peak |qᵢ − q_d,i| in degrees, over the simulated time given \
-         (less than the task's if the run stopped early){cost_note}. PD gains are the paper's; \
+         (less than the task's if the run stopped early){cost_note}. {pd_note}; \
          computed torque uses Kp = {} s⁻², Kd = {} s⁻¹.\n\n\
          | task | controller | internal model | RMS error (deg) | peak error (deg) | over (s) |{cost_header}\n\
          |---|---|---|---:|---:|---:|{cost_rule}\n",

@@ -4,6 +4,7 @@
 //! on the full plant.
 
 use std::hint::black_box;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use leg_dynamics::control::{Controller, JointReference, JointState};
 use leg_dynamics::nalgebra::Vector3;
@@ -13,8 +14,8 @@ use serde::{Serialize, Serializer};
 use crate::control::{AnyController, ControllerKind, Gains};
 use crate::integrate::Plant;
 use crate::reference::{Reference, minimum_jerk};
-use crate::settle::settle;
-use crate::simulate::{LoopConfig, Trajectory, simulate};
+use crate::settle::settle_until;
+use crate::simulate::{LoopConfig, Trajectory, simulate_until};
 use crate::study::paper::PAPER_MANOEUVRES;
 use crate::timing::median_ns_per_call;
 
@@ -137,9 +138,10 @@ pub struct ControllerCost {
 pub struct Comparison {
     /// The plant every controller drives.
     pub plant: Model,
-    /// The computed-torque gains ([`ControllerKind::default_gains`]); the other laws use the
-    /// paper's PD gains.
+    /// The computed-torque gains (1/s², 1/s).
     pub computed_torque_gains: Gains,
+    /// The gains of PD, PD + gravity and feed-forward (N m/rad, N m s/rad).
+    pub pd_gains: Gains,
     /// How each controller tracked each task.
     pub results: Vec<TrackingResult>,
 }
@@ -152,26 +154,62 @@ pub struct ComparisonTiming {
     pub results: Vec<ControllerCost>,
 }
 
+/// The gains of the comparison: one set for the PD family (PD, PD + gravity,
+/// feed-forward; N m/rad, N m s/rad), one for computed torque (1/s², 1/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ComparisonGains {
+    /// PD, PD + gravity and feed-forward.
+    pub pd: Gains,
+    /// Computed torque.
+    pub computed_torque: Gains,
+}
+
+impl Default for ComparisonGains {
+    /// Each kind's [`ControllerKind::default_gains`]: the paper's PD gains, and computed
+    /// torque's comparison default.
+    fn default() -> Self {
+        Self {
+            pd: ControllerKind::Pd.default_gains(),
+            computed_torque: ControllerKind::ComputedTorque.default_gains(),
+        }
+    }
+}
+
 /// The seven controllers compared, each with the default gains of its kind: PD, then PD +
 /// gravity, feed-forward and computed torque each with the full and the simplified
 /// internal model.
 pub fn all_controllers(leg: &Leg<f64>) -> Vec<(ControllerKind, Option<Model>, AnyController)> {
     // Every kind's default gains are valid for it.
+    controllers_with(leg, &ComparisonGains::default())
+        .unwrap_or_else(|e| unreachable!("default gains: {e}"))
+}
+
+/// [`all_controllers`] with `gains`.
+///
+/// # Errors
+/// [`LegError::InvalidGain`] for a gain the law's gains type rejects.
+pub fn controllers_with(
+    leg: &Leg<f64>,
+    gains: &ComparisonGains,
+) -> Result<Vec<(ControllerKind, Option<Model>, AnyController)>, LegError> {
     let law = |kind: ControllerKind, model| {
-        kind.build(leg, model, &kind.default_gains())
-            .unwrap_or_else(|e| unreachable!("default gains of {kind}: {e}"))
+        let gains = match kind {
+            ControllerKind::ComputedTorque => &gains.computed_torque,
+            _ => &gains.pd,
+        };
+        kind.build(leg, model, gains)
     };
     let pd = ControllerKind::Pd;
-    let mut all = vec![(pd, None, law(pd, Model::Full))];
+    let mut all = vec![(pd, None, law(pd, Model::Full)?)];
     for model in Model::ALL {
         for kind in ControllerKind::ALL
             .into_iter()
             .filter(|k| k.has_internal_model())
         {
-            all.push((kind, Some(model), law(kind, model)));
+            all.push((kind, Some(model), law(kind, model)?));
         }
     }
-    all
+    Ok(all)
 }
 
 /// The RMS of `‖q − q_d‖` over `run`'s samples and the largest `|qᵢ − q_d,i|` (deg), the
@@ -215,6 +253,25 @@ pub fn compare_controllers(
     leg: &Leg<f64>,
     config: LoopConfig,
 ) -> Result<(Comparison, ComparisonTiming), LegError> {
+    let never = AtomicBool::new(false);
+    let run = compare_controllers_until(leg, &ComparisonGains::default(), config, &never)?;
+    // Never cancelled, so always a result.
+    Ok(run.unwrap_or_else(|| unreachable!("the comparison was cancelled")))
+}
+
+/// [`compare_controllers`] with `gains`, giving `Ok(None)` if `cancel` is set (by another
+/// thread) before it is done: the run in progress stops at its next tick.
+///
+/// # Errors
+/// [`LegError::Unreachable`] as [`compare_controllers`]; [`LegError::InvalidGain`] for a
+/// gain the law's gains type rejects.
+pub fn compare_controllers_until(
+    leg: &Leg<f64>,
+    gains: &ComparisonGains,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Result<Option<(Comparison, ComparisonTiming)>, LegError> {
+    let controllers = controllers_with(leg, gains)?;
     let plant = Plant::unloaded(leg, Model::Full);
     let time = |k: usize| k as f64 / config.rate;
     let gait = GaitPath::table1(leg);
@@ -243,18 +300,26 @@ pub fn compare_controllers(
     tasks.push(("gait".to_string(), gait_reference));
     let (mut results, mut costs) = (Vec::new(), Vec::new());
     for (task, reference) in &tasks {
-        for (kind, internal_model, controller) in all_controllers(leg) {
+        for (kind, internal_model, controller) in &controllers {
+            let (kind, internal_model) = (*kind, *internal_model);
             let start_q = reference.first().map_or(Vector3::zeros(), |r| r.q);
-            let start = settle(&plant, &controller, &start_q, &start_q, config);
+            let Some(start) = settle_until(&plant, controller, &start_q, &start_q, config, cancel)
+            else {
+                return Ok(None);
+            };
             // Tick k of the run (0 to the last) follows sample k of the task.
-            let run = simulate(
+            let run = simulate_until(
                 &plant,
-                &controller,
+                controller,
                 |k, _| reference[k],
                 start,
                 reference.len() - 1,
                 config,
+                cancel,
             );
+            if cancel.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             let (rms, peak) = errors(&run, reference);
             results.push(TrackingResult {
                 task: task.clone(),
@@ -269,16 +334,17 @@ pub fn compare_controllers(
                 task: task.clone(),
                 controller: kind,
                 internal_model,
-                cost_ns: cost_per_tick(&controller, &run, reference),
+                cost_ns: cost_per_tick(controller, &run, reference),
             });
         }
     }
     let comparison = Comparison {
         plant: plant.model,
-        computed_torque_gains: ControllerKind::ComputedTorque.default_gains(),
+        computed_torque_gains: gains.computed_torque,
+        pd_gains: gains.pd,
         results,
     };
-    Ok((comparison, ComparisonTiming { results: costs }))
+    Ok(Some((comparison, ComparisonTiming { results: costs })))
 }
 
 #[cfg(test)]

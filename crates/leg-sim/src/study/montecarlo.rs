@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::simulate::LoopConfig;
-use crate::study::paper::{PAPER_MANOEUVRES, StepMetrics, study_steps};
+use crate::study::paper::{PAPER_MANOEUVRES, StepMetrics, study_steps_until};
 
 /// How a toleranced parameter is drawn around its nominal value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -123,7 +123,7 @@ pub fn run(
 }
 
 /// [`run`], giving `None` if `cancel` is set (by another thread) before the last sample:
-/// the samples not yet started are skipped, each running one finishes its study.
+/// the samples not yet started are skipped, those running stop at their next tick.
 ///
 /// # Errors
 /// As [`run`].
@@ -147,7 +147,10 @@ pub fn run_until(
             }
             let params = sample_params(seed, i as u64, spread).map_err(|e| (i, e))?;
             let leg = Leg::new(params).map_err(|e| (i, e))?;
-            let steps = study_steps(&leg, gains, config);
+            // A cancel also stops the samples running, at their next tick.
+            let Some(steps) = study_steps_until(&leg, gains, config, cancel) else {
+                return Ok(None);
+            };
             Ok(Some(steps.iter().map(|s| s.metrics).collect()))
         })
         .collect();

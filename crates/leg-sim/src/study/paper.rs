@@ -2,6 +2,7 @@
 //! 1 s and back for 1 s, under PD, with the full and the simplified plant.
 
 use std::hint::black_box;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use leg_dynamics::control::{JointReference, Pd, PdGains};
 use leg_dynamics::nalgebra::Vector3;
@@ -10,8 +11,8 @@ use serde::Serialize;
 
 use crate::control::Gains;
 use crate::integrate::{Plant, State};
-use crate::settle::{pd_equilibrium, rest_point, settle_lanes};
-use crate::simulate::{LoopConfig, Trajectory, simulate_lanes};
+use crate::settle::{pd_equilibrium, rest_point, settle_lanes_until};
+use crate::simulate::{LoopConfig, Trajectory, simulate_lanes_until};
 use crate::timing::median_ns_per_call;
 
 /// One of the paper's manoeuvres, in degrees.
@@ -191,11 +192,42 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
 /// full plant, lane `2m + 1` on the simplified one. Each run is what
 /// [`simulate`](crate::simulate::simulate) gives it alone.
 pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
+    let never = AtomicBool::new(false);
+    study_steps_until(leg, gains, config, &never).unwrap_or_default()
+}
+
+/// [`study_steps`], giving `None` if `cancel` is set (by another thread) before the last
+/// step is done: the run in progress stops at its next tick.
+pub fn study_steps_until(
+    leg: &Leg<f64>,
+    gains: &PdGains<f64>,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Option<Vec<StepResult>> {
     let pd = Pd::new(leg, *gains);
     let mut steps = Vec::new();
-    steps.extend(manoeuvres_in_lockstep::<4>(leg, gains, &pd, 0, config));
-    steps.extend(manoeuvres_in_lockstep::<2>(leg, gains, &pd, 2, config));
-    steps
+    steps.extend(manoeuvres_in_lockstep::<4>(
+        leg, gains, &pd, 0, config, cancel,
+    )?);
+    steps.extend(manoeuvres_in_lockstep::<2>(
+        leg, gains, &pd, 2, config, cancel,
+    )?);
+    Some(steps)
+}
+
+/// [`paper_study`], giving `None` if `cancel` is set (by another thread) before it is done.
+pub fn paper_study_until(
+    leg: &Leg<f64>,
+    gains: &PdGains<f64>,
+    config: LoopConfig,
+    cancel: &AtomicBool,
+) -> Option<Study> {
+    Some(Study {
+        leg: *leg,
+        gains: *gains,
+        config,
+        steps: study_steps_until(leg, gains, config, cancel)?,
+    })
 }
 
 /// The two steps of the `L / 2` manoeuvres from index `first` on, their `L` runs in
@@ -206,7 +238,8 @@ fn manoeuvres_in_lockstep<const L: usize>(
     pd: &Pd<f64>,
     first: usize,
     config: LoopConfig,
-) -> Vec<StepResult> {
+    cancel: &AtomicBool,
+) -> Option<Vec<StepResult>> {
     let models = [Model::Full, Model::Simplified];
     let plants: [Plant<'_>; L] = core::array::from_fn(|i| Plant::unloaded(leg, models[i % 2]));
     let manoeuvres: [Manoeuvre; L] = core::array::from_fn(|i| PAPER_MANOEUVRES[first + i / 2]);
@@ -214,11 +247,15 @@ fn manoeuvres_in_lockstep<const L: usize>(
     let from = manoeuvres.map(|m| radians(&m.from_deg));
     let to = manoeuvres.map(|m| radians(&m.to_deg));
     let rest: [Vector3<f64>; L] = core::array::from_fn(|i| rest_point(&plants[i], gains, &from[i]));
-    let mut starts = settle_lanes(plants, pd, from, rest, config);
+    let mut starts = settle_lanes_until(plants, pd, from, rest, config, cancel)?;
     let mut phases = Vec::new();
     for (step, targets) in [(1u32, to), (2, from)] {
         let references = targets.map(JointReference::hold);
-        let runs = simulate_lanes(plants, pd, |_, _| references, starts, ticks, config);
+        let runs =
+            simulate_lanes_until(plants, pd, |_, _| references, starts, ticks, config, cancel);
+        if cancel.load(Ordering::Relaxed) {
+            return None;
+        }
         let ends = runs.each_ref().map(Trajectory::final_state);
         phases.push((step, starts, targets, runs));
         for (start, end) in starts.iter_mut().zip(ends) {
@@ -244,7 +281,7 @@ fn manoeuvres_in_lockstep<const L: usize>(
             ));
         }
     }
-    steps
+    Some(steps)
 }
 
 /// The metrics of one step of manoeuvre `m` toward `target`, from the runs of the two plants

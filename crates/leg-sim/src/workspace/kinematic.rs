@@ -6,6 +6,8 @@
 //! component of `Δq_max = q_max − q` and `Δq_min = q − q_min` (rad): zero on a frontier
 //! bounded by a joint.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, KneeBend, LegError, LegId, MIN_FOOT_SEPARATION, Quadruped};
@@ -162,6 +164,21 @@ pub fn robot_workspace(
     yaws: &[f64],
     progress: &ProgressBar,
 ) -> Workspace {
+    let never = AtomicBool::new(false);
+    robot_workspace_until(quad, feet, grid, yaws, progress, &never)
+        .unwrap_or_else(|| unreachable!("never cancelled"))
+}
+
+/// [`robot_workspace`], giving `None` if `cancel` is set (by another thread) before the
+/// last sample: the samples not yet started are skipped.
+pub fn robot_workspace_until(
+    quad: &Quadruped<f64>,
+    feet: &[Vector3<f64>; 4],
+    grid: &Grid,
+    yaws: &[f64],
+    progress: &ProgressBar,
+    cancel: &AtomicBool,
+) -> Option<Workspace> {
     let (separation, (a, b)) = quad.adjacent_feet_distance(feet);
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
@@ -171,6 +188,9 @@ pub fn robot_workspace(
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             let (yaw, point) = (yaws[index / n], grid.point(index % n));
             let pose = BodyPose::new(point, Vector3::new(0.0, 0.0, yaw));
             let outcome = if feet_clear {
@@ -181,14 +201,14 @@ pub fn robot_workspace(
                     other: b.name(),
                 })
             };
-            sample(point, yaw, outcome)
+            Some(sample(point, yaw, outcome))
         })
-        .collect();
-    Workspace {
+        .collect::<Option<_>>()?;
+    Some(Workspace {
         grid: *grid,
         yaws: yaws.to_vec(),
         samples,
-    }
+    })
 }
 
 /// The least margin over the four legs standing on `feet` (W) under `pose`, or the first
@@ -247,6 +267,20 @@ pub fn leg_workspace(
     grid: &Grid,
     progress: &ProgressBar,
 ) -> Workspace {
+    let never = AtomicBool::new(false);
+    leg_workspace_until(quad, leg, grid, progress, &never)
+        .unwrap_or_else(|| unreachable!("never cancelled"))
+}
+
+/// [`leg_workspace`], giving `None` if `cancel` is set (by another thread) before the last
+/// point: the points not yet started are skipped.
+pub fn leg_workspace_until(
+    quad: &Quadruped<f64>,
+    leg: LegId,
+    grid: &Grid,
+    progress: &ProgressBar,
+    cancel: &AtomicBool,
+) -> Option<Workspace> {
     let pose = nominal_pose(quad);
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
@@ -255,6 +289,9 @@ pub fn leg_workspace(
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             let foot_h = grid.point(index);
             let outcome = leg_stance(quad, leg, &pose, &foot_h).and_then(|stance| {
                 let mut feet = nominal_feet;
@@ -282,12 +319,12 @@ pub fn leg_workspace(
                 }
                 Ok((stance.margin, stance.nearest))
             });
-            sample(foot_h, 0.0, outcome)
+            Some(sample(foot_h, 0.0, outcome))
         })
-        .collect();
-    Workspace {
+        .collect::<Option<_>>()?;
+    Some(Workspace {
         grid: *grid,
         yaws: vec![0.0],
         samples,
-    }
+    })
 }

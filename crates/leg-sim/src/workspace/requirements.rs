@@ -302,15 +302,38 @@ pub fn monte_carlo(
     seed: u64,
     progress: &ProgressBar,
 ) -> Result<RequirementsMonteCarlo, LegError> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let run = monte_carlo_until(params, samples, seed, progress, &never)?;
+    Ok(run.unwrap_or_else(|| unreachable!("never cancelled")))
+}
+
+/// [`monte_carlo`], giving `Ok(None)` if `cancel` is set (by another thread) before the
+/// last design: the designs not yet started are skipped.
+///
+/// # Errors
+/// As [`monte_carlo`].
+pub fn monte_carlo_until(
+    params: &QuadrupedParams<f64>,
+    samples: usize,
+    seed: u64,
+    progress: &ProgressBar,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Option<RequirementsMonteCarlo>, LegError> {
     progress.set_length(samples as u64);
     let reports = (0..samples as u64)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
+            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(None);
+            }
             let (quad, scale) = design(params, seed, index)?;
-            Ok(check(&quad, scale))
+            Ok(Some(check(&quad, scale)))
         })
         .collect::<Result<Vec<_>, LegError>>()?;
+    let Some(reports) = reports.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok(None);
+    };
     let n = reports.len().max(1) as f64;
     let pass_share = reports.iter().filter(|r| r.pass()).count() as f64 / n;
     let names: Vec<&'static str> = reports
@@ -333,11 +356,11 @@ pub fn monte_carlo(
             .copied()
             .unwrap_or(f64::NAN)
     });
-    Ok(RequirementsMonteCarlo {
+    Ok(Some(RequirementsMonteCarlo {
         samples: reports.len(),
         seed,
         pass_share,
         per_requirement,
         sizing_p95,
-    })
+    }))
 }

@@ -2,6 +2,8 @@
 //! at which the stance feet can hold the robot, for all four feet and for each three, with
 //! the load margin (the largest factor by which the weight could grow).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, LegId, Quadruped};
@@ -45,11 +47,28 @@ pub fn static_workspace(
     cone: ConeModel,
     progress: &ProgressBar,
 ) -> Vec<StaticSample> {
+    let never = AtomicBool::new(false);
+    static_workspace_until(quad, feet, grid, cone, progress, &never).unwrap_or_default()
+}
+
+/// [`static_workspace`], giving `None` if `cancel` is set (by another thread) before the
+/// last point: the points not yet started are skipped.
+pub fn static_workspace_until(
+    quad: &Quadruped<f64>,
+    feet: &[Vector3<f64>; 4],
+    grid: &Grid,
+    cone: ConeModel,
+    progress: &ProgressBar,
+    cancel: &AtomicBool,
+) -> Option<Vec<StaticSample>> {
     progress.set_length(grid.len() as u64);
     (0..grid.len())
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             let point = grid.point(index);
             let pose = BodyPose::level(point);
             let position = [point.x, point.y, point.z];
@@ -59,12 +78,12 @@ pub fn static_workspace(
                 match leg_stance(quad, *leg, &pose, &foot_h) {
                     Ok(stance) => *out = stance.q,
                     Err(_) => {
-                        return StaticSample {
+                        return Some(StaticSample {
                             position,
                             reachable: false,
                             margins: vec![None; STANCES.len()],
                             binding: vec![Vec::new(); STANCES.len()],
-                        };
+                        });
                     }
                 }
             }
@@ -82,12 +101,12 @@ pub fn static_workspace(
                         })
                 })
                 .unzip();
-            StaticSample {
+            Some(StaticSample {
                 position,
                 reachable: true,
                 margins,
                 binding,
-            }
+            })
         })
         .collect()
 }
