@@ -221,8 +221,9 @@ pub enum LegError {
         /// `s3 = sin q3`, zero for a stretched or folded knee.
         knee_sine: f64,
     },
-    /// A torque limit (N m) given for a force polytope is not positive and finite: the
-    /// polytope of an unbounded torque box is not a parallelepiped (`docs/model.md` §5a).
+    /// A torque limit (N m) given for a force polytope is not positive and at most
+    /// [`MAX_TORQUE_BOX`](crate::bounds::MAX_TORQUE_BOX): the polytope of an unbounded torque
+    /// box is not a parallelepiped (`docs/model.md` §5a).
     InvalidTorqueBox {
         /// Joint index, 0 to 2.
         joint: usize,
@@ -401,7 +402,8 @@ impl fmt::Display for LegError {
             ),
             Self::InvalidTorqueBox { joint, value } => write!(
                 f,
-                "torque_limit[{joint}] must be positive and finite for a force polytope, got {value}"
+                "torque_limit[{joint}] must be positive and at most {:e} N m for a force polytope, got {value:e}",
+                crate::bounds::MAX_TORQUE_BOX
             ),
             Self::InvalidFrictionCoefficient { value } => write!(
                 f,

@@ -131,11 +131,12 @@ impl<T: Real> Configuration<'_, T> {
     ///
     /// # Errors
     /// [`LegError::InvalidTorqueBox`] naming the first joint whose limit is not positive and
-    /// finite (`+∞` included: an unbounded box has no parallelepiped);
+    /// at most [`MAX_TORQUE_BOX`](crate::bounds::MAX_TORQUE_BOX) (`+∞` included: an
+    /// unbounded box has no parallelepiped);
     /// [`LegError::SingularJacobian`] as for [`Configuration::static_foot_force`].
     pub fn force_polytope(&self, torque_limit: &Vector3<T>) -> Result<ForcePolytope<T>, LegError> {
         for (joint, &value) in torque_limit.iter().enumerate() {
-            if !(value > T::zero() && value.is_finite()) {
+            if !(value > T::zero() && value.as_f64() <= crate::bounds::MAX_TORQUE_BOX) {
                 return Err(LegError::InvalidTorqueBox {
                     joint,
                     value: value.as_f64(),

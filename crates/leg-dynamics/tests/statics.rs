@@ -255,7 +255,15 @@ fn singular_configurations_are_typed_errors() {
 fn polytope_limits_must_be_positive_and_finite() {
     let leg = Leg::<f64>::paper_default();
     let q = Vector3::new(0.0, 0.0, 1.5);
-    for (joint, bad) in [(0, f64::INFINITY), (1, 0.0), (2, -1.0), (1, f64::NAN)] {
+    let beyond = leg_dynamics::bounds::MAX_TORQUE_BOX * (1.0 + f64::EPSILON);
+    for (joint, bad) in [
+        (0, f64::INFINITY),
+        (1, 0.0),
+        (2, -1.0),
+        (1, f64::NAN),
+        (0, 1e308),
+        (2, beyond),
+    ] {
         let mut limit = Vector3::new(3.0, 9.0, 4.0);
         limit[joint] = bad;
         match leg.force_polytope(&q, &limit) {
@@ -269,6 +277,15 @@ fn polytope_limits_must_be_positive_and_finite() {
             }
             other => panic!("{other:?}"),
         }
+    }
+    // The largest box has finite vertices that still hold its corners' torques.
+    let max = leg_dynamics::bounds::MAX_TORQUE_BOX;
+    let limit = Vector3::new(max, max, max);
+    let p = leg.force_polytope(&q, &limit).unwrap();
+    for v in p.vertices() {
+        assert!(v.iter().all(|x| x.is_finite()), "{v}");
+        let u = leg.static_torque(&q, &v);
+        assert!((u.amax() - max).abs() <= 1e-6 * max, "{u} against {max}");
     }
     // The leg's own default limit is +∞: no polytope.
     assert!(matches!(

@@ -46,6 +46,7 @@ pub use integrate::{FootForceError, Integrator, Plant, State, check_foot_force};
 pub use reference::{Reference, ReferenceError};
 pub use settle::{pd_equilibrium, rest_point, settle, settle_lanes};
 pub use simulate::{
-    LoopConfig, LoopError, MAX_TICKS, Stop, Trajectory, simulate, simulate_lanes, simulate_until,
+    LoopConfig, LoopError, MAX_TICKS, OutOfEnvelope, Stop, Trajectory, check_initial, simulate,
+    simulate_lanes, simulate_until,
 };
 pub use study::paper::{PAPER_MANOEUVRES, Study, paper_study};

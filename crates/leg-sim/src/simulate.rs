@@ -252,6 +252,49 @@ impl core::fmt::Display for Stop {
 
 impl std::error::Error for Stop {}
 
+/// An initial state outside the envelope of [`MAX_STATE`], which the loop would stop at
+/// before its first tick: refused up front ([`check_initial`]), as a scenario file's
+/// `initial` is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutOfEnvelope {
+    /// `"q"` (rad) or `"qd"` (rad/s).
+    pub what: &'static str,
+    /// Joint index, 0 to 2.
+    pub joint: usize,
+    /// The offending value.
+    pub value: f64,
+}
+
+impl core::fmt::Display for OutOfEnvelope {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let unit = if self.what == "q" { "rad" } else { "rad/s" };
+        write!(
+            f,
+            "{}[{}] must be finite and within ±{MAX_STATE:e} {unit}, got {:e}",
+            self.what, self.joint, self.value
+        )
+    }
+}
+
+impl std::error::Error for OutOfEnvelope {}
+
+/// Whether `state` may start a run: every angle and speed finite and within ±[`MAX_STATE`].
+///
+/// # Errors
+/// [`OutOfEnvelope`] naming the first value outside (angles first).
+pub fn check_initial(state: &State) -> Result<(), OutOfEnvelope> {
+    for (what, v) in [("q", &state.q), ("qd", &state.qd)] {
+        if let Some(joint) = v.iter().position(|x| !(x.abs() <= MAX_STATE)) {
+            return Err(OutOfEnvelope {
+                what,
+                joint,
+                value: v[joint],
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Whether `state` is within the envelope of [`MAX_STATE`]: `None`, or what left it.
 fn outside_envelope(state: &State) -> Option<&'static str> {
     let finite = state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite());

@@ -175,3 +175,44 @@ pub fn normal(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
 pub fn measure(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
     flag("measure", obj)
 }
+
+/// `return_samples`: whether Monte Carlo also returns every sample.
+pub fn return_samples(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
+    flag("return_samples", obj)
+}
+
+/// What a long call reports as it runs: `progress=True` (leg-sim's bar on stderr), a
+/// callable `progress(done, total)`, or nothing (None or False).
+#[derive(Clone, Copy)]
+pub enum Progress<'a, 'py> {
+    /// No report.
+    Silent,
+    /// leg-sim's own bar.
+    Bar,
+    /// The caller's callable.
+    Call(&'a Bound<'py, PyAny>),
+}
+
+/// The `progress` argument.
+pub fn progress<'a, 'py>(obj: Option<&'a Bound<'py, PyAny>>) -> PyResult<Progress<'a, 'py>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Progress::Silent);
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(if obj.is_truthy()? {
+            Progress::Bar
+        } else {
+            Progress::Silent
+        });
+    }
+    if obj.is_callable() {
+        return Ok(Progress::Call(obj));
+    }
+    Err(type_error(
+        "progress",
+        format!(
+            "must be True, False, None or callable as progress(done, total), got {}",
+            described(obj)
+        ),
+    ))
+}

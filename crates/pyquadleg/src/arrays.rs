@@ -299,19 +299,55 @@ fn read_vector(name: &str, obj: &Bound<'_, PyAny>, finite: bool) -> PyResult<Vec
 /// `MemoryError` naming `argument` (what asked for that many rows) if it cannot be had,
 /// instead of an abort. Nothing is written yet, so the memory is touched only as the
 /// result is.
+///
+/// A reservation succeeds beyond the machine's memory where the OS overcommits (Linux), and
+/// the process is then killed as the pages are written: so a result larger than the memory
+/// the OS reports available (Linux's `MemAvailable`) is refused before any work. Where that
+/// is not known, the fallible reservation is the only check.
 pub fn reserve(argument: &str, rows: usize, per_row: usize) -> PyResult<Vec<f64>> {
-    let fail = || {
+    let fail = |why: String| {
         memory_error(
             argument,
             format!(
-                "asks for {rows} rows, whose result of {rows} × {per_row} float64 values cannot be allocated"
+                "asks for {rows} rows, whose result of {rows} × {per_row} float64 values {why}"
             ),
         )
     };
-    let len = rows.checked_mul(per_row).ok_or_else(fail)?;
+    let cannot = || fail("cannot be allocated".to_owned());
+    let len = rows.checked_mul(per_row).ok_or_else(cannot)?;
+    let bytes = len.saturating_mul(size_of::<f64>()) as u64;
+    if bytes > CHECKED_BYTES
+        && let Some(available) = available_memory()
+        && bytes > available
+    {
+        return Err(fail(format!(
+            "({:.1} GB) is more than the {:.1} GB of memory available",
+            bytes as f64 / 1e9,
+            available as f64 / 1e9
+        )));
+    }
     let mut out = Vec::new();
-    out.try_reserve_exact(len).map_err(|_| fail())?;
+    out.try_reserve_exact(len).map_err(|_| cannot())?;
     Ok(out)
+}
+
+/// Results up to this size (bytes) are reserved without asking the OS what is available:
+/// reading it costs more than a small call.
+const CHECKED_BYTES: u64 = 1 << 28;
+
+/// The memory available to a new allocation without swapping (bytes), as the OS reports
+/// it: Linux's `MemAvailable`; `None` elsewhere or if unreadable.
+fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line
+        .trim_start_matches("MemAvailable:")
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    kib.checked_mul(1024)
 }
 
 /// `values` (`per_row` of them per row: 3 or 9) as an array of shape `(3,)`/`(3, 3)` for one

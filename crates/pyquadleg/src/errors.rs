@@ -21,6 +21,7 @@ fn named(
     argument: &str,
     text: String,
 ) -> PyErr {
+    let text = short_numbers(&text);
     Python::attach(
         |py| match class.0.import(py, "pyquadleg._errors", class.1) {
             Ok(ty) => PyErr::from_type(ty.clone(), (argument.to_owned(), text)),
@@ -61,12 +62,55 @@ pub fn type_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
 
 /// `MemoryError("{argument} {message}")`: what `argument` asks for cannot be allocated.
 pub fn memory_error(argument: &str, message: impl std::fmt::Display) -> PyErr {
-    PyMemoryError::new_err(format!("{argument} {message}"))
+    PyMemoryError::new_err(short_numbers(&format!("{argument} {message}")))
 }
 
 /// `ValueError` with the core's message, for a failure no argument is to blame for.
 pub fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    PyValueError::new_err(short_numbers(&e.to_string()))
+}
+
+/// Numbers longer than this (characters) are rewritten by [`short_numbers`].
+const LONGEST_NUMBER: usize = 20;
+
+/// `text` with every number that is a float written out in full (Rust's `{}` prints 1e308
+/// as 309 digits and 1e-300 as 302 characters) in its shortest exponent form, `1e308`:
+/// the one place every message of the binding, the core's included, passes through. A
+/// number that is not a float's full printing (a large integer given by the caller) stays.
+#[must_use]
+pub fn short_numbers(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts_number = bytes[i].is_ascii_digit()
+            && (i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_'));
+        if !starts_number {
+            let next = text[i..].chars().next().map_or(1, char::len_utf8);
+            out.push_str(&text[i..i + next]);
+            i += next;
+            continue;
+        }
+        let mut end = i;
+        while end < bytes.len() && bytes[end].is_ascii_digit() {
+            end += 1;
+        }
+        if end + 1 < bytes.len() && bytes[end] == b'.' && bytes[end + 1].is_ascii_digit() {
+            end += 1;
+            while end < bytes.len() && bytes[end].is_ascii_digit() {
+                end += 1;
+            }
+        }
+        let number = &text[i..end];
+        match number.parse::<f64>() {
+            Ok(x) if number.len() > LONGEST_NUMBER && x.to_string() == number => {
+                out.push_str(&format!("{x:e}"));
+            }
+            _ => out.push_str(number),
+        }
+        i = end;
+    }
+    out
 }
 
 /// The field (as in `LegParams` and its keywords) a core error is about, or `None` for an
@@ -146,4 +190,31 @@ where
 {
     text.parse()
         .map_err(|e| argument_error(argument, format!("is not valid ({e}), got {text:?}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_numbers;
+
+    #[test]
+    fn floats_printed_in_full_are_shortened_and_nothing_else_is() {
+        let huge = format!("torque_limit[0] must be at most 1e8, got {}", 1e308_f64);
+        assert!(huge.ends_with(&format!("1{}", "0".repeat(308))));
+        assert_eq!(
+            short_numbers(&huge),
+            "torque_limit[0] must be at most 1e8, got 1e308"
+        );
+        let tiny = format!("got -{} s", 1e-300_f64);
+        assert_eq!(short_numbers(&tiny), "got -1e-300 s");
+        assert_eq!(short_numbers(&format!("{}", 1.2345e300_f64)), "1.2345e300");
+        // u64::MAX, a float's short printing and an integer that no float prints as stay.
+        for kept in [
+            "seed must be from 0 to 18446744073709551615",
+            "got 0.30000000000000004 at q2",
+            "got 123456789012345678901234567 (int)",
+            "a2 of 3.5 m, 1e308 ε",
+        ] {
+            assert_eq!(short_numbers(kept), kept);
+        }
+    }
 }

@@ -19,6 +19,18 @@ pub fn run_interruptibly<R: Send>(
     run_interruptibly_reporting(py, || Ok(()), work)
 }
 
+/// [`run_interruptibly`] for work that gives `None` once cancelled (leg-sim's `…_until`
+/// functions): its result, or the exception that cancelled it.
+pub fn run_cancellable<R: Send>(
+    py: Python<'_>,
+    what: &str,
+    work: impl FnOnce(&AtomicBool) -> Option<R> + Send,
+) -> PyResult<R> {
+    // Only a raised exception sets the flag, and it is given first: `None` is not reached.
+    run_interruptibly(py, work)?
+        .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err(format!("{what} cancelled")))
+}
+
 /// [`run_interruptibly`], calling `report` (with the GIL) at every poll: a progress
 /// callback. An exception it raises stops the work as Ctrl-C does, and is given.
 pub fn run_interruptibly_reporting<R: Send>(

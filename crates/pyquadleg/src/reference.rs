@@ -104,6 +104,18 @@ impl Reference {
                 ));
             }
         };
+        // A reference is a function of finite time: NaN in would be NaN out, unnoticed.
+        if let Some((i, t)) = times.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+            let at = if batch {
+                format!("[{i}]")
+            } else {
+                String::new()
+            };
+            return Err(argument_error(
+                "t",
+                format!("must be finite (s), got {t} at t{at}"),
+            ));
+        }
         let n = times.len();
         let (mut q, mut qd, mut qdd) = (
             crate::arrays::reserve("t", n, 3)?,

@@ -261,6 +261,14 @@ pub fn simulate_raw<'py>(
         q: vector("q0", q0)?,
         qd: qd0.map_or(Ok(Vector3::zeros()), |v| vector("qd0", v))?,
     };
+    // The envelope a run must stay in, which the CLI applies to a scenario's initial state.
+    leg_sim::check_initial(&start).map_err(|e| {
+        let argument = if e.what == "q" { "q0" } else { "qd0" };
+        argument_error_text(
+            argument,
+            format!("{argument}{}", e.to_string().trim_start_matches(e.what)),
+        )
+    })?;
     let reference = reference(q_des, qd_des, qdd_des, ticks, rate)?;
     if let Some(p) = progress
         && !p.is_callable()
@@ -342,11 +350,13 @@ pub fn simulate_raw<'py>(
                 cancel,
             )
         })?;
-        if let Some(p) = progress {
-            p.call1((ticks, ticks))?;
-        }
         run
     };
+    // The last report is where the run got to: a run that diverged is abandoned there, not
+    // shown finished.
+    if let Some(p) = progress {
+        p.call1((run.t.len().saturating_sub(1), ticks))?;
+    }
     match run.stopped {
         Some(stop @ leg_sim::simulate::Stop::Memory { .. }) => {
             return Err(memory_error(

@@ -7,8 +7,9 @@ use pyo3::prelude::*;
 
 use crate::args::instance;
 use crate::arrays::{Rows, array, array_out, reserve, vector, vector_row};
-use crate::errors::{argument_error, leg_error};
+use crate::errors::{argument_error, argument_error_text, leg_error};
 use crate::leg::Leg;
+use leg_dynamics::LegError;
 
 /// The foot forces (N, in H) a leg holds at rest at one configuration, hip held, with every
 /// joint torque within its limit: `{F : -tau_max <= G(q) - J(q)^T F <= tau_max}`, a
@@ -103,24 +104,40 @@ impl ForcePolytope {
 }
 
 /// The force polytope of `leg` at the joint angles `q` (rad, (3,)) for the torque limits
-/// `torque_limit` (N m, (3,), each positive and finite).
+/// `torque_limit` (N m, (3,), each positive and at most 1e8), the leg's own
+/// (`LegParams.torque_limit`) if not given.
 #[pyfunction]
+#[pyo3(signature = (leg, q, torque_limit=None))]
 pub fn force_polytope(
     leg: &Bound<'_, PyAny>,
     q: &Bound<'_, PyAny>,
-    torque_limit: &Bound<'_, PyAny>,
+    torque_limit: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<ForcePolytope> {
     let leg = instance::<Leg>("leg", "Leg", leg)?.get();
     let q = vector("q", q)?;
-    // Shape only: the core names the joint of a limit that is not positive and finite.
-    let limit = array("torque_limit", torque_limit)?;
-    let rows = Rows::shaped("torque_limit", &limit)?;
-    if rows.batch {
-        return Err(argument_error("torque_limit", "must have shape (3,)"));
-    }
-    let inner = leg
-        .inner
-        .force_polytope(&q, &rows.get(0))
-        .map_err(|e| leg_error(&e, "q"))?;
+    let limit = match torque_limit {
+        // Shape only: the core names the joint of a limit out of its range.
+        Some(torque_limit) => {
+            let limit = array("torque_limit", torque_limit)?;
+            let rows = Rows::shaped("torque_limit", &limit)?;
+            if rows.batch {
+                return Err(argument_error("torque_limit", "must have shape (3,)"));
+            }
+            rows.get(0)
+        }
+        None => leg.inner.params().torque_limit,
+    };
+    let inner = leg.inner.force_polytope(&q, &limit).map_err(|e| {
+        let own = torque_limit.is_none() && matches!(e, LegError::InvalidTorqueBox { .. });
+        if own {
+            // The default is the leg's: say so, since the caller gave no limit.
+            argument_error_text(
+                "torque_limit",
+                format!("torque_limit not given, and the leg's own cannot make a polytope: {e}"),
+            )
+        } else {
+            leg_error(&e, "q")
+        }
+    })?;
     Ok(ForcePolytope { inner })
 }

@@ -11,7 +11,7 @@ use pythonize::pythonize;
 use crate::args::instance;
 use crate::args::integer;
 use crate::arrays::rows_out;
-use crate::errors::{argument_error, leg_error, value_error};
+use crate::errors::{argument_error, argument_error_text, leg_error, value_error};
 use crate::leg::Leg;
 
 /// What a run of the paper's study is called in an error (it has no argument to blame).
@@ -40,13 +40,11 @@ pub fn paper_study_raw<'py>(
         kd.map_or(Ok(*paper.kd()), |v| crate::arrays::vector("kd", v))?,
     )
     .map_err(|e| leg_error(&e, "kp"))?;
-    let (study, timing) = py.detach(|| {
-        let study = paper::paper_study(&leg, &gains, LoopConfig::default());
-        (
-            study,
-            measure.then(|| paper::measure_forward_dynamics(&leg)),
-        )
-    });
+    // On a worker thread, so that Ctrl-C (polled every 20 ms) stops it at the next tick.
+    let study = crate::interrupt::run_cancellable(py, "paper_study", |cancel| {
+        paper::paper_study_until(&leg, &gains, LoopConfig::default(), cancel)
+    })?;
+    let timing = measure.then(|| py.detach(|| paper::measure_forward_dynamics(&leg)));
     let summary = study.summary();
     let out = PyDict::new(py);
     out.set_item("summary", pythonize(py, &summary).map_err(value_error)?)?;
@@ -76,18 +74,22 @@ pub fn paper_study_raw<'py>(
 }
 
 /// Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the `montecarlo.json`
-/// document as a dict; with `with_samples`, a dict of it (`summary`), every sample's metrics
-/// (`samples`, per sample the six steps' metrics) and the legs drawn (`legs`, each a
-/// `LegParams`), in sample order.
+/// document as a dict; with `return_samples`, a dict of it (`summary`), every sample's
+/// metrics (`samples`, per sample the six steps' metrics) and the legs drawn (`legs`, each
+/// a `LegParams`), in sample order. `progress`: True for leg-sim's bar on stderr, a
+/// callable `progress(done, total)` (samples) called about every 20 ms and at the end, or
+/// None.
 #[pyfunction]
-#[pyo3(signature = (samples, seed, *, normal=false, with_samples=false))]
+#[pyo3(signature = (samples, seed, *, normal=false, return_samples=false, progress=None))]
 pub fn monte_carlo_raw<'py>(
     py: Python<'py>,
     samples: &Bound<'py, PyAny>,
     seed: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = crate::args::normal)] normal: bool,
-    with_samples: bool,
+    #[pyo3(from_py_with = crate::args::return_samples)] return_samples: bool,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let with_samples = return_samples;
     // leg-sim's limit, the CLI's too: each sample runs the whole study.
     let samples: usize = integer("samples", samples, 1, montecarlo::MAX_SAMPLES)?;
     // The CLI's range: any u64.
@@ -97,20 +99,35 @@ pub fn monte_carlo_raw<'py>(
     } else {
         montecarlo::Spread::Uniform
     };
-    // On worker threads, so that Ctrl-C (polled every 20 ms) skips the samples not started.
-    let mc = crate::interrupt::run_interruptibly(py, |cancel| {
-        montecarlo::run_until(
-            samples,
-            seed,
-            spread,
-            &leg_dynamics::control::PdGains::paper_default(),
-            LoopConfig::default(),
-            montecarlo::progress_bar(samples),
-            cancel,
-        )
-    })?
+    let progress = crate::args::progress(progress)?;
+    let bar = match progress {
+        crate::args::Progress::Bar => montecarlo::progress_bar(samples),
+        _ => indicatif::ProgressBar::hidden(),
+    };
+    let report = |done: u64| match progress {
+        crate::args::Progress::Call(p) => p.call1((done, samples)).map(drop),
+        _ => Ok(()),
+    };
+    // On worker threads, so that Ctrl-C (polled every 20 ms) skips the samples not started
+    // and stops those running at their next tick.
+    let mc = crate::interrupt::run_interruptibly_reporting(
+        py,
+        || report(bar.position()),
+        |cancel| {
+            montecarlo::run_until(
+                samples,
+                seed,
+                spread,
+                &leg_dynamics::control::PdGains::paper_default(),
+                LoopConfig::default(),
+                bar.clone(),
+                cancel,
+            )
+        },
+    )?
     .map_err(|(i, e)| argument_error("seed", format!("drew an invalid leg at sample {i}: {e}")))?
     .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("monte_carlo cancelled"))?;
+    report(samples as u64)?;
     let summary = pythonize(py, &mc.summary()).map_err(value_error)?;
     if !with_samples {
         return Ok(summary);
@@ -140,16 +157,62 @@ fn leg_or_paper(leg: Option<&Bound<'_, PyAny>>) -> PyResult<leg_dynamics::Leg<f6
 
 /// leg-sim's `controllers` comparison on `leg` (the paper's if None): a dict with
 /// `comparison` (the `controllers.json` document), `timing` (each controller's measured
-/// cost per tick, `controllers_timing.json`) and `markdown` (`controllers.md`).
+/// cost per tick, `controllers_timing.json`) and `markdown` (`controllers.md`). `kp`, `kd`
+/// are the PD family's gains (N m/rad, N m s/rad), `computed_torque_kp`, `computed_torque_kd` computed torque's
+/// (1/s², 1/s); each kind's default where not given.
 #[pyfunction]
-#[pyo3(signature = (leg=None))]
+#[pyo3(signature = (leg=None, *, kp=None, kd=None, computed_torque_kp=None, computed_torque_kd=None))]
 pub fn controllers_raw<'py>(
     py: Python<'py>,
     leg: Option<&Bound<'py, PyAny>>,
+    kp: Option<&Bound<'py, PyAny>>,
+    kd: Option<&Bound<'py, PyAny>>,
+    computed_torque_kp: Option<&Bound<'py, PyAny>>,
+    computed_torque_kd: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let leg = leg_or_paper(leg)?;
-    let (comparison, timing) = py
-        .detach(|| controllers::compare_controllers(&leg, LoopConfig::default()))
+    let defaults = controllers::ComparisonGains::default();
+    let given = |name: &str, v: Option<&Bound<'py, PyAny>>, default: [f64; 3]| {
+        v.map_or(Ok(default), |v| {
+            crate::arrays::vector(name, v).map(Into::into)
+        })
+    };
+    let gains = controllers::ComparisonGains {
+        pd: leg_sim::control::Gains {
+            kp: given("kp", kp, defaults.pd.kp)?,
+            kd: given("kd", kd, defaults.pd.kd)?,
+        },
+        computed_torque: leg_sim::control::Gains {
+            kp: given(
+                "computed_torque_kp",
+                computed_torque_kp,
+                defaults.computed_torque.kp,
+            )?,
+            kd: given(
+                "computed_torque_kd",
+                computed_torque_kd,
+                defaults.computed_torque.kd,
+            )?,
+        },
+    };
+    // Each law's own check of its gains, naming the argument as given here.
+    leg_sim::ControllerKind::Pd
+        .build(&leg, leg_dynamics::Model::Full, &gains.pd)
+        .map_err(|e| leg_error(&e, "kp"))?;
+    leg_sim::ControllerKind::ComputedTorque
+        .build(&leg, leg_dynamics::Model::Full, &gains.computed_torque)
+        .map_err(|e| {
+            let field = match e {
+                leg_dynamics::LegError::InvalidGain { name: "kd", .. } => "computed_torque_kd",
+                _ => "computed_torque_kp",
+            };
+            argument_error_text(field, format!("{field}: {e}"))
+        })?;
+    let (comparison, timing) =
+        crate::interrupt::run_cancellable(py, "compare_controllers", |cancel| {
+            controllers::compare_controllers_until(&leg, &gains, LoopConfig::default(), cancel)
+                .transpose()
+        })?
         .map_err(|e| argument_error("leg", format!("cannot run the comparison: {e}")))?;
     let out = PyDict::new(py);
     out.set_item(

@@ -14,6 +14,7 @@ use crate::args::{described, instance, integer, text};
 use crate::arrays::{array, array_out, reserve, vector};
 use crate::errors::{argument_error, argument_error_text, value_error};
 use crate::forces::{cone_model, force_error};
+use crate::interrupt::run_cancellable;
 use crate::quadruped::QuadrupedParams;
 
 /// `leg`: a leg's name.
@@ -296,29 +297,31 @@ impl Workspace {
     }
 }
 
-/// The robot's kinematic workspace (no GIL held).
+/// The robot's kinematic workspace (no GIL held; Ctrl-C stops it).
 pub fn robot(
     py: Python<'_>,
     quad: &leg_dynamics::Quadruped<f64>,
     grid: &Grid,
     yaws: &[f64],
-) -> Workspace {
-    let inner = py.detach(|| {
+) -> PyResult<Workspace> {
+    let inner = run_cancellable(py, "kinematic_workspace", |cancel| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
-        kinematic::robot_workspace(quad, &feet, grid, yaws, &ProgressBar::hidden())
-    });
-    Workspace { inner }
+        kinematic::robot_workspace_until(quad, &feet, grid, yaws, &ProgressBar::hidden(), cancel)
+    })?;
+    Ok(Workspace { inner })
 }
 
-/// A leg's kinematic workspace (no GIL held).
+/// A leg's kinematic workspace (no GIL held; Ctrl-C stops it).
 pub fn leg(
     py: Python<'_>,
     quad: &leg_dynamics::Quadruped<f64>,
     leg: LegId,
     grid: &Grid,
-) -> Workspace {
-    let inner = py.detach(|| kinematic::leg_workspace(quad, leg, grid, &ProgressBar::hidden()));
-    Workspace { inner }
+) -> PyResult<Workspace> {
+    let inner = run_cancellable(py, "leg_workspace", |cancel| {
+        kinematic::leg_workspace_until(quad, leg, grid, &ProgressBar::hidden(), cancel)
+    })?;
+    Ok(Workspace { inner })
 }
 
 /// The static workspace (docs/model.md §19, Fig. 4) over a grid of level body positions in
@@ -397,7 +400,7 @@ impl StaticWorkspace {
     }
 }
 
-/// The static workspace (no GIL held).
+/// The static workspace (no GIL held; Ctrl-C stops it).
 pub fn static_ws(
     py: Python<'_>,
     quad: &leg_dynamics::Quadruped<f64>,
@@ -413,10 +416,10 @@ pub fn static_ws(
             faces: n,
         }));
     }
-    let samples = py.detach(|| {
+    let samples = run_cancellable(py, "static_workspace", |cancel| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
-        statics::static_workspace(quad, &feet, &grid, model, &ProgressBar::hidden())
-    });
+        statics::static_workspace_until(quad, &feet, &grid, model, &ProgressBar::hidden(), cancel)
+    })?;
     Ok(StaticWorkspace { grid, samples })
 }
 
@@ -442,6 +445,8 @@ pub fn table1_requirements_raw<'py>(
         Some(s) => vector("load_scale", s)?.into(),
         None => [1.0; 3],
     };
+    requirements::check_load_scale(scale)
+        .map_err(|e| argument_error_text("load_scale", e.to_string()))?;
     let report = py.detach(|| requirements::check(&quad, scale));
     let out = pythonize(py, &report).map_err(value_error)?;
     out.set_item("passed", report.pass())?;
@@ -462,8 +467,11 @@ pub fn table1_monte_carlo_raw<'py>(
     let params = instance::<QuadrupedParams>("params", "QuadrupedParams", params)?
         .get()
         .inner;
-    let mc = py
-        .detach(|| requirements::monte_carlo(&params, samples, seed, &ProgressBar::hidden()))
-        .map_err(|e| argument_error("seed", format!("drew an invalid design: {e}")))?;
+    // Ctrl-C skips the designs not started.
+    let mc = run_cancellable(py, "table1_monte_carlo", |cancel| {
+        requirements::monte_carlo_until(&params, samples, seed, &ProgressBar::hidden(), cancel)
+            .transpose()
+    })?
+    .map_err(|e| argument_error("seed", format!("drew an invalid design: {e}")))?;
     pythonize(py, &mc).map_err(value_error)
 }

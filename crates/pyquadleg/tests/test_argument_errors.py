@@ -237,6 +237,8 @@ JUNK_ARRAY = [None, "abc", b"xy", 1j, 2**70, 1.0, [1, 2], [[1, 2, 3], [1, 2]], [
               np.zeros((2, 2)), np.zeros(()), np.zeros((2, 3, 3)), np.full(3, np.nan), [np.inf, 0, 0],
               np.zeros(3, complex), np.zeros(3, "datetime64[s]"), np.zeros(3, "timedelta64[s]"),
               np.zeros(3, [("a", "f8")]), np.array([1, None, 2], dtype=object), np.array(["1", "2", "3"])]
+# For an array argument whose default is None.
+GIVEN_ARRAY = [a for a in JUNK_ARRAY if a is not None]
 JUNK_FLOAT = [None, "abc", 1j, np.complex128(1j), np.nan, np.inf, -1.0, 10**400, [1, 2], np.zeros(3), {}, object()]
 JUNK_INT = [None, "abc", 1.5, 1j, 2**70, -2**70, -1, [1], np.float64(2.0), {}, object()]
 JUNK_TEXT = [None, 1, "", "nope", b"full", ["full"], 1j, object()]
@@ -299,16 +301,17 @@ FUNCTIONS = {
                                         ("static_workspace", "cone", "exact", JUNK_TEXT)]},
     "table1_requirements": (ql.table1_requirements, {"params": ql.QuadrupedParams.preset(), "load_scale": (1, 1, 1)},
                             {"params": [None, 1, "p", LEG, QUAD, ql.LegParams(), object()],
-                             "load_scale": [a for a in JUNK_ARRAY if a is not None]}),
+                             "load_scale": [a for a in JUNK_ARRAY if a is not None] + [[1e308] * 3, [1, -1, 1]]}),
     "table1_monte_carlo": (ql.table1_monte_carlo, {"params": ql.QuadrupedParams.preset(), "samples": 1, "seed": 1},
                            {"params": [None, 1, "p", LEG, QUAD, object()], "samples": JUNK_INT + [0, 100_001],
                             "seed": JUNK_INT + [2**64]}),
     "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "model": "full", "controller": "pd",
                                "internal_model": "full", "rate": 1000.0, "substeps": 2, "integrator": "rk4"},
-                 {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()], "q0": JUNK_ARRAY,
+                 {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()],
+                  "q0": JUNK_ARRAY + [[1e308, 1, 1], [0, 0, -1.1e4]],
                   "q_des": JUNK_ARRAY + [np.zeros((7, 3))], "duration": JUNK_FLOAT + [1e12],
                   "kp": JUNK_ARRAY + [[30, -1, 10]], "kd": JUNK_ARRAY,
-                  "qd0": [a for a in JUNK_ARRAY if a is not None],
+                  "qd0": [a for a in JUNK_ARRAY if a is not None] + [[0, 1e5, 0]],
                   "qd_des": [a for a in JUNK_ARRAY if a is not None],
                   "qdd_des": [a for a in JUNK_ARRAY if a is not None],
                   "model": JUNK_TEXT, "controller": JUNK_TEXT, "internal_model": JUNK_TEXT,
@@ -316,8 +319,20 @@ FUNCTIONS = {
                   "substeps": JUNK_INT + [0], "integrator": JUNK_TEXT + ["euler"],
                   "progress": [1, 2.5, "bar", object()],
                   "foot_force": [1, "f", (1.0,), ([0.1], [[0.0, 0.0, np.nan]]), ([0.2, 0.1], np.zeros((2, 3)))]}),
-    "monte_carlo": (ql.monte_carlo, {"samples": 1, "seed": 1, "normal": False},
-                    {"samples": JUNK_INT + [0, 100_001], "seed": JUNK_INT + [2**64], "normal": JUNK_FLAG}),
+    "monte_carlo": (ql.monte_carlo, {"samples": 1, "seed": 1, "normal": False, "return_samples": False, "progress": None},
+                    {"samples": JUNK_INT + [0, 100_001], "seed": JUNK_INT + [2**64], "normal": JUNK_FLAG,
+                     "return_samples": JUNK_FLAG + ["no", 0], "progress": [1, 2.5, "bar", object()]}),
+    # Refused before the comparison starts, so a junk value costs nothing.
+    **{name: (call, {"leg": LEG},
+              {"leg": [1, "leg", ql.LegParams.paper_default(), object()], "kp": GIVEN_ARRAY + [[30, -1, 10]],
+               "kd": GIVEN_ARRAY + [[1, 1, -1]], "computed_torque_kp": GIVEN_ARRAY + [[0, 1, 1]],
+               "computed_torque_kd": GIVEN_ARRAY + [[1, np.inf, 1]]})
+       for name, call in [("compare_controllers", ql.compare_controllers), ("controller_costs", ql.controller_costs)]},
+    "force_polytope": (ql.force_polytope, {"leg": LEG, "q": [0.0, 0.0, 1.5], "torque_limit": [3.0, 9.0, 4.0]},
+                       {"leg": [None, 1, "leg", object()], "q": JUNK_ARRAY,
+                        "torque_limit": [a for a in JUNK_ARRAY if a is not None] + [[1e308, 1, 1], [1, 1, -1]]}),
+    "Reference.at": (lambda **kw: ql.Reference.step(Z).at(**kw), {"t": 0.0},
+                     {"t": [None, "abc", 1j, np.nan, np.inf, [0.0, np.nan], np.zeros((2, 2)), object()]}),
     "paper_study_runs": (ql.paper_study_runs, {"measure": False}, {"measure": JUNK_FLAG}),
     "Leg": (ql.Leg, {"params": ql.LegParams.paper_default()}, {"params": [None, 1, "p", LEG, {}, object()]}),
     **{f"LegParams{how}": (call, {}, {**{f: JUNK_FIELD for f in SCALAR_FIELDS}, **{f: JUNK_VECTOR_FIELD for f in VECTOR_FIELDS}})

@@ -24,7 +24,10 @@ def test_the_study_has_every_part(study):
     assert [s["model"] for s in result["swing"]] == ["full", "simplified"]
     assert len(result["stance"]) == 5 and len(result["envelope"]) > 100
     assert markdown.startswith("# Force control at the foot")
-    json.dumps(result)  # plain Python values
+    assert isinstance(result, ql.ForceStudy) and isinstance(result.stance[0], ql.StanceResult)
+    assert result["swing"][1]["model"] == result.swing[1].model == "simplified"
+    json.dumps(result.to_dict())  # plain Python values
+    assert ql.ForceStudy.from_dict(result.to_dict()) == result
     # A leg of one's own: heavier links, larger errors of the simplified model.
     heavy = ql.Leg(ql.LegParams(m2=1.8, m3=1.0))
     heavy_result, _ = ql.force_study(heavy)
@@ -86,7 +89,7 @@ def test_the_cli_writes_the_same_study(study, tmp_path):
     result, markdown = study
     subprocess.run(["cargo", "run", "--quiet", "-p", "leg-sim", "--", "force", "--out", str(tmp_path)],
                    cwd=ROOT, check=True, capture_output=True)
-    assert json.loads((tmp_path / "force.json").read_text()) == json.loads(json.dumps(result))
+    assert json.loads((tmp_path / "force.json").read_text()) == json.loads(json.dumps(result.to_dict()))
     assert (tmp_path / "force.md").read_text() == markdown
 
 

@@ -171,12 +171,18 @@ def test_bad_arguments_name_themselves():
         with pytest.raises(ql.ArgumentError, match=r"^q: the foot Jacobian is singular") as e:
             ql.force_polytope(leg, singular, limit)
         assert e.value.argument == "q"
-    for joint, bad in [(0, math.inf), (1, 0.0), (2, -1.0), (1, math.nan)]:
+    for joint, bad in [(0, math.inf), (1, 0.0), (2, -1.0), (1, math.nan), (0, 1e308), (2, 1.000001e8)]:
         lim = limit.copy()
         lim[joint] = bad
-        with pytest.raises(ql.ArgumentError, match=rf"^torque_limit\[{joint}\] must be positive and finite") as e:
+        with pytest.raises(ql.ArgumentError, match=rf"^torque_limit\[{joint}\] must be positive and at most 1e8") as e:
             ql.force_polytope(leg, q, lim)
         assert e.value.argument == "torque_limit"
+        # A huge limit is written as Python would, not as 309 digits.
+        assert len(str(e.value)) < 120, str(e.value)
+    # The largest box still has finite vertices, each holding a corner's torques at rest.
+    big = ql.force_polytope(leg, q, [1e8] * 3)
+    assert np.isfinite(big.vertices).all()
+    np.testing.assert_allclose(np.abs(leg.static_torque(q, big.vertices)).max(axis=1), 1e8, rtol=1e-6)
     with pytest.raises(ql.ArgumentError, match="^torque_limit") as e:
         ql.force_polytope(leg, q, np.ones((2, 3)))
     with pytest.raises(ql.ArgumentError, match="^q") as e:
@@ -199,3 +205,16 @@ def test_bad_arguments_name_themselves():
             assert e.value.argument == name
     with pytest.raises(ql.ArgumentError, match="^f_ext has 3 rows but q has 2"):
         leg.static_torque(np.zeros((2, 3)), np.zeros((3, 3)))
+
+
+def test_the_torque_limits_default_to_the_legs_own():
+    """Without ``torque_limit`` the polytope is the leg's own box (LegParams.torque_limit);
+    the paper's leg has none (+∞), which is refused naming the argument not given."""
+    q = [0.0, 0.3, 1.5]
+    limited = ql.Leg(ql.LegParams(torque_limit=[3.0, 9.0, 4.0]))
+    own = ql.force_polytope(limited, q)
+    np.testing.assert_array_equal(own.torque_limit, [3.0, 9.0, 4.0])
+    np.testing.assert_array_equal(own.vertices, ql.force_polytope(limited, q, [3.0, 9.0, 4.0]).vertices)
+    with pytest.raises(ql.ArgumentError, match=r"^torque_limit not given, and the leg's own") as e:
+        ql.force_polytope(ql.Leg(ql.LegParams.paper_default()), q)
+    assert e.value.argument == "torque_limit"

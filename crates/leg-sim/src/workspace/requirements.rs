@@ -68,6 +68,49 @@ impl Table1Report {
     }
 }
 
+/// The largest factor [`check`] may scale a Table 1 load by: 10⁶ makes a load of tonnes,
+/// beyond any leg, and keeps the sizing torques finite (10³⁰⁸ overflows them to ∞).
+pub const MAX_LOAD_SCALE: f64 = 1e6;
+
+/// A `load_scale` component that is not a factor from 0 to [`MAX_LOAD_SCALE`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadScaleError {
+    /// The component: 0 (x), 1 (y) or 2 (z).
+    pub axis: usize,
+    /// The offending value.
+    pub value: f64,
+}
+
+impl std::fmt::Display for LoadScaleError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "load_scale[{}] must be a factor from 0 to {MAX_LOAD_SCALE:e}, got {:e}",
+            self.axis, self.value
+        )
+    }
+}
+
+impl std::error::Error for LoadScaleError {}
+
+/// Whether `scale` is a valid `load_scale` of [`check`]: each component from 0 to
+/// [`MAX_LOAD_SCALE`].
+///
+/// # Errors
+/// [`LoadScaleError`] naming the first component out of range (or NaN).
+pub fn check_load_scale(scale: [f64; 3]) -> Result<(), LoadScaleError> {
+    match scale
+        .iter()
+        .position(|s| !(0.0..=MAX_LOAD_SCALE).contains(s))
+    {
+        Some(axis) => Err(LoadScaleError {
+            axis,
+            value: scale[axis],
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The Table 1 loads on the foot (N, in H: the ground's force on it) for the gravity
 /// magnitude `g`, scaled by `scale` per component: [`LOAD_MASSES`] times `g` along x, y and
 /// up, each horizontal one either way (x and y signs `++`, `+−`, `−+`, `−−`).
@@ -78,7 +121,7 @@ pub fn foot_loads(g: f64, scale: [f64; 3]) -> [Vector3<f64>; 4] {
 }
 
 /// Checks Table 1's requirements on `quad`'s leg (FR; the four are identical), with loads
-/// scaled per component by `load_scale` (1 for Table 1's own).
+/// scaled per component by `load_scale` (1 for Table 1's own; see [`check_load_scale`]).
 pub fn check(quad: &Quadruped<f64>, load_scale: [f64; 3]) -> Table1Report {
     let leg = LegId::FR;
     let pose = nominal_pose(quad);

@@ -24,14 +24,14 @@ from ._pyquadleg import __version__
 from ._pyquadleg import (ControlOutput, Controller, ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, Reference, StaticWorkspace,
                          Workspace, force_polytope, to_mjcf, to_urdf)
 from .simulation import SimulationResult, simulate
-from .study import (ControllerComparison, ControllerResult, MonteCarlo, MonteCarloStep, PaperStudy, Spread, StepRun,
-                    StudyStep, compare_controllers, controller_costs, force_study, forward_dynamics_timing,
+from .study import (ControllerComparison, ControllerResult, EnvelopePoint, ForceSettings, ForceStudy, MonteCarlo, MonteCarloStep, PaperStudy, Spread, StepRun,
+                    StanceResult, StudyStep, SwingResult, compare_controllers, controller_costs, force_study, forward_dynamics_timing,
                     monte_carlo, monte_carlo_arrays, paper_study, paper_study_runs)
 from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table1_requirements
 
 __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput", "Controller", "ControllerComparison",
-           "ControllerResult", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "MonteCarlo", "MonteCarloStep",
-           "PaperStudy", "Quadruped", "Spread", "StudyStep",
+           "ControllerResult", "EnvelopePoint", "ForceDistribution", "ForceSettings", "ForceStudy", "ForcePolytope", "Leg", "LegParams", "MonteCarlo", "MonteCarloStep",
+           "PaperStudy", "Quadruped", "Spread", "StanceResult", "StudyStep", "SwingResult",
            "QuadrupedParams", "Reference", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
            "Workspace", "compare_controllers", "controller_costs", "force_polytope", "force_study", "forward_dynamics_timing",
            "monte_carlo", "monte_carlo_arrays", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",

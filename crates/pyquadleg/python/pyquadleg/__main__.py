@@ -50,7 +50,7 @@ def main(argv: "list[str] | None" = None) -> int:
         paths += plotting.write_quadruped_figures(args.out)
         print("force control at the foot: stance, swing and the validity envelope ...", file=sys.stderr)
         force, force_md = force_study()
-        (args.out / "force.json").write_text(json.dumps(force, indent=2) + "\n")
+        (args.out / "force.json").write_text(json.dumps(force.to_dict(), indent=2) + "\n")
         (args.out / "force.md").write_text(force_md)
         figure = plotting.plot_force_study(force)
         figure.savefig(args.out / "force_control.png", dpi=110)

@@ -10,6 +10,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._errors import ArgumentError
 from ._pyquadleg import Leg, Reference, simulate_raw
 
 _Array = npt.NDArray[np.float64]
@@ -29,9 +30,33 @@ class SimulationResult:
     contact_force: Optional[_Array] = None
 
     def to_dict(self) -> Dict[str, Any]:
-        """The fields by name (``contact_force`` only with a ground); ``SimulationResult(**d)``
+        """The fields by name (``contact_force`` only with a ground); :meth:`from_dict`
         gives the result back."""
         return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SimulationResult":
+        """From :meth:`to_dict`'s dict (arrays or nested lists, as from JSON): each field
+        as a float64 array of its shape, (M,) for ``t`` and (M, 3) for the others."""
+        names = [f.name for f in fields(cls)]
+        unknown = sorted(set(d) - set(names))
+        if unknown:
+            raise ArgumentError(unknown[0], f"{unknown[0]} is not a field of SimulationResult ({', '.join(names)})")
+        out: Dict[str, Any] = {}
+        for name in names:
+            if name not in d or (name == "contact_force" and d[name] is None):
+                if name != "contact_force":
+                    raise ArgumentError(name, f"{name} is missing")
+                continue
+            value = np.asarray(d[name], dtype=np.float64)
+            shape = "(M,)" if name == "t" else "(M, 3)"
+            if value.ndim != (1 if name == "t" else 2) or (name != "t" and value.shape[1] != 3):
+                raise ArgumentError(name, f"{name} must have shape {shape}, got {value.shape}")
+            out[name] = value
+        rows = {name: len(v) for name, v in out.items()}
+        if len(set(rows.values())) > 1:
+            raise ArgumentError("t", f"t and the other fields must have as many rows, got {rows}")
+        return cls(**out)
 
     def to_dataframe(self) -> Any:
         """A pandas DataFrame, one row per tick: ``t``, then ``q1`` … ``q3``, ``qd1`` …,
@@ -124,7 +149,8 @@ def simulate(
     control period, or "dormand_prince" (adaptive, relative and absolute tolerances 1e-10 and
     1e-12: the reference the fixed-step ones are judged against). ``progress``: True for a
     bar on stderr, or a callable ``progress(done, total)`` (ticks), called about every
-    20 ms and at the end.
+    20 ms and once at the end with the tick the run reached: a run that stops early (one
+    that diverges) ends its report there, short of ``total``.
 
     ``foot_force``: a schedule of forces on the foot, ``(times, forces)`` with times (K,)
     in s, strictly increasing, and forces (K, 3) in N in H, each acting from its time until
@@ -142,9 +168,16 @@ def simulate(
     :class:`~pyquadleg.ArgumentTypeError` (a TypeError) whose message begins with the
     argument's name. Ctrl-C stops the run at the next tick (``KeyboardInterrupt``); its
     length is bounded by leg-sim's limit on ticks."""
-    report = _progress_bar if progress is True else (progress or None)
-    run = simulate_raw(
-        leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
-        controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
-        ground=ground, integrator=integrator, progress=report, foot_force=foot_force)
+    report = _progress_bar if progress is True else (None if progress is False else progress)
+    try:
+        run = simulate_raw(
+            leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
+            controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
+            ground=ground, integrator=integrator, progress=report, foot_force=foot_force)
+    except BaseException:
+        # The bar is abandoned where the run got to, its line ended.
+        if progress is True:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+        raise
     return SimulationResult(**run)

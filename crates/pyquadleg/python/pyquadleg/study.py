@@ -6,7 +6,7 @@ and ``to_dict()`` gives that document as plain dicts and tuples."""
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -214,11 +214,13 @@ class ControllerResult(_Record):
 @dataclass(frozen=True)
 class ControllerComparison(_Record):
     """Every controller with each internal model on the paper's manoeuvres and a gait path
-    (``controllers.json``): the plant's model, the computed-torque gains (1/s², 1/s) and the
-    results (:class:`ControllerResult`)."""
+    (``controllers.json``): the plant's model, the computed-torque gains (1/s², 1/s), the
+    gains of PD, PD + gravity and feed-forward (N m/rad, N m s/rad) and the results
+    (:class:`ControllerResult`)."""
 
     plant: str
     computed_torque_gains: Dict[str, Any]
+    pd_gains: Dict[str, Any]
     results: Tuple[ControllerResult, ...]
 
     @classmethod
@@ -258,7 +260,8 @@ def forward_dynamics_timing() -> Dict[str, float]:
 
 
 def monte_carlo(samples: int, seed: int, *, normal: bool = False,
-                return_samples: bool = False) -> Any:
+                return_samples: bool = False,
+                progress: Union[bool, Callable[[int, int], Any], None] = None) -> Any:
     """leg-sim's ``montecarlo``: the paper's study on ``samples`` legs drawn within Table 1's
     ± 10 % (uniform, or normal with ± 10 % as its 95 % range), as a :class:`MonteCarlo`
     (``montecarlo.json``): per step and metric, the mean and 5th/95th percentiles per joint.
@@ -269,13 +272,17 @@ def monte_carlo(samples: int, seed: int, *, normal: bool = False,
     of :class:`StudyStep`), in sample order; :func:`monte_carlo_arrays` turns the last two
     into numpy arrays.
 
-    ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1. A
-    bad argument raises :class:`~pyquadleg.ArgumentError` or
-    :class:`~pyquadleg.ArgumentTypeError` naming it. Ctrl-C stops it
-    (``KeyboardInterrupt``)."""
+    ``progress``: True for leg-sim's bar on stderr, or a callable ``progress(done, total)``
+    (samples), called about every 20 ms and once at the end.
+
+    ``seed`` is any integer from 0 to 2**64 - 1, as for the CLI; ``samples`` at least 1;
+    ``normal`` and ``return_samples`` True or False. A bad argument raises
+    :class:`~pyquadleg.ArgumentError` or :class:`~pyquadleg.ArgumentTypeError` naming it.
+    Ctrl-C stops it (``KeyboardInterrupt``), the samples running at their next tick."""
+    # The flag is converted (and a non-bool refused) by the native call, not by truthiness.
+    run = monte_carlo_raw(samples, seed, normal=normal, return_samples=return_samples, progress=progress)
     if not return_samples:
-        return MonteCarlo.from_dict(monte_carlo_raw(samples, seed, normal=normal))
-    run = monte_carlo_raw(samples, seed, normal=normal, with_samples=True)
+        return MonteCarlo.from_dict(run)
     metrics = [tuple(StudyStep(**step) for step in sample) for sample in run["samples"]]
     return MonteCarlo.from_dict(run["summary"]), run["legs"], metrics
 
@@ -295,28 +302,126 @@ def monte_carlo_arrays(legs: List[Any], metrics: List[Tuple[StudyStep, ...]]) ->
     return out
 
 
-def compare_controllers(leg: Optional[Leg] = None) -> ControllerComparison:
+def compare_controllers(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
+                        kd: Optional[npt.ArrayLike] = None,
+                        computed_torque_kp: Optional[npt.ArrayLike] = None,
+                        computed_torque_kd: Optional[npt.ArrayLike] = None) -> ControllerComparison:
     """leg-sim's ``controllers``: every controller with each internal model on the full plant
     of ``leg`` (the paper's by default), on the manoeuvres and a gait path, as a
     :class:`ControllerComparison` (``controllers.json``: RMS and peak tracking error in
-    degrees). The measured cost per tick is apart, in :func:`controller_costs`."""
-    return ControllerComparison.from_dict(controllers_raw(leg)["comparison"])
+    degrees). The measured cost per tick is apart, in :func:`controller_costs`.
+
+    ``kp``, ``kd``: the gains of PD, PD + gravity and feed-forward (N m/rad, N m s/rad; the
+    paper's where not given); ``computed_torque_kp``, ``computed_torque_kd``: computed
+    torque's (1/s², 1/s; leg-sim's comparison default where not given). Ctrl-C stops it
+    at the next tick (``KeyboardInterrupt``)."""
+    run = controllers_raw(leg, kp=kp, kd=kd, computed_torque_kp=computed_torque_kp,
+                          computed_torque_kd=computed_torque_kd)
+    return ControllerComparison.from_dict(run["comparison"])
 
 
-def controller_costs(leg: Optional[Leg] = None) -> Tuple[ControllerComparison, Dict[str, Any], str]:
-    """The comparison on ``leg`` (the paper's by default), each controller's measured cost
-    per tick on this machine (``controllers_timing.json``) and the ``controllers.md`` table
-    with both."""
-    run = controllers_raw(leg)
+def controller_costs(leg: Optional[Leg] = None, *, kp: Optional[npt.ArrayLike] = None,
+                     kd: Optional[npt.ArrayLike] = None,
+                     computed_torque_kp: Optional[npt.ArrayLike] = None,
+                     computed_torque_kd: Optional[npt.ArrayLike] = None,
+                     ) -> Tuple[ControllerComparison, Dict[str, Any], str]:
+    """The comparison on ``leg`` (the paper's by default) under the gains of
+    :func:`compare_controllers`, each controller's measured cost per tick on this machine
+    (``controllers_timing.json``) and the ``controllers.md`` table with both. Ctrl-C stops
+    it (``KeyboardInterrupt``)."""
+    run = controllers_raw(leg, kp=kp, kd=kd, computed_torque_kp=computed_torque_kp,
+                          computed_torque_kd=computed_torque_kd)
     return ControllerComparison.from_dict(run["comparison"]), run["timing"], run["markdown"]
 
 
-def force_study(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], str]:
+@dataclass(frozen=True)
+class ForceSettings(_Record):
+    """What the force study runs with: the foot's stiffness (N/m) and damping (N s/m),
+    diagonal in H; the stance pose ``stance_q`` (rad); the envelope's force tolerance (a
+    share of 4.5 g N) and position tolerance (m); its largest joint speed (rad/s), the
+    number of speeds sampled up to it, and its grid step (m)."""
+
+    stiffness: Tuple[float, float, float]
+    damping: Tuple[float, float, float]
+    stance_q: Tuple[float, float, float]
+    force_tolerance: float
+    position_tolerance: float
+    max_speed: float
+    speeds: int
+    grid_step: float
+
+
+@dataclass(frozen=True)
+class StanceResult(_Record):
+    """One Table 1 load in stance: the ground force asked for (``demand_n``), the one that
+    holds the leg at rest with each internal model (``full_n``, ``simplified_n``; N in H),
+    their errors (% of the demand) and the predicted simplified error ``J⁻ᵀ G`` (N)."""
+
+    load: str
+    demand_n: Tuple[float, float, float]
+    full_n: Tuple[float, float, float]
+    simplified_n: Tuple[float, float, float]
+    full_error_pct: float
+    simplified_error_pct: float
+    predicted_error_n: Tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class SwingResult(_Record):
+    """The 0.10 m swing under one internal model: the foot's RMS and peak distance from its
+    reference (mm)."""
+
+    model: str
+    rms_error_mm: float
+    peak_error_mm: float
+
+
+@dataclass(frozen=True)
+class EnvelopePoint(_Record):
+    """One foot position ``(x, z)`` (m, z down) of the sagittal plane: the simplified
+    model's force (% of 4.5 g N) and position (mm) errors at rest, and the largest joint
+    speed (rad/s) within both tolerances for the simplified model and for one that drops
+    only C (None where not even at rest)."""
+
+    x: float
+    z: float
+    force_error_at_rest_pct: float
+    position_error_at_rest_mm: float
+    max_speed_rad_s: Optional[float]
+    max_speed_without_coriolis_rad_s: Optional[float]
+
+
+@dataclass(frozen=True)
+class ForceStudy(_Record):
+    """The force-control study (``force.json``): its :class:`ForceSettings`, Table 1's
+    loads in stance (:class:`StanceResult`), the swing per model (:class:`SwingResult`) and
+    the validity envelope (:class:`EnvelopePoint`, row by row)."""
+
+    settings: ForceSettings
+    stance: Tuple[StanceResult, ...]
+    swing: Tuple[SwingResult, ...]
+    envelope: Tuple[EnvelopePoint, ...]
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "ForceStudy":
+        """From the JSON document's dict."""
+        return cls(settings=ForceSettings(**d["settings"]),
+                   stance=tuple(StanceResult(**s) for s in d["stance"]),
+                   swing=tuple(SwingResult(**s) for s in d["swing"]),
+                   envelope=tuple(EnvelopePoint(**p) for p in d["envelope"]))
+
+    def to_dataframe(self) -> Any:
+        """A pandas DataFrame of the envelope, one row per foot position. Needs pandas."""
+        return _frame([p.to_dict() for p in self.envelope])
+
+
+def force_study(leg: Optional[Leg] = None) -> Tuple[ForceStudy, str]:
     """leg-sim's ``force`` on ``leg`` (the paper's by default; docs/model.md §23): a
     Cartesian impedance controller with the full and the simplified internal model. Returns
-    the ``force.json`` dict and the ``force.md`` summary.
+    the study as a :class:`ForceStudy` (``force.json``; ``to_dict()`` gives the document)
+    and the ``force.md`` summary.
 
-    The dict has ``settings``; ``stance``, per Table 1 load, the ground force asked for
+    The study has ``settings``; ``stance``, per Table 1 load, the ground force asked for
     (``demand_n``), the one holding the leg at rest with each model (``full_n``,
     ``simplified_n``, N in H) and the SPEC's prediction of the simplified error
     (``predicted_error_n``, ``J⁻ᵀ G``); ``swing``, per model, the foot's RMS and peak error
@@ -325,4 +430,4 @@ def force_study(leg: Optional[Leg] = None) -> Tuple[Dict[str, Any], str]:
     the largest joint speed (rad/s) within 5 % and 1 mm, for the simplified model and for a
     model that drops only C (None where not even at rest)."""
     run = force_study_raw(leg)
-    return run["study"], run["markdown"]
+    return ForceStudy.from_dict(run["study"]), run["markdown"]
