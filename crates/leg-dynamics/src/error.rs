@@ -400,9 +400,10 @@ impl fmt::Display for LegError {
                 f,
                 "the foot Jacobian is singular here: det J = {determinant} m^3, not beyond {limit} m^3 in magnitude (foot {reach} m from the yaw axis, sin q3 = {knee_sine}), so the joint torques do not determine a foot force"
             ),
+            // `{value:?}`: the shortest form of a huge limit (1e308, not 309 digits).
             Self::InvalidTorqueBox { joint, value } => write!(
                 f,
-                "torque_limit[{joint}] must be positive and at most {:e} N m for a force polytope, got {value:e}",
+                "torque_limit[{joint}] must be positive and at most {:e} N m for a force polytope, got {value:?}",
                 crate::bounds::MAX_TORQUE_BOX
             ),
             Self::InvalidFrictionCoefficient { value } => write!(

@@ -284,7 +284,7 @@ fn polytope_limits_must_be_positive_and_finite() {
     let p = leg.force_polytope(&q, &limit).unwrap();
     for v in p.vertices() {
         assert!(v.iter().all(|x| x.is_finite()), "{v}");
-        let u = leg.static_torque(&q, &v);
+        let u = leg.static_torque(&q, v);
         assert!((u.amax() - max).abs() <= 1e-6 * max, "{u} against {max}");
     }
     // The leg's own default limit is +∞: no polytope.

@@ -268,9 +268,10 @@ pub struct OutOfEnvelope {
 impl core::fmt::Display for OutOfEnvelope {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         let unit = if self.what == "q" { "rad" } else { "rad/s" };
+        // `{:?}`: a float's shortest form (1e308, not 309 digits).
         write!(
             f,
-            "{}[{}] must be finite and within ±{MAX_STATE:e} {unit}, got {:e}",
+            "{}[{}] must be finite and within ±{MAX_STATE:e} {unit}, got {:?}",
             self.what, self.joint, self.value
         )
     }

@@ -336,7 +336,7 @@ pub fn simulate_raw<'py>(
             None => Ok(()),
         };
         // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
-        let run = crate::interrupt::run_interruptibly_reporting(py, report, |cancel| {
+        crate::interrupt::run_interruptibly_reporting(py, report, |cancel| {
             leg_sim::simulate_until(
                 &plant,
                 &law,
@@ -349,8 +349,7 @@ pub fn simulate_raw<'py>(
                 config,
                 cancel,
             )
-        })?;
-        run
+        })?
     };
     // The last report is where the run got to: a run that diverged is abandoned there, not
     // shown finished.

@@ -83,9 +83,10 @@ pub struct LoadScaleError {
 
 impl std::fmt::Display for LoadScaleError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // `{:?}`: a float's shortest form (1e308, not 309 digits).
         write!(
             f,
-            "load_scale[{}] must be a factor from 0 to {MAX_LOAD_SCALE:e}, got {:e}",
+            "load_scale[{}] must be a factor from 0 to {MAX_LOAD_SCALE:e}, got {:?}",
             self.axis, self.value
         )
     }

@@ -52,7 +52,7 @@ def main(argv: "list[str] | None" = None) -> int:
         force, force_md = force_study()
         (args.out / "force.json").write_text(json.dumps(force.to_dict(), indent=2) + "\n")
         (args.out / "force.md").write_text(force_md)
-        figure = plotting.plot_force_study(force)
+        figure = plotting.plot_force_study(force.to_dict())
         figure.savefig(args.out / "force_control.png", dpi=110)
         paths.append(args.out / "force_control.png")
         report = table1_requirements(QuadrupedParams.preset())
