@@ -221,8 +221,9 @@ pub enum LegError {
         /// `s3 = sin q3`, zero for a stretched or folded knee.
         knee_sine: f64,
     },
-    /// A torque limit (N m) given for a force polytope is not positive and finite: the
-    /// polytope of an unbounded torque box is not a parallelepiped (`docs/model.md` §5a).
+    /// A torque limit (N m) given for a force polytope is not positive and at most
+    /// [`MAX_TORQUE_BOX`](crate::bounds::MAX_TORQUE_BOX): the polytope of an unbounded torque
+    /// box is not a parallelepiped (`docs/model.md` §5a).
     InvalidTorqueBox {
         /// Joint index, 0 to 2.
         joint: usize,
@@ -399,9 +400,11 @@ impl fmt::Display for LegError {
                 f,
                 "the foot Jacobian is singular here: det J = {determinant} m^3, not beyond {limit} m^3 in magnitude (foot {reach} m from the yaw axis, sin q3 = {knee_sine}), so the joint torques do not determine a foot force"
             ),
+            // `{value:?}`: the shortest form of a huge limit (1e308, not 309 digits).
             Self::InvalidTorqueBox { joint, value } => write!(
                 f,
-                "torque_limit[{joint}] must be positive and finite for a force polytope, got {value}"
+                "torque_limit[{joint}] must be positive and at most {:e} N m for a force polytope, got {value:?}",
+                crate::bounds::MAX_TORQUE_BOX
             ),
             Self::InvalidFrictionCoefficient { value } => write!(
                 f,

@@ -68,6 +68,50 @@ impl Table1Report {
     }
 }
 
+/// The largest factor [`check`] may scale a Table 1 load by: 10⁶ makes a load of tonnes,
+/// beyond any leg, and keeps the sizing torques finite (10³⁰⁸ overflows them to ∞).
+pub const MAX_LOAD_SCALE: f64 = 1e6;
+
+/// A `load_scale` component that is not a factor from 0 to [`MAX_LOAD_SCALE`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadScaleError {
+    /// The component: 0 (x), 1 (y) or 2 (z).
+    pub axis: usize,
+    /// The offending value.
+    pub value: f64,
+}
+
+impl std::fmt::Display for LoadScaleError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // `{:?}`: a float's shortest form (1e308, not 309 digits).
+        write!(
+            f,
+            "load_scale[{}] must be a factor from 0 to {MAX_LOAD_SCALE:e}, got {:?}",
+            self.axis, self.value
+        )
+    }
+}
+
+impl std::error::Error for LoadScaleError {}
+
+/// Whether `scale` is a valid `load_scale` of [`check`]: each component from 0 to
+/// [`MAX_LOAD_SCALE`].
+///
+/// # Errors
+/// [`LoadScaleError`] naming the first component out of range (or NaN).
+pub fn check_load_scale(scale: [f64; 3]) -> Result<(), LoadScaleError> {
+    match scale
+        .iter()
+        .position(|s| !(0.0..=MAX_LOAD_SCALE).contains(s))
+    {
+        Some(axis) => Err(LoadScaleError {
+            axis,
+            value: scale[axis],
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The Table 1 loads on the foot (N, in H: the ground's force on it) for the gravity
 /// magnitude `g`, scaled by `scale` per component: [`LOAD_MASSES`] times `g` along x, y and
 /// up, each horizontal one either way (x and y signs `++`, `+−`, `−+`, `−−`).
@@ -78,7 +122,7 @@ pub fn foot_loads(g: f64, scale: [f64; 3]) -> [Vector3<f64>; 4] {
 }
 
 /// Checks Table 1's requirements on `quad`'s leg (FR; the four are identical), with loads
-/// scaled per component by `load_scale` (1 for Table 1's own).
+/// scaled per component by `load_scale` (1 for Table 1's own; see [`check_load_scale`]).
 pub fn check(quad: &Quadruped<f64>, load_scale: [f64; 3]) -> Table1Report {
     let leg = LegId::FR;
     let pose = nominal_pose(quad);
@@ -302,15 +346,38 @@ pub fn monte_carlo(
     seed: u64,
     progress: &ProgressBar,
 ) -> Result<RequirementsMonteCarlo, LegError> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let run = monte_carlo_until(params, samples, seed, progress, &never)?;
+    Ok(run.unwrap_or_else(|| unreachable!("never cancelled")))
+}
+
+/// [`monte_carlo`], giving `Ok(None)` if `cancel` is set (by another thread) before the
+/// last design: the designs not yet started are skipped.
+///
+/// # Errors
+/// As [`monte_carlo`].
+pub fn monte_carlo_until(
+    params: &QuadrupedParams<f64>,
+    samples: usize,
+    seed: u64,
+    progress: &ProgressBar,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Option<RequirementsMonteCarlo>, LegError> {
     progress.set_length(samples as u64);
     let reports = (0..samples as u64)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
+            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(None);
+            }
             let (quad, scale) = design(params, seed, index)?;
-            Ok(check(&quad, scale))
+            Ok(Some(check(&quad, scale)))
         })
         .collect::<Result<Vec<_>, LegError>>()?;
+    let Some(reports) = reports.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok(None);
+    };
     let n = reports.len().max(1) as f64;
     let pass_share = reports.iter().filter(|r| r.pass()).count() as f64 / n;
     let names: Vec<&'static str> = reports
@@ -333,11 +400,11 @@ pub fn monte_carlo(
             .copied()
             .unwrap_or(f64::NAN)
     });
-    Ok(RequirementsMonteCarlo {
+    Ok(Some(RequirementsMonteCarlo {
         samples: reports.len(),
         seed,
         pass_share,
         per_requirement,
         sizing_p95,
-    })
+    }))
 }
