@@ -163,7 +163,8 @@ pub struct QuadrupedParams<T> {
     pub mu: T,
     /// Least normal force of a stance foot (N).
     pub normal_min: T,
-    /// Largest normal force of a stance foot (N); `inf` for none.
+    /// Largest normal force of a stance foot (N), finite: a foot's [`crate::FrictionCone`]
+    /// bounds it, and the force distribution needs the bound.
     pub normal_max: T,
     /// Joint angles of the nominal stance, every leg (rad).
     pub nominal_stance: Vector3<T>,
@@ -278,12 +279,14 @@ impl<T: Real> QuadrupedParams<T> {
                 inf,
             );
         }
-        if !(self.normal_max > self.normal_min) {
+        // Finite: the friction cone of every stance foot ([`crate::FrictionCone::new`])
+        // refuses an unbounded normal force, so a quadruped must not accept one.
+        if !(self.normal_max > self.normal_min && self.normal_max.is_finite()) {
             return invalid(
                 "normal_max",
                 None,
                 self.normal_max,
-                "greater than normal_min (inf: no limit)",
+                "greater than normal_min and finite",
                 self.normal_min.as_f64(),
                 inf,
             );

@@ -4,7 +4,9 @@
 //! own Euler angles, not from the code's formulas.
 
 use leg_dynamics::nalgebra::{Rotation3, Vector3};
-use leg_dynamics::{BodyPose, KneeBend, LegError, LegId, Quadruped, QuadrupedParams, Real};
+use leg_dynamics::{
+    BodyPose, FrictionCone, KneeBend, LegError, LegId, Quadruped, QuadrupedParams, Real,
+};
 use proptest::prelude::*;
 
 fn v<T: Real>(x: f64, y: f64, z: f64) -> Vector3<T> {
@@ -448,9 +450,17 @@ fn each_bound_holds_at_its_edge_and_errors_carry_the_allowed_range() {
     let mut p = base;
     p.mu = 0.0;
     p.normal_min = 0.0;
-    p.normal_max = f64::INFINITY;
+    p.normal_max = f64::MAX;
     p.joint_speed_limit = Vector3::repeat(f64::INFINITY);
     assert_eq!(p.validate(), Ok(()));
+    // An unbounded normal force is refused here, as every foot's friction cone refuses it.
+    p.normal_max = f64::INFINITY;
+    assert!(FrictionCone::new(p.mu, p.normal_min, p.normal_max).is_err());
+    assert!(matches!(
+        p.validate(),
+        Err(LegError::InvalidQuadrupedParameter { name: "normal_max", index: None, value, .. })
+            if value == f64::INFINITY
+    ));
     // A field that must only be finite allows every finite value: its range is (−∞, ∞).
     let mut p = base;
     p.mounting_yaw[1] = f64::NAN;
