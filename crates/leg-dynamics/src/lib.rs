@@ -14,8 +14,10 @@
 //!
 //! The surface:
 //!
-//! - [`LegParams`] (lengths, masses, inertias, gravity, friction, limits; §4) and
-//!   [`bar_inertia`]; [`Leg::new`] validates them into a [`Leg`], or returns a [`LegError`].
+//! - [`LegParams`] (lengths, masses, inertias, gravity, friction, limits; §4), links as
+//!   uniform bars with their centres of mass and inertias ([`bar_inertia`],
+//!   [`LegParams::with_thigh_bar`], [`LegParams::with_shank_bar`]); [`Leg::new`] validates
+//!   them into a [`Leg`], or returns a [`LegError`].
 //! - [`Leg::at`]`(&q)` gives the [`Configuration`] at the joint angles `q` (rad), whose
 //!   methods are every quantity at `q`: foot position and Jacobian (§5), D (§6, also as a
 //!   [`MassMatrix`]), C (§7), G (§8), energy (§10), forward and inverse dynamics under a

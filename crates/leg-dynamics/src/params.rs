@@ -90,6 +90,7 @@ pub struct LegParams<T> {
 
 /// Principal moments `(Ixx, Iyy, Izz)` of a bar of mass `m`, length `l` along x and square
 /// cross-section `t × t`, about its centre (kg m²).
+#[must_use]
 pub fn bar_inertia<T: Real>(m: T, l: T, t: T) -> Vector3<T> {
     let twelfth = lit::<T>(1.0 / 12.0);
     let side = m * (l * l + t * t) * twelfth;
@@ -126,6 +127,36 @@ impl<T: Real> LegParams<T> {
             torque_limit: Vector3::repeat(lit(f64::INFINITY)),
             joint_lower: Vector3::repeat(-pi),
             joint_upper: Vector3::repeat(pi),
+        }
+    }
+
+    /// This leg with its thigh (link 2) a uniform bar of length `length` (m), mass `mass`
+    /// (kg) and square section `thickness × thickness` (m): `a2`, `m2`, and the values that
+    /// follow from them, `r2 = a2 / 2` and `inertia2 = bar_inertia(m2, a2, thickness)`.
+    /// Every other field is kept; nothing is validated ([`crate::Leg::new`] does).
+    #[must_use]
+    pub fn with_thigh_bar(self, length: T, mass: T, thickness: T) -> Self {
+        Self {
+            a2: length,
+            m2: mass,
+            r2: length * lit(0.5),
+            inertia2: bar_inertia(mass, length, thickness),
+            ..self
+        }
+    }
+
+    /// This leg with its shank (link 3) a uniform bar of length `length` (m), mass `mass`
+    /// (kg) and square section `thickness × thickness` (m): `a3`, `m3`, and the values that
+    /// follow from them, `r3 = a3 / 2` and `inertia3 = bar_inertia(m3, a3, thickness)`.
+    /// Every other field is kept; nothing is validated ([`crate::Leg::new`] does).
+    #[must_use]
+    pub fn with_shank_bar(self, length: T, mass: T, thickness: T) -> Self {
+        Self {
+            a3: length,
+            m3: mass,
+            r3: length * lit(0.5),
+            inertia3: bar_inertia(mass, length, thickness),
+            ..self
         }
     }
 

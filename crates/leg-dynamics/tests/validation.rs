@@ -253,3 +253,58 @@ fn unreachable_foot_positions() {
         .is_err()
     );
 }
+
+/// Second moments `(∫(y² + z²), ∫(x² + z²), ∫(x² + y²)) dm` of a uniform box of mass `m`,
+/// `l` along x and `t × t` across, about its centre, by the midpoint rule on `n³` cells.
+fn box_moments(m: f64, l: f64, t: f64, n: usize) -> Vector3<f64> {
+    let dm = m / (n * n * n) as f64;
+    let at = |i: usize, side: f64| ((i as f64 + 0.5) / n as f64 - 0.5) * side;
+    let mut sum = Vector3::zeros();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let (x, y, z) = (at(i, l), at(j, t), at(k, t));
+                sum += Vector3::new(y * y + z * z, x * x + z * z, x * x + y * y) * dm;
+            }
+        }
+    }
+    sum
+}
+
+#[test]
+fn a_bar_link_keeps_its_centre_of_mass_and_inertia_with_its_length() {
+    let paper = LegParams::<f64>::paper_default();
+    // The paper's links are such bars (Table 1): rebuilding them changes nothing.
+    assert_eq!(
+        paper
+            .with_thigh_bar(paper.a2, paper.m2, 0.02)
+            .with_shank_bar(paper.a3, paper.m3, 0.02),
+        paper
+    );
+    let (l, m, t) = (0.11, 0.65, 0.025);
+    for (p, (a, r, mass, inertia)) in [
+        {
+            let p = paper.with_shank_bar(l, m, t);
+            (p, (p.a3, p.r3, p.m3, p.inertia3))
+        },
+        {
+            let p = paper.with_thigh_bar(l, m, t);
+            (p, (p.a2, p.r2, p.m2, p.inertia2))
+        },
+    ] {
+        assert_eq!((a, mass), (l, m));
+        assert!((r - l / 2.0).abs() < 1e-15, "centre of mass {r}");
+        let expected = box_moments(m, l, t, 60);
+        assert!(
+            (inertia - expected).amax() < 1e-3 * expected.amax(),
+            "{inertia} against {expected}"
+        );
+        assert!(Leg::new(p).is_ok());
+    }
+    // Every other field is the leg's own.
+    let p = paper.with_shank_bar(l, m, t);
+    assert_eq!(
+        (p.a2, p.r2, p.inertia2, p.d1),
+        (paper.a2, paper.r2, paper.inertia2, paper.d1)
+    );
+}
