@@ -141,6 +141,11 @@ pub fn model<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
     text("model", obj)
 }
 
+/// `plant`: the simulated leg's model, "full" or "simplified".
+pub fn plant<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
+    text("plant", obj)
+}
+
 /// `controller`: a controller kind's name.
 pub fn controller<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
     text("controller", obj)

@@ -71,7 +71,7 @@ pub fn value_error(e: impl std::fmt::Display) -> PyErr {
 
 /// The field (as in `LegParams` and its keywords) a core error is about, or `None` for an
 /// error this binding does not know.
-fn leg_error_field(e: &LegError) -> Option<&'static str> {
+pub fn leg_error_field(e: &LegError) -> Option<&'static str> {
     Some(match *e {
         LegError::NonPositiveLength { name, .. }
         | LegError::NonPositiveMass { name, .. }

@@ -270,6 +270,49 @@ fn writable_out<'py>(
         .map_err(|e| argument_error("out", format_args!("cannot be written: {e}")))
 }
 
+/// `values` (`shape`'s product per row) as one result of shape `shape` (a float for `[]`),
+/// or a batch's of shape `(N, *shape)`; the buffer becomes the batch's array, without a copy.
+fn shaped_out<'py>(
+    py: Python<'py>,
+    values: Vec<f64>,
+    shape: &[usize],
+    batch: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    let per_row: usize = shape.iter().product();
+    if !batch && shape.is_empty() {
+        return values
+            .first()
+            .copied()
+            .unwrap_or(f64::NAN)
+            .into_bound_py_any(py);
+    }
+    let mut dims = Vec::with_capacity(shape.len() + 1);
+    if batch {
+        dims.push(values.len() / per_row.max(1));
+    }
+    dims.extend_from_slice(shape);
+    let array = numpy::ndarray::ArrayD::from_shape_vec(numpy::ndarray::IxDyn(&dims), values)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(numpy::PyArrayDyn::from_owned_array(py, array).into_any())
+}
+
+/// A limit per joint (`speed_limit`, `torque_limit`): shape (3,), each positive, `inf` for
+/// none.
+fn joint_limits(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
+    let limit = arrays::any_vector(name, obj)?;
+    match limit.iter().position(|v| !(*v > 0.0)) {
+        Some(j) => Err(crate::errors::argument_error_text(
+            name,
+            format!(
+                "{name}[{j}] must be positive (inf: no limit), got {}",
+                limit[j]
+            ),
+        )),
+        None => Ok(limit),
+    }
+}
+
 impl Leg {
     /// Forward or inverse dynamics over rows of `(q, qd, third[, f_ext])`: `call` per row,
     /// or, with `forward_lanes` and no foot force, the forward dynamics in lanes per
@@ -390,6 +433,211 @@ impl Leg {
             matrix_row(leg.coriolis_matrix(&r[0], &r[1]))
         })?;
         array_out(py, m, 9, batch)
+    }
+
+    /// Coriolis and centrifugal torque C(q, q̇) q̇ (N m) at joint velocities `qd` (rad/s):
+    /// (3,) or (N, 3).
+    fn coriolis_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q), ("qd", qd)], |leg, r| {
+            vector_row(leg.coriolis_torque(&r[0], &r[1]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// Bias torque C(q, q̇) q̇ + G(q) (N m): what the actuators supply, beyond D q̈, to move
+    /// the frictionless, unloaded leg: (3,) or (N, 3).
+    fn bias_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q), ("qd", qd)], |leg, r| {
+            vector_row(leg.bias_torque(&r[0], &r[1]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// Friction torque τ_f = −b q̇ − f_c tanh(q̇/ω_s) (N m) on the joints at velocities `qd`
+    /// (rad/s) (docs/model.md §9): (3,) or (N, 3).
+    fn friction_torque<'py>(
+        &self,
+        py: Python<'py>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("qd", qd)], |leg, r| {
+            vector_row(leg.friction_torque(&r[0]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// Joint torques Jᵀ F (N m) of the foot force `force` (N, in H): (3,) or (N, 3).
+    fn foot_force_torque<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        force: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q), ("force", force)], |leg, r| {
+            vector_row(leg.foot_force_torque(&r[0], &r[1]))
+        })?;
+        array_out(py, v, 3, batch)
+    }
+
+    /// The foot force F_e = J⁻ᵀ (G − u) (N, in H) that the joint torques `torque` (N m) hold
+    /// at rest, hip held: the inverse of `static_torque` (docs/model.md §5a); (3,) or (N, 3).
+    /// Where J is singular (the foot on the yaw axis, the knee stretched or folded) it raises
+    /// an ArgumentError naming `q` (and the row).
+    fn static_foot_force<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        torque: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q), ("torque", torque)], |leg, r| {
+            leg.static_foot_force(&r[0], &r[1])
+                .map_or([f64::NAN; 3], vector_row)
+        })?;
+        // The rows are finite, so a NaN marks a singular row: solve it again for the error.
+        if let Some(i) = v.chunks(3).position(|row| row.iter().any(|x| x.is_nan())) {
+            let (qa, ua) = (array("q", q)?, array("torque", torque)?);
+            let (qr, ur) = (Rows::shaped("q", &qa)?, Rows::shaped("torque", &ua)?);
+            let pick = |r: &Rows<'_>| r.get(if r.batch { i } else { 0 });
+            if let Err(e) = self.inner.static_foot_force(&pick(&qr), &pick(&ur)) {
+                let at = if batch {
+                    format!(" row {i}")
+                } else {
+                    String::new()
+                };
+                return Err(crate::errors::argument_error_text(
+                    "q",
+                    format!("q{at}: {e}"),
+                ));
+            }
+        }
+        array_out(py, v, 3, batch)
+    }
+
+    /// det J (m³) of the foot Jacobian, in closed form: a float, or an (N,) array.
+    fn jacobian_determinant<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
+            [leg.at(&r[0]).jacobian_determinant()]
+        })?;
+        shaped_out(py, v, &[], batch)
+    }
+
+    /// Centres of mass of links 1–3 in H (m), one row per link: (3, 3) or (N, 3, 3).
+    fn com_positions<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
+            let [a, b, c] = leg.at(&r[0]).com_positions();
+            let mut row = [0.0; 9];
+            for (k, p) in [a, b, c].iter().enumerate() {
+                row[3 * k..3 * k + 3].copy_from_slice(&vector_row(*p));
+            }
+            row
+        })?;
+        array_out(py, v, 9, batch)
+    }
+
+    /// Jacobians ∂p_i/∂q (m/rad) of the centres of mass of links 1–3, one per link:
+    /// (3, 3, 3) or (N, 3, 3, 3).
+    fn com_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
+            let mut row = [0.0; 27];
+            for (k, j) in leg.at(&r[0]).com_jacobians().iter().enumerate() {
+                row[9 * k..9 * k + 9].copy_from_slice(&matrix_row(*j));
+            }
+            row
+        })?;
+        shaped_out(py, v, &[3, 3, 3], batch)
+    }
+
+    /// The largest foot speed (m/s) reachable in every direction at `q` within the joint
+    /// speed limits `speed_limit` (rad/s, (3,), positive, inf for none) (docs/model.md §17);
+    /// zero at a singular configuration. A float, or an (N,) array.
+    fn velocity_capability<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        speed_limit: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let limit = joint_limits("speed_limit", speed_limit)?;
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
+            [leg.velocity_capability(&r[0], &limit)]
+        })?;
+        shaped_out(py, v, &[], batch)
+    }
+
+    /// The largest foot acceleration (m/s²) reachable from rest in every direction at `q`
+    /// within the torque limits `torque_limit` (N m, (3,), positive, inf for none), gravity
+    /// held (docs/model.md §17); zero at a singular configuration, negative where gravity
+    /// alone exceeds a joint's limit. A float, or an (N,) array.
+    fn acceleration_capability<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        torque_limit: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let limit = joint_limits("torque_limit", torque_limit)?;
+        let (v, batch) = self.rows(py, &[("q", q)], |leg, r| {
+            [leg.acceleration_capability(&r[0], &limit)]
+        })?;
+        shaped_out(py, v, &[], batch)
+    }
+
+    /// The force polytope at the joint angles `q` (rad, (3,)) of the torque limits
+    /// `torque_limit` (N m, (3,), each positive and finite); the same as
+    /// `force_polytope(leg, q, torque_limit)`.
+    fn force_polytope(
+        slf: &Bound<'_, Self>,
+        q: &Bound<'_, PyAny>,
+        torque_limit: &Bound<'_, PyAny>,
+    ) -> PyResult<crate::statics::ForcePolytope> {
+        crate::statics::force_polytope(slf.as_any(), q, torque_limit)
+    }
+
+    /// The same leg under the gravity `gravity` (m/s², in H, (3,)): a leg of a quadruped
+    /// under a tilted body. Only what depends on gravity is checked again.
+    fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let g = arrays::any_vector("gravity", gravity)?;
+        Ok(Self {
+            inner: self
+                .inner
+                .with_gravity(g)
+                .map_err(|e| params_error(&e, "gravity"))?,
+        })
+    }
+
+    /// Bounds of the dynamics over every configuration and velocity, which `Leg(params)`
+    /// checked: a dict of `lambda_min`, `lambda_max` (bounds of D's eigenvalues, kg m²),
+    /// `condition` (their ratio), `coriolis` (K_C, N m s²: |C q̇|_∞ ≤ K_C |q̇|²_∞) and
+    /// `gravity` (a bound of |G|_∞, N m).
+    fn dynamics_bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let b = self.inner.dynamics_bounds();
+        let out = pyo3::types::PyDict::new(py);
+        out.set_item("lambda_min", b.lambda_min)?;
+        out.set_item("lambda_max", b.lambda_max)?;
+        out.set_item("condition", b.condition())?;
+        out.set_item("coriolis", b.coriolis)?;
+        out.set_item("gravity", b.gravity)?;
+        Ok(out)
     }
 
     /// Gravity torque G (N m): (3,) or (N, 3).

@@ -8,6 +8,7 @@
 mod args;
 mod arrays;
 mod controllers;
+mod deprecated;
 mod errors;
 mod forces;
 mod interrupt;
@@ -42,6 +43,7 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // The crate's version is the package's (maturin reads it from Cargo.toml).
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
+    m.add_function(wrap_pyfunction!(params::bar_inertia, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;

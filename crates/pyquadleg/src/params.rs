@@ -200,13 +200,50 @@ impl LegParams {
         self.fields(py)
     }
 
-    /// A copy with the given fields changed, validated.
+    /// A copy with the given fields changed, validated. Literal, as a dataclass's replace:
+    /// no other field follows, so `replace(a3=0.1)` keeps the old shank's `r3` and
+    /// `inertia3`; `with_shank_bar` and `with_thigh_bar` change a link with the values that
+    /// follow from its dimensions.
     #[pyo3(signature = (**changes))]
     fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let fields = self.fields(py)?;
         let changes = changes.cloned().unwrap_or_else(|| PyDict::new(py));
         fields.update(changes.as_mapping())?;
         Self::from_mapping(fields.as_any(), changes.as_any())
+    }
+
+    /// A copy whose thigh (link 2) is a uniform bar of length `length` (m), mass `mass` (kg)
+    /// and square section `thickness` × `thickness` (m): `a2`, `m2`, `r2 = a2 / 2` and
+    /// `inertia2 = bar_inertia(m2, a2, thickness)`; every other field kept; validated.
+    fn with_thigh_bar(
+        &self,
+        length: &Bound<'_, PyAny>,
+        mass: &Bound<'_, PyAny>,
+        thickness: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let (l, m, t) = bar_args(length, mass, thickness)?;
+        let inner = self.inner.with_thigh_bar(l, m, t);
+        validated(
+            inner,
+            [("a2", "length"), ("m2", "mass"), ("inertia2", "thickness")],
+        )
+    }
+
+    /// A copy whose shank (link 3) is a uniform bar of length `length` (m), mass `mass` (kg)
+    /// and square section `thickness` × `thickness` (m): `a3`, `m3`, `r3 = a3 / 2` and
+    /// `inertia3 = bar_inertia(m3, a3, thickness)`; every other field kept; validated.
+    fn with_shank_bar(
+        &self,
+        length: &Bound<'_, PyAny>,
+        mass: &Bound<'_, PyAny>,
+        thickness: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let (l, m, t) = bar_args(length, mass, thickness)?;
+        let inner = self.inner.with_shank_bar(l, m, t);
+        validated(
+            inner,
+            [("a3", "length"), ("m3", "mass"), ("inertia3", "thickness")],
+        )
     }
 
     /// One field's value; the class's attributes are built on it.
@@ -229,4 +266,47 @@ impl LegParams {
             .collect::<PyResult<_>>()?;
         Ok(format!("LegParams({})", fields.join(", ")))
     }
+}
+
+/// The arguments of a bar link: `length`, `mass` and `thickness`, floats.
+fn bar_args(
+    length: &Bound<'_, PyAny>,
+    mass: &Bound<'_, PyAny>,
+    thickness: &Bound<'_, PyAny>,
+) -> PyResult<(f64, f64, f64)> {
+    Ok((
+        crate::args::float("length", length)?,
+        crate::args::float("mass", mass)?,
+        crate::args::float("thickness", thickness)?,
+    ))
+}
+
+/// `inner` validated, an error about a field of `blame` (field, argument) naming the
+/// argument it came from, any other naming the field.
+fn validated(inner: leg_dynamics::LegParams<f64>, blame: [(&str, &str); 3]) -> PyResult<LegParams> {
+    inner.validate().map_err(|e| {
+        let field = crate::errors::leg_error_field(&e);
+        match blame.iter().find(|(f, _)| field == Some(*f)) {
+            Some((_, argument)) => argument_error_text(argument, format!("{argument}: {e}")),
+            None => leg_error(&e, "params"),
+        }
+    })?;
+    Ok(LegParams { inner })
+}
+
+/// Principal moments (Ixx, Iyy, Izz) (kg m²) of a uniform bar of mass `m` (kg), length `l`
+/// (m) along x and square section `t` × `t` (m), about its centre: a link's inertia.
+#[pyfunction]
+pub fn bar_inertia(
+    m: &Bound<'_, PyAny>,
+    l: &Bound<'_, PyAny>,
+    t: &Bound<'_, PyAny>,
+) -> PyResult<(f64, f64, f64)> {
+    let (m, l, t) = (
+        crate::args::float("m", m)?,
+        crate::args::float("l", l)?,
+        crate::args::float("t", t)?,
+    );
+    let i = leg_dynamics::bar_inertia(m, l, t);
+    Ok((i.x, i.y, i.z))
 }

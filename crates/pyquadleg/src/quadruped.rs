@@ -122,6 +122,12 @@ fn field_error(e: &LegError) -> PyErr {
 /// torque limits), the platform, the legs' mounting yaws (FR, FL, HR, HL), the limits and the
 /// nominal stance, SI units and radians. Every keyword is optional and defaults to the
 /// preset's; invalid values raise `pyquadleg.ArgumentError` naming the field.
+///
+/// The legs' limits: `torque_limit`, `joint_lower` and `joint_upper` if given; else the
+/// `leg`'s, where it sets them; else the preset's. A `LegParams` that leaves a limit at its
+/// default (the paper's leg has none: torque inf, joints ±π) keeps the preset's, so that
+/// `QuadrupedParams(leg=LegParams(a3=0.1))` keeps the preset's joint and torque limits; pass
+/// `torque_limit=[inf, inf, inf]` for a quadruped without torque limits.
 #[pyclass(module = "pyquadleg._pyquadleg", frozen, eq, from_py_object)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadrupedParams {
@@ -133,7 +139,8 @@ impl QuadrupedParams {
     #[new]
     #[pyo3(signature = (*, leg=None, side=None, thickness=None, body_mass=None, mounting_yaw=None,
                         joint_speed_limit=None, mu=None, normal_min=None, normal_max=None,
-                        nominal_stance=None, gravity=None))]
+                        nominal_stance=None, gravity=None, torque_limit=None, joint_lower=None,
+                        joint_upper=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         leg: Option<&Bound<'_, PyAny>>,
@@ -147,10 +154,31 @@ impl QuadrupedParams {
         normal_max: Option<&Bound<'_, PyAny>>,
         nominal_stance: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
+        torque_limit: Option<&Bound<'_, PyAny>>,
+        joint_lower: Option<&Bound<'_, PyAny>>,
+        joint_upper: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let mut p = leg_dynamics::QuadrupedParams::<f64>::preset();
         if let Some(leg) = leg {
-            p.leg = instance::<LegParams>("leg", "LegParams", leg)?.get().inner;
+            let given = instance::<LegParams>("leg", "LegParams", leg)?.get().inner;
+            // A limit the leg leaves at LegParams' default (none) is the preset's.
+            let unset = leg_dynamics::LegParams::<f64>::paper_default();
+            let keep = |mine, default, preset| if mine == default { preset } else { mine };
+            p.leg = leg_dynamics::LegParams {
+                torque_limit: keep(given.torque_limit, unset.torque_limit, p.leg.torque_limit),
+                joint_lower: keep(given.joint_lower, unset.joint_lower, p.leg.joint_lower),
+                joint_upper: keep(given.joint_upper, unset.joint_upper, p.leg.joint_upper),
+                ..given
+            };
+        }
+        for (name, slot, value) in [
+            ("torque_limit", &mut p.leg.torque_limit, torque_limit),
+            ("joint_lower", &mut p.leg.joint_lower, joint_lower),
+            ("joint_upper", &mut p.leg.joint_upper, joint_upper),
+        ] {
+            if let Some(value) = value {
+                *slot = limits3(name, value)?;
+            }
         }
         for (name, slot, value) in [
             ("side", &mut p.side, side),
@@ -180,8 +208,24 @@ impl QuadrupedParams {
                 *slot = limits3(name, value)?;
             }
         }
-        // The leg's fields are named under `leg`, the quadruped's by themselves.
-        p.leg.validate().map_err(|e| params_error(&e, "leg"))?;
+        // The leg's fields are named under `leg`, the quadruped's by themselves, and a limit
+        // given by its keyword by it.
+        p.leg.validate().map_err(|e| {
+            let keyword = match e {
+                LegError::NonPositiveTorqueLimit { .. } => torque_limit.map(|_| "torque_limit"),
+                LegError::InvalidJointLimits { upper, .. } => match (joint_lower, joint_upper) {
+                    (Some(_), Some(_)) if upper.is_nan() => Some("joint_upper"),
+                    (Some(_), _) => Some("joint_lower"),
+                    (None, Some(_)) => Some("joint_upper"),
+                    (None, None) => None,
+                },
+                _ => None,
+            };
+            keyword.map_or_else(
+                || params_error(&e, "leg"),
+                |k| argument_error_text(k, format!("{k}: {e}")),
+            )
+        })?;
         p.validate().map_err(|e| field_error(&e))?;
         Ok(Self { inner: p })
     }
@@ -194,7 +238,7 @@ impl QuadrupedParams {
         }
     }
 
-    /// The leg's parameters, with the preset's joint and torque limits.
+    /// The leg's parameters, with the quadruped's joint and torque limits.
     #[getter]
     fn leg(&self) -> LegParams {
         LegParams {
@@ -282,6 +326,11 @@ impl QuadrupedParams {
         kw.set_item("normal_max", self.normal_max())?;
         kw.set_item("nominal_stance", self.nominal_stance())?;
         kw.set_item("gravity", self.gravity())?;
+        // The limits by name too: a leg's default limits would otherwise become the preset's.
+        let l = &self.inner.leg;
+        kw.set_item("torque_limit", vector_row(l.torque_limit))?;
+        kw.set_item("joint_lower", vector_row(l.joint_lower))?;
+        kw.set_item("joint_upper", vector_row(l.joint_upper))?;
         Ok((PyTuple::empty(py), kw))
     }
 
@@ -382,17 +431,37 @@ impl Quadruped {
         four_out(py, out)
     }
 
-    /// Gravity in each leg's hip frame (m/s²) for the body orientation: (4, 3).
+    /// Gravity in the hip frame (m/s²) for the body orientation `body_rpy` (rad): of each
+    /// leg, (4, 3), or of the leg `leg` ("FR", "FL", "HR" or "HL"), (3,).
+    #[pyo3(signature = (body_rpy, leg=None))]
+    fn gravity_in_hip<'py>(
+        &self,
+        py: Python<'py>,
+        body_rpy: &Bound<'py, PyAny>,
+        leg: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pose = BodyPose::new(Vector3::zeros(), vector("body_rpy", body_rpy)?);
+        match leg {
+            Some(leg) => {
+                let leg = crate::workspace::leg_id(crate::workspace::leg_name(leg)?)?;
+                let g = self.inner.gravity_in_hip(leg, &pose);
+                array_out(py, vector_row(g).to_vec(), 3, false)
+            }
+            None => four_out(
+                py,
+                LegId::ALL.map(|leg| self.inner.gravity_in_hip(leg, &pose)),
+            ),
+        }
+    }
+
+    /// Deprecated: `gravity_in_hip(body_rpy)`, the core's name.
     fn gravity_in_hips<'py>(
         &self,
         py: Python<'py>,
         body_rpy: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let pose = BodyPose::new(Vector3::zeros(), vector("body_rpy", body_rpy)?);
-        four_out(
-            py,
-            LegId::ALL.map(|leg| self.inner.gravity_in_hip(leg, &pose)),
-        )
+        crate::deprecated::warn(py, "Quadruped.gravity_in_hips", "Quadruped.gravity_in_hip")?;
+        self.gravity_in_hip(py, body_rpy, None)
     }
 
     /// Joint angles (rad, (4, 3)) that put the feet at `feet` (m, (4, 3), in W) for the body

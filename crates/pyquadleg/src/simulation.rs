@@ -217,7 +217,7 @@ fn ground(value: &Bound<'_, PyAny>) -> PyResult<Ground> {
 /// and with a `ground` its force on the foot, `contact_force` (M, 3).
 #[pyfunction]
 #[pyo3(signature = (leg, q0, q_des, duration, kp, kd, *, qd_des=None, qdd_des=None, qd0=None,
-    model="full", controller, internal_model="full", rate=1000.0, substeps=10,
+    plant="full", controller, internal_model="full", rate=1000.0, substeps=10,
     ground=None, integrator="rk4", progress=None, foot_force=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_raw<'py>(
@@ -231,7 +231,7 @@ pub fn simulate_raw<'py>(
     qd_des: Option<&Bound<'py, PyAny>>,
     qdd_des: Option<&Bound<'py, PyAny>>,
     qd0: Option<&Bound<'py, PyAny>>,
-    #[pyo3(from_py_with = crate::args::model)] model: &str,
+    #[pyo3(from_py_with = crate::args::plant)] plant: &str,
     controller: &Bound<'py, PyAny>,
     #[pyo3(from_py_with = crate::args::internal_model)] internal_model: &str,
     #[pyo3(from_py_with = crate::args::rate)] rate: f64,
@@ -248,7 +248,7 @@ pub fn simulate_raw<'py>(
         .unwrap_or_default();
     let leg = &instance::<Leg>("leg", "Leg", leg)?.get().inner;
     let duration = float("duration", duration)?;
-    let plant_model: Model = parse("model", model)?;
+    let plant_model: Model = parse("plant", plant)?;
     let internal: Model = parse("internal_model", internal_model)?;
     let config =
         LoopConfig::new(rate, self::integrator(integrator, substeps)?).map_err(loop_error)?;

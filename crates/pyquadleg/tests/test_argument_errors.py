@@ -263,19 +263,32 @@ FUNCTIONS = {
     **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {a: Z for a in args}, {a: JUNK_ARRAY for a in args})
        for name, args in [("forward_kinematics", "q"), ("jacobian", "q"), ("mass_matrix", "q"),
                           ("coriolis_matrix", ("q", "qd")), ("gravity_torque", "q"),
-                          ("energy", ("q", "qd"))]
+                          ("energy", ("q", "qd")), ("coriolis_torque", ("q", "qd")), ("bias_torque", ("q", "qd")),
+                          ("friction_torque", "qd"), ("foot_force_torque", ("q", "force")),
+                          ("jacobian_determinant", "q"),
+                          ("com_positions", "q"), ("com_jacobians", "q")]
        for args in [(args,) if isinstance(args, str) else args]},
     **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {"q": Z, "qd": Z, third: Z, "f_ext": Z, "model": "full"},
               {"q": JUNK_ARRAY, "qd": JUNK_ARRAY, third: JUNK_ARRAY, "f_ext": [a for a in JUNK_ARRAY if a is not None],
                "model": JUNK_TEXT,
                "out": [np.empty(2), np.empty((1, 3)), np.empty(3, dtype=np.float32), [0.0, 0.0, 0.0], "out", 1.0]})
        for name, third in [("forward_dynamics", "tau"), ("inverse_dynamics", "qdd")]},
+    **{name: (lambda name=name, **kw: getattr(LEG, name)(**kw), {"q": Z, limit: [1.0, 2.0, np.inf]},
+              {"q": JUNK_ARRAY, limit: [a for a in JUNK_ARRAY if a is not None] + [[1.0, 0.0, 1.0], [1.0, -1.0, 1.0]]})
+       for name, limit in [("velocity_capability", "speed_limit"), ("acceleration_capability", "torque_limit")]},
+    "static_foot_force": (lambda **kw: LEG.static_foot_force(**kw), {"q": [0.0, 0.3, 1.2], "torque": Z},
+                          {"q": JUNK_ARRAY + [Z, [0.0, 0.3, 0.0]], "torque": JUNK_ARRAY}),
+    "force_polytope": (lambda **kw: LEG.force_polytope(**kw), {"q": [0.0, 0.3, 1.2], "torque_limit": [3.0, 9.0, 4.0]},
+                       {"q": JUNK_ARRAY, "torque_limit": [a for a in JUNK_ARRAY if a is not None] + [[1.0, 0.0, 1.0]]}),
+    "with_gravity": (lambda **kw: LEG.with_gravity(**kw), {"gravity": [0.0, 1.0, 9.7]},
+                     {"gravity": [a for a in JUNK_ARRAY if a is not None]}),
     "inverse_kinematics": (lambda **kw: LEG.inverse_kinematics(**kw), {"p": [0.12, 0.0, 0.11], "knee": "preset"},
                            {"p": JUNK_ARRAY + [[1.0, 0.0, 0.0]], "knee": JUNK_TEXT}),
     "QuadrupedParams": (ql.QuadrupedParams, {},
                         {**{f: [j for j in JUNK_FIELD if j is not None] for f in ("side", "thickness", "body_mass", "mu", "normal_min")},
-                         "normal_max": [j for j in JUNK_FIELD if j is not None and not (isinstance(j, float) and j == np.inf)],
-                         **{f: [j for j in JUNK_VECTOR_FIELD if j is not None] for f in ("joint_speed_limit", "nominal_stance", "gravity")},
+                         "normal_max": [j for j in JUNK_FIELD if j is not None],
+                         **{f: [j for j in JUNK_VECTOR_FIELD if j is not None] for f in ("joint_speed_limit", "nominal_stance", "gravity",
+                                                                                         "torque_limit", "joint_lower", "joint_upper")},
                          "mounting_yaw": [[1, 2, 3], [0, 0, 0, np.nan], 1.0, "abc", [1j, 0, 0, 0], {}, object()],
                          "leg": [1, "p", LEG, {}, object()]}),
     "Quadruped": (ql.Quadruped, {"params": ql.QuadrupedParams.preset()}, {"params": [None, 1, "p", ql.LegParams(), {}, object()]}),
@@ -285,7 +298,8 @@ FUNCTIONS = {
                **({"knee": JUNK_TEXT} if "knee" in extra else {})})
        for name, extra in [("nominal_feet", {}), ("feet_in_world", {"q": np.tile([0.0, 0.0, 1.5], (4, 1))}),
                            ("stance_ik", {"feet": FEET, "knee": "preset"})]},
-    "gravity_in_hips": (lambda **kw: QUAD.gravity_in_hips(**kw), {"body_rpy": Z}, {"body_rpy": JUNK_ARRAY}),
+    "gravity_in_hip": (lambda **kw: QUAD.gravity_in_hip(**kw), {"body_rpy": Z, "leg": "FL"},
+                       {"body_rpy": JUNK_ARRAY, "leg": [j for j in JUNK_TEXT if j is not None] + ["fr"]}),
     **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw),
               {**STAND, "feet": FEET, "stance": (True,) * 4, "load": Z, "cone": "exact", "faces": 4},
               {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY, "feet": JUNK_ARRAY + [np.zeros((4, 2)), FEET + [0.3, 0, 0]],
@@ -303,7 +317,7 @@ FUNCTIONS = {
     "table1_monte_carlo": (ql.table1_monte_carlo, {"params": ql.QuadrupedParams.preset(), "samples": 1, "seed": 1},
                            {"params": [None, 1, "p", LEG, QUAD, object()], "samples": JUNK_INT + [0, 100_001],
                             "seed": JUNK_INT + [2**64]}),
-    "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "model": "full", "controller": "pd",
+    "simulate": (ql.simulate, {**GOOD_SIM, "qd0": Z, "qd_des": Z, "qdd_des": Z, "plant": "full", "controller": "pd",
                                "internal_model": "full", "rate": 1000.0, "substeps": 2, "integrator": "rk4"},
                  {"leg": [None, 1, "leg", ql.LegParams.paper_default(), object()], "q0": JUNK_ARRAY,
                   "q_des": JUNK_ARRAY + [np.zeros((7, 3))], "duration": JUNK_FLOAT + [1e12],
@@ -311,7 +325,7 @@ FUNCTIONS = {
                   "qd0": [a for a in JUNK_ARRAY if a is not None],
                   "qd_des": [a for a in JUNK_ARRAY if a is not None],
                   "qdd_des": [a for a in JUNK_ARRAY if a is not None],
-                  "model": JUNK_TEXT, "controller": JUNK_TEXT, "internal_model": JUNK_TEXT,
+                  "plant": JUNK_TEXT, "controller": JUNK_TEXT, "internal_model": JUNK_TEXT,
                   "rate": JUNK_FLOAT + [0.0],
                   "substeps": JUNK_INT + [0], "integrator": JUNK_TEXT + ["euler"],
                   "progress": [1, 2.5, "bar", object()],
@@ -387,7 +401,7 @@ def test_any_value_for_any_argument_is_a_result_of_real_numbers_or_an_error_nami
             assert_names(error, argument)
             return
     # Accepted: then it was real numbers (or, for a parameter, what the core validated).
-    if not name.startswith("LegParams") and not (argument in ("f_ext", "out") and value is None):
+    if not name.startswith("LegParams") and not (argument in ("f_ext", "out", "leg") and value is None):
         assert np.asarray(value).dtype.kind in "biuf", (argument, value)
         assert all(np.isfinite(r).all() for r in (result if isinstance(result, tuple) else (result,)))
 

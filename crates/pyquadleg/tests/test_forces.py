@@ -244,7 +244,7 @@ def test_the_problem_data_from_the_robot_alone():
         assert -res.forces[:, 2].sum() == pytest.approx(MASS * G + load[2], abs=1e-9)
         # Each leg's torques are its hip-held statics, u = G(q) − Jᵀ F_H, with the force turned
         # into its hip frame and gravity too.
-        gravity = QUAD.gravity_in_hips(rpy)
+        gravity = QUAD.gravity_in_hip(rpy)
         for i, r_wh in enumerate(hip_rotations(rpy)):
             assert np.allclose(gravity[i], r_wh.T @ np.array(QP.gravity), rtol=0, atol=1e-12)
             if not stance[i]:

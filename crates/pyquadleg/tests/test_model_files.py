@@ -97,7 +97,7 @@ def quadrupeds():
 
 def per_leg_model(quad, leg_index, body_rpy=(0.0, 0.0, 0.0)):
     """Leg `leg_index` with its hip held, under the gravity its hip frame sees."""
-    g = quad.gravity_in_hips(np.asarray(body_rpy, dtype=float))[leg_index]
+    g = quad.gravity_in_hip(np.asarray(body_rpy, dtype=float))[leg_index]
     return ql.Leg(quad.params.leg.replace(gravity=g.tolist()))
 
 

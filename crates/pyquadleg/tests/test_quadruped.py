@@ -214,10 +214,10 @@ def test_a_stance_error_names_the_leg_and_the_joint():
 def test_gravity_in_the_hips_of_a_body_pitched_nose_down():
     # Nose down by 0.25 rad (a negative pitch, z down): gravity pulls the body forward with
     # g sin 0.25, which the front legs see along +x_H (outward) and the hind legs along -x_H.
-    g = QUAD.gravity_in_hips([0.0, -0.25, 0.0])
+    g = QUAD.gravity_in_hip([0.0, -0.25, 0.0])
     assert np.allclose(np.linalg.norm(g, axis=1), 9.81, rtol=1e-15)
     forward = 9.81 * math.sin(0.25)
     psi = np.array(QP.mounting_yaw)
     expected = np.column_stack([forward * np.cos(psi), -forward * np.sin(psi), np.full(4, 9.81 * math.cos(0.25))])
     assert np.max(np.abs(g - expected)) < 1e-14
-    assert np.array_equal(QUAD.gravity_in_hips([0.0, 0.0, 0.0]), np.tile([0.0, 0.0, 9.81], (4, 1)))
+    assert np.array_equal(QUAD.gravity_in_hip([0.0, 0.0, 0.0]), np.tile([0.0, 0.0, 9.81], (4, 1)))

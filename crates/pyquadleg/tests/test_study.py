@@ -83,7 +83,7 @@ def test_simulate_reproduces_the_study_run():
     # at zero: torques differ by Kd q̇ ~ 1e-17 N m, below what moves q by one ulp.
     assert np.allclose(result.tau, run.tau_full, rtol=0, atol=1e-15)
     simplified = ql.simulate(leg, run.q_simplified[0], run.q_des[0], 1.0, summary["kp"], summary["kd"],
-                             model="simplified")
+                             plant="simplified")
     assert np.array_equal(simplified.q, run.q_simplified)
 
 

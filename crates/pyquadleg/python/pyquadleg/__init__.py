@@ -22,7 +22,7 @@ import operator
 from ._errors import ArgumentError, ArgumentTypeError
 from ._pyquadleg import __version__
 from ._pyquadleg import (ControlOutput, Controller, ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, Reference, StaticWorkspace,
-                         Workspace, force_polytope, to_mjcf, to_urdf)
+                         Workspace, bar_inertia, force_polytope, to_mjcf, to_urdf)
 from .simulation import SimulationResult, simulate
 from .study import (ControllerComparison, ControllerResult, MonteCarlo, MonteCarloStep, PaperStudy, Spread, StepRun,
                     StudyStep, compare_controllers, controller_costs, force_study, forward_dynamics_timing,
@@ -33,7 +33,7 @@ __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput",
            "ControllerResult", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "MonteCarlo", "MonteCarloStep",
            "PaperStudy", "Quadruped", "Spread", "StudyStep",
            "QuadrupedParams", "Reference", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
-           "Workspace", "compare_controllers", "controller_costs", "force_polytope", "force_study", "forward_dynamics_timing",
+           "Workspace", "bar_inertia", "compare_controllers", "controller_costs", "force_polytope", "force_study", "forward_dynamics_timing",
            "monte_carlo", "monte_carlo_arrays", "paper_study", "paper_study_runs", "simulate", "table1_monte_carlo", "table1_requirements",
            "to_mjcf", "to_urdf"]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 import sys
+import warnings
 from typing import Any, Callable, Dict, Mapping, Optional, Tuple, Union
 
 import numpy as np
@@ -88,7 +89,7 @@ def simulate(
     qd_des: Optional[npt.ArrayLike] = None,
     qdd_des: Optional[npt.ArrayLike] = None,
     qd0: Optional[npt.ArrayLike] = None,
-    model: str = "full",
+    plant: str = "full",
     controller: Union[str, PythonLaw] = "pd",
     internal_model: str = "full",
     rate: float = 1000.0,
@@ -97,11 +98,14 @@ def simulate(
     integrator: str = "rk4",
     progress: Union[bool, Callable[[int, int], Any], None] = None,
     foot_force: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+    model: Optional[str] = None,
 ) -> SimulationResult:
     """Simulates ``leg`` from ``(q0, qd0)`` for ``duration`` s under ``controller``
     ("pd" | "pd_gravity" | "feedforward" | "computed_torque", or a Python callable) with
-    gains ``kp``, ``kd`` and the ``internal_model`` ("full" | "simplified"); the plant is
-    ``model``.
+    gains ``kp``, ``kd`` and the ``internal_model`` ("full" | "simplified"); the plant's
+    model is ``plant`` ("full" | "simplified"), as a scenario file's ``plant``. ``model`` is
+    the deprecated name of ``plant`` (a DeprecationWarning): "model" is a controller's
+    internal model everywhere else (``Controller(model=…)``).
 
     The reference ``q_des`` is a :class:`Reference` (``Reference.step``,
     ``Reference.minimum_jerk``, ``Reference.waypoints``, each with its own rates), angles
@@ -142,9 +146,12 @@ def simulate(
     :class:`~pyquadleg.ArgumentTypeError` (a TypeError) whose message begins with the
     argument's name. Ctrl-C stops the run at the next tick (``KeyboardInterrupt``); its
     length is bounded by leg-sim's limit on ticks."""
+    if model is not None:
+        warnings.warn("simulate(model=…) is deprecated: use plant=…", DeprecationWarning, stacklevel=2)
+        plant = model
     report = _progress_bar if progress is True else (progress or None)
     run = simulate_raw(
-        leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, model=model,
+        leg, q0, q_des, duration, kp, kd, qd_des=qd_des, qdd_des=qdd_des, qd0=qd0, plant=plant,
         controller=controller, internal_model=internal_model, rate=rate, substeps=substeps,
         ground=ground, integrator=integrator, progress=report, foot_force=foot_force)
     return SimulationResult(**run)
