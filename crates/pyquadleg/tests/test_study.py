@@ -212,7 +212,7 @@ def test_plotting_leaves_the_backend_and_draws_into_given_axes(tmp_path):
 
     _, _, runs = ql.paper_study_runs()
     fig, axes = plt.subplots(3, 1)
-    returned = plotting.plot_step(runs[2], axes=axes)
+    returned = plotting.plot_step(runs[2], ax=axes)
     assert returned is fig and all(len(ax.lines) == 3 for ax in axes)
     fig2, ax = plt.subplots()
     assert plotting.plot_controllers(ql.compare_controllers(), ax=ax) is fig2 and len(ax.patches) > 0

@@ -9,11 +9,13 @@ extra).
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
+from ._errors import ArgumentTypeError
 from .study import StepRun
 
 JOINTS = ("θ1 (hip yaw)", "θ2 (hip pitch)", "θ3 (knee)")
@@ -26,8 +28,11 @@ def _pyplot() -> Any:
     return plt
 
 
-def _finish(fig: Any, path: "Path | None") -> Any:
-    """Saves ``fig`` to ``path`` and closes it, if a path is given; returns ``fig``."""
+def _finish(fig: Any, path: "Path | None", created: bool = True) -> Any:
+    """Lays out ``fig`` if this module ``created`` it (a user's figure keeps its layout), saves
+    it to ``path`` and closes it if a path is given; returns ``fig``."""
+    if created:
+        fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=110)
         _pyplot().close(fig)
@@ -39,59 +44,83 @@ def figure_number(run: StepRun) -> int:
     return 5 + 2 * (run.manoeuvre - 1) + (run.step - 1)
 
 
-def plot_step(run: StepRun, path: "Path | None" = None, axes: Any = None) -> Any:
-    """One figure of the paper: a panel per joint, angle (deg) against time (s). Draws into
-    ``axes`` (three axes) if given, else a new figure; saves it to ``path`` (and closes it)
-    if given. Returns the figure."""
-    plt = _pyplot()
+def _old_axes(ax: Any, axes: Any, function: str) -> Any:
+    """``ax``, or the deprecated keyword ``axes`` (with a DeprecationWarning) if given."""
     if axes is None:
-        fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+        return ax
+    warnings.warn(f"{function}(axes=…) is deprecated: use ax=…", DeprecationWarning, stacklevel=3)
+    if ax is not None:
+        raise TypeError(f"{function}: give ax or axes, not both")
+    return axes
+
+
+def plot_step(run: StepRun, path: "Path | None" = None, ax: Any = None, *, axes: Any = None) -> Any:
+    """One figure of the paper: a panel per joint, angle (deg) against time (s). Draws into
+    ``ax`` (a sequence of three axes) if given, leaving the rest of their figure as it is,
+    else into a new figure; saves it to ``path`` (and closes it) if given. Returns the figure.
+    ``axes`` is the deprecated name of ``ax``."""
+    plt = _pyplot()
+    panels = _old_axes(ax, axes, "plot_step")
+    created = panels is None
+    if created:
+        fig, panels = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
     else:
-        fig = axes[0].figure
-    for j, ax in enumerate(axes):
+        fig = panels[0].figure
+    for j, ax in enumerate(panels):
         ax.plot(run.t, np.degrees(run.q_full[:, j]), "-", color="C0", label="complete model")
         ax.plot(run.t, np.degrees(run.q_simplified[:, j]), "--", color="C3", label="simplified model")
         ax.plot(run.t, np.degrees(run.q_des[:, j]), ":", color="0.5", label="command")
         ax.set_ylabel(f"{JOINTS[j]} (deg)")
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize=8)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(f"Fig. {figure_number(run)}: manoeuvre {run.manoeuvre}, step {run.step}")
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def plot_difference(runs: List[StepRun], path: "Path | None" = None, axes: Any = None) -> Any:
-    """The difference q_full − q_simplified (deg) of every step, a panel per joint; into
-    ``axes`` (three) if given, saved to ``path`` if given. Returns the figure."""
-    plt = _pyplot()
-    if axes is None:
-        fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    panels[0].legend(loc="best", fontsize=8)
+    panels[-1].set_xlabel("time (s)")
+    title = f"Fig. {figure_number(run)}: manoeuvre {run.manoeuvre}, step {run.step}"
+    if created:
+        fig.suptitle(title)
     else:
-        fig = axes[0].figure
+        panels[0].set_title(title)
+    return _finish(fig, path, created)
+
+
+def plot_difference(runs: List[StepRun], path: "Path | None" = None, ax: Any = None, *, axes: Any = None) -> Any:
+    """The difference q_full − q_simplified (deg) of every step, a panel per joint; into
+    ``ax`` (a sequence of three axes) if given, leaving the rest of their figure as it is;
+    saved to ``path`` if given. Returns the figure. ``axes`` is the deprecated name of
+    ``ax``."""
+    plt = _pyplot()
+    panels = _old_axes(ax, axes, "plot_difference")
+    created = panels is None
+    if created:
+        fig, panels = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    else:
+        fig = panels[0].figure
     for run in runs:
         diff = np.degrees(run.q_full - run.q_simplified)
-        for j, ax in enumerate(axes):
+        for j, ax in enumerate(panels):
             ax.plot(run.t, diff[:, j], label=f"manoeuvre {run.manoeuvre}, step {run.step}")
-    for j, ax in enumerate(axes):
+    for j, ax in enumerate(panels):
         ax.set_ylabel(f"Δ{JOINTS[j].split()[0]} (deg)")
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize=7, ncol=2)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle("Full minus simplified model")
-    fig.tight_layout()
-    return _finish(fig, path)
+    panels[0].legend(loc="best", fontsize=7, ncol=2)
+    panels[-1].set_xlabel("time (s)")
+    if created:
+        fig.suptitle("Full minus simplified model")
+    else:
+        panels[0].set_title("Full minus simplified model")
+    return _finish(fig, path, created)
 
 
 def plot_controllers(comparison: Mapping[str, Any], path: "Path | None" = None, ax: Any = None) -> Any:
     """RMS tracking error (deg, log scale) of every controller and internal model, per task;
-    into ``ax`` if given, saved to ``path`` if given. Returns the figure."""
+    into ``ax`` if given (the rest of its figure left as it is), saved to ``path`` if given.
+    Returns the figure."""
     plt = _pyplot()
     results = comparison["results"]
     tasks = list(dict.fromkeys(r["task"] for r in results))
     laws = list(dict.fromkeys((r["controller"], r["internal_model"]) for r in results))
     width = 0.8 / len(laws)
-    if ax is None:
+    created = ax is None
+    if created:
         fig, ax = plt.subplots(figsize=(9, 4.5))
     else:
         fig = ax.figure
@@ -107,8 +136,7 @@ def plot_controllers(comparison: Mapping[str, Any], path: "Path | None" = None, 
     ax.set_title("Controllers on the full plant: full against simplified internal model")
     ax.grid(axis="y", alpha=0.3, which="both")
     ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.1))
-    fig.tight_layout()
-    return _finish(fig, path)
+    return _finish(fig, path, created)
 
 
 def write_figures(runs: List[StepRun], out: Path) -> List[Path]:
@@ -316,20 +344,31 @@ def fig04_static_workspace(static_ws: Any) -> Any:
     return fig
 
 
-def plot_force_polytope(quad: Any, ax: Any = None) -> Any:
-    """The force polytope (N, in H) of one leg at the nominal stance for its torque limits, a
-    parallelepiped, with the friction cone (μ, between the normal-force bounds) and Table 1's
-    four foot loads. z_H toward the ground: a supporting force has F_z < 0, drawn upward."""
+def plot_force_polytope(polytope: Any, ax: Any = None, *, quad: Any = None) -> Any:
+    """A :class:`~pyquadleg.ForcePolytope` (N, in H), a parallelepiped, into the 3-D axes ``ax``
+    if given, else a new figure. With ``quad`` (a Quadruped), also its foot's friction cone
+    (μ, between the normal-force bounds, on level ground) and Table 1's four foot loads, each
+    green if the polytope holds it. z_H toward the ground: a supporting force has F_z < 0,
+    drawn upward. Returns the figure.
+
+    Passing a Quadruped as ``polytope`` is deprecated (a DeprecationWarning): it plots the
+    polytope of its leg at the nominal stance for its torque limits, with ``quad`` that
+    quadruped."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     from . import _pyquadleg
 
+    if isinstance(polytope, _pyquadleg.Quadruped):
+        warnings.warn("plot_force_polytope(quadruped) is deprecated: pass a ForcePolytope, "
+                      "e.g. quad.leg.force_polytope(q, torque_limit), and quad=quadruped",
+                      DeprecationWarning, stacklevel=2)
+        quad = polytope if quad is None else quad
+        qp = polytope.params
+        polytope = polytope.leg.force_polytope(qp.nominal_stance, qp.leg.torque_limit)
+    if not isinstance(polytope, _pyquadleg.ForcePolytope):
+        raise ArgumentTypeError("polytope", f"polytope must be a ForcePolytope, got {type(polytope).__name__}")
     fig, ax = _axes(ax, projection="3d", figsize=(7.5, 6.5))
-    qp = quad.params
-    leg = quad.leg
-    q = np.array(qp.nominal_stance)
-    poly = _pyquadleg.force_polytope(leg, q, qp.leg.torque_limit)
-    v = poly.vertices
+    v = polytope.vertices
     faces = []
     for j in range(3):
         for bit in (0, 1):
@@ -339,25 +378,28 @@ def plot_force_polytope(quad: Any, ax: Any = None) -> Any:
             order = sorted(ks, key=lambda k: [0, 1, 3, 2].index(((k >> a) & 1) | (((k >> b) & 1) << 1)))
             faces.append(v[order])
     ax.add_collection3d(Poly3DCollection(faces, facecolor="C0", edgecolor="C0", alpha=0.15, lw=0.8))
-    ax.scatter(*v.T, color="C0", s=10, label=f"force polytope, τ_max = {qp.leg.torque_limit} N m")
-    theta = np.linspace(0, 2 * np.pi, 49)
-    fn = np.linspace(qp.normal_min, qp.normal_max, 12)
-    T, N = np.meshgrid(theta, fn)
-    ax.plot_surface(qp.mu * N * np.cos(T), qp.mu * N * np.sin(T), -N, color="C1", alpha=0.25, lw=0)
-    ax.plot(qp.mu * qp.normal_max * np.cos(theta), qp.mu * qp.normal_max * np.sin(theta),
-            -qp.normal_max * np.ones_like(theta), color="C1", label=f"friction cone, μ = {qp.mu}, "
-            f"{qp.normal_min:g}–{qp.normal_max:g} N")
-    g = float(np.linalg.norm(qp.gravity))
-    loads = np.array([[sx * 1.0 * g, sy * 0.5 * g, -4.5 * g] for sx in (1, -1) for sy in (1, -1)])
-    inside = np.asarray(poly.contains(loads))
-    ax.scatter(*loads.T, color=["g" if c else "r" for c in inside], marker="x", s=40, depthshade=False,
-               label="Table 1 loads (green: held)")
+    limit = tuple(float(x) for x in polytope.torque_limit)
+    ax.scatter(*v.T, color="C0", s=10, label=f"force polytope, τ_max = {limit} N m")
+    if quad is not None:
+        qp = quad.params
+        theta = np.linspace(0, 2 * np.pi, 49)
+        fn = np.linspace(qp.normal_min, qp.normal_max, 12)
+        T, N = np.meshgrid(theta, fn)
+        ax.plot_surface(qp.mu * N * np.cos(T), qp.mu * N * np.sin(T), -N, color="C1", alpha=0.25, lw=0)
+        ax.plot(qp.mu * qp.normal_max * np.cos(theta), qp.mu * qp.normal_max * np.sin(theta),
+                -qp.normal_max * np.ones_like(theta), color="C1", label=f"friction cone, μ = {qp.mu}, "
+                f"{qp.normal_min:g}–{qp.normal_max:g} N")
+        g = float(np.linalg.norm(qp.gravity))
+        loads = np.array([[sx * 1.0 * g, sy * 0.5 * g, -4.5 * g] for sx in (1, -1) for sy in (1, -1)])
+        inside = np.asarray(polytope.contains(loads))
+        ax.scatter(*loads.T, color=["g" if c else "r" for c in inside], marker="x", s=40, depthshade=False,
+                   label="Table 1 loads (green: held)")
     ax.set_xlabel("F_x (N)")
     ax.set_ylabel("F_y (N)")
     ax.set_zlabel("F_z (N)")
     ax.invert_zaxis()
     ax.legend(fontsize=7, loc="upper left")
-    ax.set_title(f"Foot forces one leg holds at q = (0°, 0°, 90°), H frame")
+    ax.set_title("Foot forces one leg holds at rest, H frame")
     return fig
 
 
@@ -421,7 +463,8 @@ def write_quadruped_figures(out: Path) -> List[Path]:
     figures = {
         "fig03_workspace.png": fig03_workspace(quad, robot_ws, leg_ws),
         "fig04_static_workspace.png": fig04_static_workspace(static_ws),
-        "force_polytope.png": plot_force_polytope(quad),
+        "force_polytope.png": plot_force_polytope(
+            quad.leg.force_polytope(quad.params.nominal_stance, quad.params.leg.torque_limit), quad=quad),
         "actuator_sizing.png": actuator_sizing(quad),
     }
     paths = []
