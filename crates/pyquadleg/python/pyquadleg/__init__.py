@@ -38,11 +38,36 @@ __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput",
            "to_mjcf", "to_urdf"]
 
 
+#: What each field of LegParams is (docs/model.md §4), as the core documents it: the
+#: attributes' docstrings, which editors show. A test checks it names the schema's fields.
+_FIELD_DOCS = {
+    "d1": "Length of link 1 along z_H, hip yaw to hip pitch (m).",
+    "a2": "Length of link 2, the thigh (m).",
+    "a3": "Length of link 3, the shank (m).",
+    "r2": "Distance of link 2's centre of mass from joint 2 along the link (m), in [0, a2].",
+    "r3": "Distance of link 3's centre of mass from joint 3 along the link (m), in [0, a3].",
+    "m1": "Mass of link 1 (kg); its centre of mass is at (0, 0, d1/2).",
+    "m2": "Mass of link 2 (kg).",
+    "m3": "Mass of link 3 (kg).",
+    "inertia1": "Principal moments (Ixx, Iyy, Izz) of link 1 about its centre of mass (kg m²).",
+    "inertia2": "Principal moments (Ixx, Iyy, Izz) of link 2 about its centre of mass (kg m²).",
+    "inertia3": "Principal moments (Ixx, Iyy, Izz) of link 3 about its centre of mass (kg m²).",
+    "gravity": "Gravitational acceleration in H (m/s²); (0, 0, 9.81) for a level body.",
+    "armature": "Reflected rotor inertia N² J_m per joint (kg m²), added to D's diagonal.",
+    "viscous": "Viscous friction coefficient b per joint (N m s/rad).",
+    "coulomb": "Coulomb friction torque f_c per joint (N m).",
+    "friction_smoothing": "Speed ω_s (rad/s) of the smooth Coulomb model f_c tanh(q̇/ω_s).",
+    "torque_limit": "Actuator torque limit τ_max per joint (N m); inf for none.",
+    "joint_lower": "Lower joint limit per joint (rad).",
+    "joint_upper": "Upper joint limit per joint (rad).",
+}
+
+
 def _expose_fields() -> None:
     """One read-only attribute per field of the core's schema, so the field list lives in
     the Rust crate alone."""
     for name in LegParams.paper_default().to_dict():
-        setattr(LegParams, name, property(operator.methodcaller("_field", name)))
+        setattr(LegParams, name, property(operator.methodcaller("_field", name), doc=_FIELD_DOCS.get(name)))
 
 
 _expose_fields()
