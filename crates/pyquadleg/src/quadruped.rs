@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::args::{float, instance, text};
-use crate::arrays::{Rows, array, array_out, vector, vector_row};
+use crate::arrays::{Rows, array, array_out, matrix_row, vector, vector_row};
 use crate::errors::{argument_error, argument_error_text, params_error, value_error};
 use crate::leg::Leg;
 use crate::params::LegParams;
@@ -462,6 +462,128 @@ impl Quadruped {
     ) -> PyResult<Bound<'py, PyAny>> {
         crate::deprecated::warn(py, "Quadruped.gravity_in_hips", "Quadruped.gravity_in_hip")?;
         self.gravity_in_hip(py, body_rpy, None)
+    }
+
+    /// Hip `leg`'s position in the body frame B (m): (3,).
+    fn hip_position<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let p = self.inner.hip_position(crate::workspace::leg_id(leg)?);
+        array_out(py, vector_row(p).to_vec(), 3, false)
+    }
+
+    /// R_BH = Rz(ψ) of leg `leg` (B ← H): p_B = h + R_BH p_H; (3, 3).
+    fn mounting_rotation<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = self.inner.mounting_rotation(crate::workspace::leg_id(leg)?);
+        array_out(py, matrix_row(*r.matrix()).to_vec(), 9, false)
+    }
+
+    /// R_HB = Rz(ψ)ᵀ of leg `leg` (H ← B): p_H = R_HB (p_B − h); (3, 3).
+    fn hip_rotation<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let r = self.inner.hip_rotation(crate::workspace::leg_id(leg)?);
+        array_out(py, matrix_row(*r.matrix()).to_vec(), 9, false)
+    }
+
+    /// The point `foot` (m, (3,), in W) in leg `leg`'s hip frame H for the body pose (m):
+    /// (3,).
+    fn foot_in_hip<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+        foot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let leg = crate::workspace::leg_id(leg)?;
+        let pose = pose(body_position, body_rpy)?;
+        let p = self.inner.foot_in_hip(leg, &pose, &vector("foot", foot)?);
+        array_out(py, vector_row(p).to_vec(), 3, false)
+    }
+
+    /// Leg `leg`'s foot in W (m) at joint angles `q` (rad, (3,)) for the body pose: (3,).
+    fn foot_in_world<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let leg = crate::workspace::leg_id(leg)?;
+        let pose = pose(body_position, body_rpy)?;
+        let p = self.inner.foot_in_world(leg, &pose, &vector("q", q)?);
+        array_out(py, vector_row(p).to_vec(), 3, false)
+    }
+
+    /// Leg `leg` under the body orientation `body_rpy` (rad): the quadruped's leg with the
+    /// gravity `gravity_in_hip(body_rpy, leg)`, for its dynamics with the hip held.
+    fn leg_under(
+        &self,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+        body_rpy: &Bound<'_, PyAny>,
+    ) -> PyResult<Leg> {
+        let leg = crate::workspace::leg_id(leg)?;
+        let pose = BodyPose::new(Vector3::zeros(), vector("body_rpy", body_rpy)?);
+        let inner = self
+            .inner
+            .leg_under(leg, &pose)
+            .map_err(|e| crate::errors::leg_error(&e, "body_rpy"))?;
+        Ok(Leg { inner })
+    }
+
+    /// How leg `leg` at joint angles `q` (rad, (3,)) stands with the platform and the ground
+    /// under the body pose (docs/model.md §16): a dict of `platform` (whether link 2 or 3
+    /// enters the platform), `knee_clearance` (the knee's height above the ground, m; < 0
+    /// is interference) and `clear` (neither).
+    fn interference<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::workspace::leg_name)] leg: &str,
+        body_position: &Bound<'py, PyAny>,
+        body_rpy: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let leg = crate::workspace::leg_id(leg)?;
+        let pose = pose(body_position, body_rpy)?;
+        let i = self.inner.interference(leg, &pose, &vector("q", q)?);
+        let out = PyDict::new(py);
+        out.set_item("platform", i.platform)?;
+        out.set_item("knee_clearance", i.knee_clearance)?;
+        out.set_item("clear", i.is_clear())?;
+        Ok(out)
+    }
+
+    /// Height of the platform's lowest corner above the ground (m; positive: above) for the
+    /// body pose.
+    fn platform_clearance(
+        &self,
+        body_position: &Bound<'_, PyAny>,
+        body_rpy: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
+        Ok(self
+            .inner
+            .platform_clearance(&pose(body_position, body_rpy)?))
+    }
+
+    /// The least distance (m) between adjacent feet (FR–FL, FR–HR, FL–HL, HR–HL) of the four
+    /// feet `feet` (m, (4, 3), any one frame), and that pair's names: `(distance, (a, b))`.
+    fn adjacent_feet_distance(
+        &self,
+        feet: &Bound<'_, PyAny>,
+    ) -> PyResult<(f64, (&'static str, &'static str))> {
+        let feet = four_rows("feet", feet)?;
+        let (d, (a, b)) = self.inner.adjacent_feet_distance(&feet);
+        Ok((d, (a.name(), b.name())))
     }
 
     /// Joint angles (rad, (4, 3)) that put the feet at `feet` (m, (4, 3), in W) for the body

@@ -298,6 +298,17 @@ FUNCTIONS = {
                **({"knee": JUNK_TEXT} if "knee" in extra else {})})
        for name, extra in [("nominal_feet", {}), ("feet_in_world", {"q": np.tile([0.0, 0.0, 1.5], (4, 1))}),
                            ("stance_ik", {"feet": FEET, "knee": "preset"})]},
+    **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw), {"leg": "HR", **extra},
+              {"leg": JUNK_TEXT + ["fr"], **{a: JUNK_ARRAY for a in extra}})
+       for name, extra in [("hip_position", {}), ("mounting_rotation", {}), ("hip_rotation", {}),
+                           ("leg_under", {"body_rpy": Z}),
+                           ("foot_in_hip", {**STAND, "foot": [0.1, 0.1, 0.0]}),
+                           ("foot_in_world", {**STAND, "q": [0.0, 0.0, 1.5]}),
+                           ("interference", {**STAND, "q": [0.0, 0.0, 1.5]})]},
+    "platform_clearance": (lambda **kw: QUAD.platform_clearance(**kw), STAND,
+                           {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY}),
+    "adjacent_feet_distance": (lambda **kw: QUAD.adjacent_feet_distance(**kw), {"feet": FEET},
+                               {"feet": JUNK_ARRAY + [np.zeros((4, 2)), np.zeros((3, 3))]}),
     "gravity_in_hip": (lambda **kw: QUAD.gravity_in_hip(**kw), {"body_rpy": Z, "leg": "FL"},
                        {"body_rpy": JUNK_ARRAY, "leg": [j for j in JUNK_TEXT if j is not None] + ["fr"]}),
     **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw),

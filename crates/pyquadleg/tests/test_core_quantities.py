@@ -232,3 +232,67 @@ def test_an_unbounded_normal_force_is_refused_naming_it():
     with pytest.raises(ql.ArgumentError) as info:
         ql.QuadrupedParams(normal_max=np.inf)
     assert info.value.argument == "normal_max" and str(info.value).startswith("normal_max")
+
+
+# --- the quadruped's frames and interference, per leg ---------------------------------------
+
+POSE = ([0.01, -0.02, -0.11], [0.05, -0.1, 0.3])
+
+
+def rpy_rotation(roll, pitch, yaw):
+    """R_WB = Rz(yaw) Ry(pitch) Rx(roll)."""
+    c, s = np.cos, np.sin
+    rz = np.array([[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]])
+    ry = np.array([[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]])
+    rx = np.array([[1, 0, 0], [0, c(roll), -s(roll)], [0, s(roll), c(roll)]])
+    return rz @ ry @ rx
+
+
+def test_each_legs_frames_are_the_four_legs_and_rotations_about_z():
+    q = np.tile([0.1, -0.2, 1.4], (4, 1))
+    feet = QUAD.feet_in_world(*POSE, q)
+    for i, name in enumerate(QUAD.leg_names()):
+        assert np.array_equal(QUAD.hip_position(name), QUAD.hip_positions()[i])
+        psi = QUAD.params.mounting_yaw[i]
+        rz = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+        assert np.allclose(QUAD.mounting_rotation(name), rz, atol=1e-15)
+        assert np.allclose(QUAD.hip_rotation(name), rz.T, atol=1e-15)
+        assert np.allclose(QUAD.foot_in_world(name, *POSE, q[i]), feet[i], atol=1e-15)
+        # Back into the hip frame: the leg's own forward kinematics.
+        assert np.allclose(QUAD.foot_in_hip(name, *POSE, feet[i]), QUAD.leg.forward_kinematics(q[i]), atol=1e-14)
+        under = QUAD.leg_under(name, POSE[1])
+        expected = ql.Leg(QUAD.params.leg.replace(gravity=QUAD.gravity_in_hip(POSE[1], leg=name)))
+        assert np.allclose(under.gravity_torque(q[i]), expected.gravity_torque(q[i]), atol=1e-14)
+
+
+def test_interference_is_the_knees_height_and_a_link_through_the_platform():
+    p = QUAD.params
+    r_wb = rpy_rotation(*POSE[1])
+    for i, name in enumerate(QUAD.leg_names()):
+        q = np.array([0.2, 0.4, 1.0])
+        knee_h = np.array([0.0, 0.0, p.leg.d1]) + p.leg.a2 * np.array(
+            [np.cos(q[0]) * np.cos(q[1]), np.sin(q[0]) * np.cos(q[1]), np.sin(q[1])])
+        knee_w = np.array(POSE[0]) + r_wb @ (QUAD.hip_position(name) + QUAD.mounting_rotation(name) @ knee_h)
+        got = QUAD.interference(name, *POSE, q)
+        assert got["knee_clearance"] == pytest.approx(-knee_w[2], abs=1e-14)
+        assert not got["platform"] and got["clear"]
+        # Turned inward and raised, the thigh passes through the platform.
+        inward = QUAD.interference(name, *POSE, [math.pi, -0.5, 0.0])
+        assert inward["platform"] and not inward["clear"]
+
+
+def test_platform_clearance_is_its_lowest_corners_height():
+    p = QUAD.params
+    half = p.side / 2
+    corners = np.array([[sx * half, sy * half, z] for sx in (1, -1) for sy in (1, -1) for z in (0.0, -p.thickness)])
+    z = (np.array(POSE[0]) + corners @ rpy_rotation(*POSE[1]).T)[:, 2]
+    assert QUAD.platform_clearance(*POSE) == pytest.approx(-z.max(), abs=1e-15)
+
+
+def test_adjacent_feet_distance_is_the_least_of_the_four_pairs():
+    feet = QUAD.nominal_feet(*POSE) + RNG.uniform(-0.05, 0.05, (4, 3))
+    names = QUAD.leg_names()
+    pairs = [("FR", "FL"), ("FR", "HR"), ("FL", "HL"), ("HR", "HL")]
+    d = {pair: np.linalg.norm(feet[names.index(pair[0])] - feet[names.index(pair[1])]) for pair in pairs}
+    least = min(d, key=d.get)
+    assert QUAD.adjacent_feet_distance(feet) == (pytest.approx(d[least], abs=1e-15), least)

@@ -439,6 +439,31 @@ class Quadruped:
         leg, (4, 3), or of the leg `leg` ("FR", "FL", "HR" or "HL"), (3,)."""
     def gravity_in_hips(self, body_rpy: _ArrayLike) -> _Array:
         """Deprecated: `gravity_in_hip(body_rpy)`, the core's name."""
+    def hip_position(self, leg: _LegName) -> _Array:
+        """Hip `leg`'s position in the body frame B (m): (3,)."""
+    def mounting_rotation(self, leg: _LegName) -> _Array:
+        """R_BH = Rz(ψ) of leg `leg` (B ← H): p_B = h + R_BH p_H; (3, 3)."""
+    def hip_rotation(self, leg: _LegName) -> _Array:
+        """R_HB = Rz(ψ)ᵀ of leg `leg` (H ← B): p_H = R_HB (p_B − h); (3, 3)."""
+    def foot_in_hip(self, leg: _LegName, body_position: _ArrayLike, body_rpy: _ArrayLike, foot: _ArrayLike) -> _Array:
+        """The point `foot` (m, (3,), in W) in leg `leg`'s hip frame H for the body pose (m):
+        (3,)."""
+    def foot_in_world(self, leg: _LegName, body_position: _ArrayLike, body_rpy: _ArrayLike, q: _ArrayLike) -> _Array:
+        """Leg `leg`'s foot in W (m) at joint angles `q` (rad, (3,)) for the body pose: (3,)."""
+    def leg_under(self, leg: _LegName, body_rpy: _ArrayLike) -> Leg:
+        """Leg `leg` under the body orientation `body_rpy` (rad): the quadruped's leg with the
+        gravity `gravity_in_hip(body_rpy, leg)`, for its dynamics with the hip held."""
+    def interference(self, leg: _LegName, body_position: _ArrayLike, body_rpy: _ArrayLike, q: _ArrayLike) -> Dict[str, Any]:
+        """How leg `leg` at joint angles `q` (rad, (3,)) stands with the platform and the ground
+        under the body pose (docs/model.md §16): a dict of `platform` (whether link 2 or 3
+        enters the platform), `knee_clearance` (the knee's height above the ground, m; < 0
+        is interference) and `clear` (neither)."""
+    def platform_clearance(self, body_position: _ArrayLike, body_rpy: _ArrayLike) -> float:
+        """Height of the platform's lowest corner above the ground (m; positive: above) for the
+        body pose."""
+    def adjacent_feet_distance(self, feet: _ArrayLike) -> Tuple[float, Tuple[str, str]]:
+        """The least distance (m) between adjacent feet (FR–FL, FR–HR, FL–HL, HR–HL) of the four
+        feet `feet` (m, (4, 3), any one frame), and that pair's names: `(distance, (a, b))`."""
     def stance_ik(self, body_position: _ArrayLike, body_rpy: _ArrayLike, feet: _ArrayLike, knee: _Knee = "preset") -> _Array:
         """Joint angles (rad, (4, 3)) that put the feet at `feet` (m, (4, 3), in W) for the body
         pose, within the joint limits. `knee`: "preset" or "positive" (q3 ≥ 0), "negative".
