@@ -7,6 +7,7 @@
 
 mod args;
 mod arrays;
+mod contact;
 mod controllers;
 mod deprecated;
 mod errors;
@@ -35,6 +36,7 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
     m.add_class::<statics::ForcePolytope>()?;
+    m.add_class::<contact::FrictionCone>()?;
     m.add_class::<forces::ForceDistribution>()?;
     m.add_class::<workspace::Workspace>()?;
     m.add_class::<workspace::StaticWorkspace>()?;

@@ -296,3 +296,52 @@ def test_adjacent_feet_distance_is_the_least_of_the_four_pairs():
     d = {pair: np.linalg.norm(feet[names.index(pair[0])] - feet[names.index(pair[1])]) for pair in pairs}
     least = min(d, key=d.get)
     assert QUAD.adjacent_feet_distance(feet) == (pytest.approx(d[least], abs=1e-15), least)
+
+
+# --- a foot's contact: the friction cone ---------------------------------------------------
+
+def test_the_friction_cone_against_its_geometry():
+    cone = ql.FrictionCone(0.5, 1.0, 100.0)
+    assert (cone.mu, cone.normal_min, cone.normal_max) == (0.5, 1.0, 100.0)
+    assert pickle.loads(pickle.dumps(cone)) == cone
+    n = np.array([0.3, -0.2, 0.9])
+    n /= np.linalg.norm(n)
+    force = RNG.uniform(-40, 40, (N, 3)) - 50 * n
+    f_n = -force @ n
+    f_t = force - np.outer(force @ n, n)
+    assert np.allclose(cone.normal_force(force, n), f_n, atol=1e-12)
+    assert np.allclose(cone.tangential_force(force, n), f_t, atol=1e-12)
+    assert np.allclose(cone.tangential_force(force, n) @ n, 0.0, atol=1e-12)
+    m = cone.margin(force, n)
+    assert np.allclose(m["friction"], 0.5 * f_n - np.linalg.norm(f_t, axis=1), atol=1e-12)
+    assert np.allclose(m["least"], np.minimum(np.minimum(m["friction"], f_n - 1.0), 100.0 - f_n), atol=1e-12)
+    held = cone.contains(force, n)
+    assert np.array_equal(held, (np.linalg.norm(f_t, axis=1) <= 0.5 * f_n) & (f_n >= 1.0) & (f_n <= 100.0))
+    assert 0 < held.sum() < N  # both kinds sampled
+    # Level ground by default; a single force gives floats.
+    assert cone.normal_force([0.0, 0.0, -20.0]) == 20.0 and cone.contains([3.0, 4.0, -20.0]) is True
+    assert cone.contains([9.0, 12.0, -20.0]) is False  # |f_t| = 15 > μ f_n = 10
+
+
+def test_the_inscribed_pyramid_holds_only_what_the_cone_holds():
+    cone = ql.FrictionCone(0.6, 0.0, 50.0)
+    faces = cone.pyramid_faces(faces=6)
+    assert faces.shape == (6, 3)
+    force = np.column_stack([RNG.uniform(-20, 20, (2000, 2)), -RNG.uniform(0, 40, 2000)])
+    in_pyramid = np.all(force @ faces.T <= 0, axis=1)
+    assert in_pyramid.any() and np.all(cone.contains(force)[in_pyramid])
+    # Its edges, halfway between faces, lie on the cone: there its face rows vanish.
+    for k in range(6):
+        theta = 2 * np.pi * (k + 0.5) / 6
+        edge = np.array([0.6 * np.cos(theta), 0.6 * np.sin(theta), -1.0])
+        assert faces[k] @ edge == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_cone_of_bad_bounds_names_the_bound():
+    for args, name in [((-0.1, 1.0, 10.0), "mu"), ((0.5, -1.0, 10.0), "normal_min"), ((0.5, 1.0, np.inf), "normal_max"),
+                       ((0.5, 5.0, 5.0), "normal_max")]:
+        with pytest.raises(ql.ArgumentError) as info:
+            ql.FrictionCone(*args)
+        assert info.value.argument == name and str(info.value).startswith(name)
+    with pytest.raises(ql.ArgumentError, match="^faces"):
+        ql.FrictionCone(0.5, 1.0, 10.0).pyramid_faces(faces=2)

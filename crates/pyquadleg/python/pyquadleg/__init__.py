@@ -21,7 +21,7 @@ import operator
 
 from ._errors import ArgumentError, ArgumentTypeError
 from ._pyquadleg import __version__
-from ._pyquadleg import (ControlOutput, Controller, ForceDistribution, ForcePolytope, Leg, LegParams, Quadruped, QuadrupedParams, Reference, StaticWorkspace,
+from ._pyquadleg import (ControlOutput, Controller, ForceDistribution, ForcePolytope, FrictionCone, Leg, LegParams, Quadruped, QuadrupedParams, Reference, StaticWorkspace,
                          Workspace, bar_inertia, force_polytope, to_mjcf, to_urdf)
 from .simulation import SimulationResult, simulate
 from .study import (ControllerComparison, ControllerResult, MonteCarlo, MonteCarloStep, PaperStudy, Spread, StepRun,
@@ -30,7 +30,7 @@ from .study import (ControllerComparison, ControllerResult, MonteCarlo, MonteCar
 from .workspace import Table1MonteCarlo, Table1Report, table1_monte_carlo, table1_requirements
 
 __all__ = ["__version__", "ArgumentError", "ArgumentTypeError", "ControlOutput", "Controller", "ControllerComparison",
-           "ControllerResult", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "MonteCarlo", "MonteCarloStep",
+           "ControllerResult", "ForceDistribution", "ForcePolytope", "FrictionCone", "Leg", "LegParams", "MonteCarlo", "MonteCarloStep",
            "PaperStudy", "Quadruped", "Spread", "StudyStep",
            "QuadrupedParams", "Reference", "SimulationResult", "StaticWorkspace", "StepRun", "Table1MonteCarlo", "Table1Report",
            "Workspace", "bar_inertia", "compare_controllers", "controller_costs", "force_polytope", "force_study", "forward_dynamics_timing",

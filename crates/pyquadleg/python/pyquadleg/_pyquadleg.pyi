@@ -5,7 +5,7 @@ from typing import Any, Callable, Dict, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["__version__", "ControlOutput", "Controller", "ForceDistribution", "ForcePolytope", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "Reference", "StaticWorkspace", "Workspace",
+__all__ = ["__version__", "ControlOutput", "Controller", "ForceDistribution", "ForcePolytope", "FrictionCone", "Leg", "LegParams", "Quadruped", "QuadrupedParams", "Reference", "StaticWorkspace", "Workspace",
            "bar_inertia", "controllers_raw", "force_study_raw", "force_polytope", "monte_carlo_raw", "paper_study_raw", "simulate_raw", "table1_monte_carlo_raw",
            "table1_requirements_raw", "to_mjcf", "to_urdf"]
 
@@ -680,6 +680,42 @@ class ForcePolytope:
     def margin(self, force: _ArrayLike) -> Union[float, _Array]:
         """The margin of the foot force `force`: min_j (1 - |u_j| / tau_max[j]) with
         u = G - J^T F; >= 0 exactly inside. A float for (3,), an (N,) array for (N, 3)."""
+
+@final
+class FrictionCone:
+    """A foot's contact with the ground: friction coefficient `mu` and the normal-force bounds
+    `normal_min <= f_n <= normal_max` (N), with 0 <= normal_min < normal_max < inf. The
+    contact's unit `normal` points into the ground ((0, 0, 1) on level ground under a level
+    body); `force` is the ground's force on the foot (N), whose normal force is
+    f_n = -normal · force."""
+    def __new__(cls, mu: float, normal_min: float, normal_max: float) -> FrictionCone: ...
+    def __getnewargs__(self) -> Tuple[float, float, float]: ...
+    @property
+    def mu(self) -> float:
+        """The friction coefficient μ."""
+    @property
+    def normal_min(self) -> float:
+        """The least normal force f_min (N)."""
+    @property
+    def normal_max(self) -> float:
+        """The largest normal force f_max (N)."""
+    def normal_force(self, force: _ArrayLike, normal: _ArrayLike = ...) -> Union[float, _Array]:
+        """The normal force f_n = -normal · force (N) of the foot force `force` (N, (3,) or
+        (N, 3)): positive when the ground pushes the foot away. A float, or an (N,) array."""
+    def tangential_force(self, force: _ArrayLike, normal: _ArrayLike = ...) -> _Array:
+        """The tangential force f_t = force - (normal · force) normal (N): (3,) or (N, 3)."""
+    def margin(self, force: _ArrayLike, normal: _ArrayLike = ...) -> Dict[str, Union[float, _Array]]:
+        """How far the foot force is inside each constraint (N; positive inside): a dict of
+        `friction` (μ f_n - |f_t|), `normal_min` (f_n - f_min), `normal_max` (f_max - f_n)
+        and `least` (the least of them), floats or (N,) arrays."""
+    def contains(self, force: _ArrayLike, normal: _ArrayLike = ...) -> Union[bool, npt.NDArray[np.bool_]]:
+        """Whether the contact holds the foot force: the exact cone |f_t| <= μ f_n and
+        f_min <= f_n <= f_max (boundaries included). A bool, or an (N,) bool array."""
+    def pyramid_faces(self, normal: _ArrayLike = ..., faces: int = 4) -> _Array:
+        """The normals a_k (rows, (faces, 3)) of the friction pyramid of `faces` faces (at least
+        3) inscribed in this cone at `normal`: its half-spaces a_k · F <= 0, face k toward
+        the tangent direction at θ_k = 2π k / faces; with the bounds f_min <= f_n <= f_max
+        they make the pyramid, the cone's linearised variant."""
 
 def force_polytope(leg: Leg, q: _ArrayLike, torque_limit: _ArrayLike) -> ForcePolytope:
     """The force polytope of `leg` at the joint angles `q` (rad, (3,)) for the torque limits
