@@ -102,7 +102,7 @@ def test_simulate_with_a_reference_per_tick_and_model_based_control():
 @pytest.mark.parametrize("keywords, named", [
     ({"q0": [0, 0]}, "q0"), ({"q_des": np.zeros((7, 3))}, "q_des"), ({"kp": [30, -1, 10]}, "kp"),
     ({"kd": [0.7, np.nan, 0.1]}, "kd"), ({"duration": -1.0}, "duration"), ({"rate": 0.0}, "rate"),
-    ({"model": "approx"}, "model"), ({"internal_model": "x"}, "internal_model"),
+    ({"plant": "approx"}, "plant"), ({"internal_model": "x"}, "internal_model"),
     ({"controller": "pid"}, "controller"), ({"qd0": [np.inf, 0, 0]}, "qd0"),
     ({"substeps": 0}, "substeps"), ({"substeps": -3}, "substeps"), ({"duration": 1e12}, "ticks"),
 ])
