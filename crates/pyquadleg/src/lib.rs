@@ -7,7 +7,9 @@
 
 mod args;
 mod arrays;
+mod contact;
 mod controllers;
+mod deprecated;
 mod errors;
 mod forces;
 mod interrupt;
@@ -34,6 +36,7 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<quadruped::QuadrupedParams>()?;
     m.add_class::<quadruped::Quadruped>()?;
     m.add_class::<statics::ForcePolytope>()?;
+    m.add_class::<contact::FrictionCone>()?;
     m.add_class::<forces::ForceDistribution>()?;
     m.add_class::<workspace::Workspace>()?;
     m.add_class::<workspace::StaticWorkspace>()?;
@@ -42,6 +45,7 @@ fn _pyquadleg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // The crate's version is the package's (maturin reads it from Cargo.toml).
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(statics::force_polytope, m)?)?;
+    m.add_function(wrap_pyfunction!(params::bar_inertia, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(model_files::to_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(studies::paper_study_raw, m)?)?;

@@ -83,7 +83,7 @@ def test_simulate_reproduces_the_study_run():
     # at zero: torques differ by Kd q̇ ~ 1e-17 N m, below what moves q by one ulp.
     assert np.allclose(result.tau, run.tau_full, rtol=0, atol=1e-15)
     simplified = ql.simulate(leg, run.q_simplified[0], run.q_des[0], 1.0, summary["kp"], summary["kd"],
-                             model="simplified")
+                             plant="simplified")
     assert np.array_equal(simplified.q, run.q_simplified)
 
 
@@ -102,7 +102,7 @@ def test_simulate_with_a_reference_per_tick_and_model_based_control():
 @pytest.mark.parametrize("keywords, named", [
     ({"q0": [0, 0]}, "q0"), ({"q_des": np.zeros((7, 3))}, "q_des"), ({"kp": [30, -1, 10]}, "kp"),
     ({"kd": [0.7, np.nan, 0.1]}, "kd"), ({"duration": -1.0}, "duration"), ({"rate": 0.0}, "rate"),
-    ({"model": "approx"}, "model"), ({"internal_model": "x"}, "internal_model"),
+    ({"plant": "approx"}, "plant"), ({"internal_model": "x"}, "internal_model"),
     ({"controller": "pid"}, "controller"), ({"qd0": [np.inf, 0, 0]}, "qd0"),
     ({"substeps": 0}, "substeps"), ({"substeps": -3}, "substeps"), ({"duration": 1e12}, "ticks"),
 ])
@@ -212,7 +212,7 @@ def test_plotting_leaves_the_backend_and_draws_into_given_axes(tmp_path):
 
     _, _, runs = ql.paper_study_runs()
     fig, axes = plt.subplots(3, 1)
-    returned = plotting.plot_step(runs[2], axes=axes)
+    returned = plotting.plot_step(runs[2], ax=axes)
     assert returned is fig and all(len(ax.lines) == 3 for ax in axes)
     fig2, ax = plt.subplots()
     assert plotting.plot_controllers(ql.compare_controllers(), ax=ax) is fig2 and len(ax.patches) > 0
