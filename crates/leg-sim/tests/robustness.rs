@@ -614,3 +614,145 @@ fn a_bad_foot_force_schedule_is_named_by_its_entry() {
         }
     }
 }
+
+/// A fresh, empty folder for one test.
+fn temporary_folder(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("leg-sim-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A symbolic link stays a link: the file it points to is replaced, staged beside that
+/// file (not beside the link), through a chain of links and for a link to no file yet.
+#[cfg(unix)]
+#[test]
+fn output_through_a_symbolic_link_keeps_the_link() {
+    use std::os::unix::fs::symlink;
+    let root = temporary_folder("symlink");
+    let (data, links) = (root.join("data"), root.join("links"));
+    std::fs::create_dir_all(&data).unwrap();
+    std::fs::create_dir_all(&links).unwrap();
+    std::fs::write(data.join("run.csv"), "old").unwrap();
+    // A relative target, taken from the link's folder; and a link to that link.
+    symlink("../data/run.csv", links.join("run.csv")).unwrap();
+    symlink("run.csv", links.join("again.csv")).unwrap();
+    for (link, text) in [("run.csv", "new"), ("again.csv", "newer")] {
+        let path = links.join(link);
+        write_text(&path, text).unwrap();
+        assert!(
+            std::fs::symlink_metadata(&path)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_to_string(data.join("run.csv")).unwrap(), text);
+    }
+    assert_eq!(
+        std::fs::read_link(links.join("run.csv")).unwrap(),
+        Path::new("../data/run.csv")
+    );
+    // Only the link's target changed: nothing was left or made in either folder.
+    let names = |dir: &Path| {
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(&data), ["run.csv"]);
+    assert_eq!(names(&links), ["again.csv", "run.csv"]);
+    // A link to a file not there yet: the file is made where the link points.
+    symlink(data.join("later.csv"), links.join("later.csv")).unwrap();
+    write_text(&links.join("later.csv"), "first").unwrap();
+    assert!(
+        std::fs::symlink_metadata(links.join("later.csv"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(
+        std::fs::read_to_string(data.join("later.csv")).unwrap(),
+        "first"
+    );
+    // A link to itself has no end: an error, not a loop.
+    symlink("loop.csv", links.join("loop.csv")).unwrap();
+    let err = write_text(&links.join("loop.csv"), "x").unwrap_err();
+    assert!(err.to_string().contains("symbolic links"), "{err}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// A FIFO is written through, to whoever reads it, and stays a FIFO.
+#[cfg(unix)]
+#[test]
+fn output_to_a_fifo_is_written_through() {
+    use std::os::unix::fs::FileTypeExt;
+    let root = temporary_folder("fifo");
+    let fifo = root.join("pipe");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: no mkfifo");
+        return;
+    }
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    write_text(&fifo, "t,q\n0,1\n").unwrap();
+    // Checked before joining: had the FIFO been replaced, the reader would wait forever.
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "{kind:?}");
+    assert_eq!(reader.join().unwrap(), "t,q\n0,1\n");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// `--out /dev/null` writes into the device (a run checked for its cost and its errors,
+/// its output thrown away): the device node stays, and nothing is made in /dev.
+#[cfg(unix)]
+#[test]
+fn output_to_dev_null_keeps_the_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let null = Path::new("/dev/null");
+    if std::fs::OpenOptions::new().write(true).open(null).is_err() {
+        eprintln!("skipped: /dev/null is not writable");
+        return;
+    }
+    write_text(null, "anything").unwrap();
+    let dir = temporary_folder("dev-null");
+    let file = dir.join("s.toml");
+    std::fs::write(&file, BASE).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_leg-sim"))
+        .args(["simulate", file.to_str().unwrap(), "--out", "/dev/null"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        std::fs::metadata(null)
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    let partial = std::fs::read_dir("/dev")
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(".leg-sim-"))
+        })
+        .count();
+    assert_eq!(partial, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// What is neither a file, a link, a FIFO nor a character device is refused by name.
+#[cfg(unix)]
+#[test]
+fn output_onto_a_folder_is_refused() {
+    let root = temporary_folder("onto-folder");
+    let err = write_text(&root, "x").unwrap_err();
+    assert_eq!(err.path, root);
+    assert!(err.to_string().contains("is a folder"), "{err}");
+    assert!(root.is_dir());
+    std::fs::remove_dir_all(&root).unwrap();
+}

@@ -6,7 +6,8 @@
 //! `controllers_timing.json` the times measured in that run.
 //!
 //! Output is all or nothing. Each file is written to a temporary file beside it and renamed
-//! into place; a study's files are written into a temporary folder beside the output folder
+//! into place (beside the file a symbolic link points to, so that the link stays; a FIFO or
+//! a character device is written through, see [`write_atomically`]); a study's files are written into a temporary folder beside the output folder
 //! and moved in only once every one of them is written. A failure leaves the output folder
 //! as it was.
 
@@ -67,16 +68,49 @@ fn folder_of(path: &Path) -> &Path {
     path.parent().unwrap_or(Path::new("."))
 }
 
-/// Writes `path` through `write`, which is given a temporary file in the same folder; the
-/// file is renamed into place only if `write` succeeds, and removed otherwise.
+/// Writes `path` through `write`.
+///
+/// What `path` names decides how:
+/// - a regular file, or nothing yet: `write` is given a temporary file in the same folder,
+///   renamed into place only if `write` succeeds and removed otherwise, so that a failed
+///   run leaves the file as it was;
+/// - a symbolic link (or a chain of them): the same for the file it points to, staged
+///   beside that file and renamed over it, so that the link stays a link;
+/// - a FIFO or a character device (`/dev/null`, a terminal, `/dev/stdout`): written
+///   through, opened for writing as it is (nothing to rename over; replacing a device node
+///   or a pipe with a regular file would break whoever reads it), so what a failed `write`
+///   wrote is already out;
+/// - anything else (a folder, a block device, a socket): refused, before `write` runs.
 ///
 /// # Errors
-/// The error of `write`, or the I/O error of creating or renaming the file.
+/// The error of `write`, or the I/O error of opening, creating or renaming the file.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut fs::File) -> Result<(), WriteError>,
 ) -> Result<(), WriteError> {
-    let folder = folder_of(path);
+    // `metadata` follows links: this is what the data would land in.
+    match fs::metadata(path) {
+        Ok(meta) if meta.is_file() => {}
+        Ok(meta) if is_stream(&meta.file_type()) => {
+            let mut file = fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(|e| WriteError::new(path, e))?;
+            return write(&mut file);
+        }
+        Ok(meta) => {
+            let what = if meta.is_dir() {
+                "a folder"
+            } else {
+                "neither a regular file, a FIFO nor a character device"
+            };
+            return Err(WriteError::new(path, format!("is {what}")));
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(WriteError::new(path, e)),
+    }
+    let target = link_target(path).map_err(|e| WriteError::new(path, e))?;
+    let folder = folder_of(&target);
     let mut builder = tempfile::Builder::new();
     builder.prefix(".leg-sim-partial-");
     // A temporary file is private (0600); a result is an ordinary file (0666 less umask).
@@ -86,9 +120,46 @@ pub fn write_atomically(
         .tempfile_in(folder)
         .map_err(|e| WriteError::new(path, e))?;
     write(file.as_file_mut())?;
-    file.persist(path)
+    file.persist(&target)
         .map(drop)
         .map_err(|e| WriteError::new(path, e.error))
+}
+
+/// Whether a file of type `kind` is written through rather than replaced: a FIFO or a
+/// character device.
+fn is_stream(kind: &fs::FileType) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        kind.is_fifo() || kind.is_char_device()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = kind;
+        false
+    }
+}
+
+/// The most symbolic links followed from one path (Linux's own limit).
+const MAX_LINKS: usize = 40;
+
+/// The path a chain of symbolic links starting at `path` ends at (`path` itself if it is
+/// not a link), each relative target taken from its link's folder. The end need not exist:
+/// a dangling link's target is where the file is created.
+fn link_target(path: &Path) -> std::io::Result<PathBuf> {
+    let mut at = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                let to = fs::read_link(&at)?;
+                at = folder_of(&at).join(to);
+            }
+            _ => return Ok(at),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "more than {MAX_LINKS} symbolic links"
+    )))
 }
 
 /// Writes `text` to `path` (all or nothing).
