@@ -97,8 +97,8 @@ enum Command {
     /// Monte Carlo over its ± 10 %. Writes workspace.json, robot_workspace.csv,
     /// leg_workspace.csv, static_workspace.csv, requirements.csv and summary.md.
     Workspace {
-        /// Points per axis of the robot's and the leg's workspace grids (a grid has at most
-        /// 10^7 points: at most 215 per axis).
+        /// Points per axis of the robot's and the leg's workspace grids (an analysis takes at
+        /// most 10^7 samples: the robot's grid at 3 yaws has at most 149 per axis).
         #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u64).range(1..=MAX_AXIS_POINTS))]
         points: u64,
         /// Points per axis (x and y) of the static workspace's grid (at most 3162).
@@ -275,6 +275,10 @@ fn run_workspace(settings: Settings, out: &std::path::Path) -> Result<WorkspaceR
         ws_out::robot_grid(points).map_err(|e| Input(format!("--points {points}: {e}")))?;
     let leg_grid =
         ws_out::leg_grid(&quad, points).map_err(|e| Input(format!("--points {points}: {e}")))?;
+    let yaws = ws_out::yaws();
+    // Every analysis's samples are counted against the one limit before any work.
+    workspace::sample_count(&robot_grid, yaws.len())
+        .map_err(|e| Input(format!("--points {points}: the robot's workspace: {e}")))?;
     let static_points = settings.static_points;
     let static_grid = ws_out::static_grid(&quad, static_points)
         .map_err(|e| Input(format!("--static-points {static_points}: {e}")))?;
@@ -287,16 +291,20 @@ fn run_workspace(settings: Settings, out: &std::path::Path) -> Result<WorkspaceR
         bar.set_message(message);
         bar
     };
-    let yaws = ws_out::yaws();
     let feet = quad.nominal_feet(&workspace::nominal_pose(&quad));
+    let failed =
+        |what: &'static str| move |e: workspace::SamplesError| Run(format!("the {what}: {e}"));
     let progress = bar("robot workspace");
-    let robot = kinematic::robot_workspace(&quad, &feet, &robot_grid, &yaws, &progress);
+    let robot = kinematic::robot_workspace(&quad, &feet, &robot_grid, &yaws, &progress)
+        .map_err(failed("robot's workspace"))?;
     progress.finish();
     let progress = bar("leg workspace");
-    let leg = kinematic::leg_workspace(&quad, ws_out::LEG, &leg_grid, &progress);
+    let leg = kinematic::leg_workspace(&quad, ws_out::LEG, &leg_grid, &progress)
+        .map_err(failed("leg's workspace"))?;
     progress.finish();
     let progress = bar("static workspace");
-    let statics = statics::static_workspace(&quad, &feet, &static_grid, settings.cone, &progress);
+    let statics = statics::static_workspace(&quad, &feet, &static_grid, settings.cone, &progress)
+        .map_err(failed("static workspace"))?;
     progress.finish();
     let report = requirements::check(&quad, [1.0; 3]);
     let progress = bar("Table 1 Monte Carlo");

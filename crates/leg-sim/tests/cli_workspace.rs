@@ -316,6 +316,64 @@ fn bad_arguments_are_exit_code_2_naming_the_argument_and_write_nothing() {
     }
 }
 
+/// More samples than an analysis may take (the robot's grid at its 3 yaws: 10⁷, the limit
+/// Python has too) are refused before any work: one line naming `--points`, exit code 2,
+/// nothing written. 149 points per axis is the most (149³ × 3 = 9 923 847 samples).
+#[test]
+fn more_samples_than_the_limit_are_refused_before_any_work() {
+    let limit = leg_sim::workspace::MAX_GRID_POINTS;
+    assert!(
+        149_usize.pow(3) * YAWS_DEG.len() <= limit && 150_usize.pow(3) * YAWS_DEG.len() > limit
+    );
+    for points in ["150", "180", "215"] {
+        let parent = scratch("too-many");
+        let out = workspace(&["--points", points], &parent.join("out"));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{points}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.starts_with(&format!("leg-sim: --points {points}: "))
+                && stderr.contains(&limit.to_string()),
+            "{stderr}"
+        );
+        assert!(
+            !parent.exists(),
+            "--points {points} wrote {}",
+            parent.display()
+        );
+    }
+}
+
+/// Samples within the limit whose memory the machine does not give (an address space of
+/// 700 MB, the robot's 149³ × 3 samples needing more) are a one-line error and exit code 1,
+/// not an abort, and no file is written.
+#[cfg(unix)]
+#[test]
+fn samples_whose_memory_cannot_be_reserved_are_a_clean_error() {
+    let parent = scratch("memory");
+    let script = format!(
+        "ulimit -v 700000 && exec \"$0\" workspace --points 149 --static-points 1 --samples 1 --out '{}'",
+        parent.join("out").display()
+    );
+    let out = Command::new("sh")
+        .args(["-c", &script, env!("CARGO_BIN_EXE_leg-sim")])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with(
+            "leg-sim: the robot's workspace: cannot reserve the memory of 9923847 samples"
+        ),
+        "{stderr}"
+    );
+    // The output folder's parent was made (to check it can be written in), nothing in it.
+    let left: Vec<_> = std::fs::read_dir(&parent).map_or(Vec::new(), |d| d.collect());
+    assert!(left.is_empty(), "wrote {left:?}");
+    let _ = std::fs::remove_dir_all(&parent);
+}
+
 #[test]
 fn an_output_folder_that_cannot_be_written_is_exit_code_1() {
     let file = scratch("file");

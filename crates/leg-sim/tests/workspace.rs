@@ -25,7 +25,7 @@ fn body_grid(n: usize) -> Grid {
 fn robot(n: usize) -> Workspace {
     let quad = preset();
     let feet = quad.nominal_feet(&nominal_pose(&quad));
-    robot_workspace(&quad, &feet, &body_grid(n), &[0.0], &ProgressBar::hidden())
+    robot_workspace(&quad, &feet, &body_grid(n), &[0.0], &ProgressBar::hidden()).unwrap()
 }
 
 /// `|a − b| / b`.
@@ -49,7 +49,7 @@ fn the_robot_workspace_volume_converges_as_the_grid_is_refined() {
     let quad = preset();
     let feet = quad.nominal_feet(&nominal_pose(&quad));
     let one = Grid::around(nominal, [0.0; 3], [1, 1, 1]).unwrap();
-    let at_nominal = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden());
+    let at_nominal = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden()).unwrap();
     assert!(at_nominal.samples[0].inside);
 }
 
@@ -62,13 +62,13 @@ fn every_analysis_shows_all_its_samples_as_progress() {
     let grid = body_grid(3);
     let done = |bar: &ProgressBar| (bar.length(), bar.position());
     let bar = ProgressBar::hidden();
-    robot_workspace(&quad, &feet, &grid, &[0.0, 0.1], &bar);
+    robot_workspace(&quad, &feet, &grid, &[0.0, 0.1], &bar).unwrap();
     assert_eq!(done(&bar), (Some(54), 54));
     let bar = ProgressBar::hidden();
-    leg_workspace(&quad, LegId::FR, &grid, &bar);
+    leg_workspace(&quad, LegId::FR, &grid, &bar).unwrap();
     assert_eq!(done(&bar), (Some(27), 27));
     let bar = ProgressBar::hidden();
-    static_workspace(&quad, &feet, &grid, ConeModel::Exact, &bar);
+    static_workspace(&quad, &feet, &grid, ConeModel::Exact, &bar).unwrap();
     assert_eq!(done(&bar), (Some(27), 27));
     let bar = ProgressBar::hidden();
     requirements::monte_carlo(quad.params(), 2, 1, &bar).unwrap();
@@ -126,7 +126,7 @@ fn the_leg_workspace_converges_and_names_what_bounds_it() {
     let nominal = quad.leg().forward_kinematics(&quad.params().nominal_stance);
     let run = |n: usize| {
         let grid = Grid::around(nominal, [0.25; 3], [n; 3]).unwrap();
-        leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden())
+        leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden()).unwrap()
     };
     let volumes: Vec<f64> = [11, 21, 41].iter().map(|&n| run(n).volume(0)).collect();
     assert!(relative(volumes[2], volumes[1]) < 0.05, "{volumes:?}");
@@ -142,7 +142,7 @@ fn the_leg_workspace_converges_and_names_what_bounds_it() {
     assert!(kinds(|b| matches!(b, Bound::JointLimit { joint: 0, .. })) > 0);
     // A point beyond a2 + a3 from joint 2 is out of reach.
     let far = Grid::around(Vector3::new(0.0, 0.0, 0.03 + 0.21), [0.0; 3], [1; 3]).unwrap();
-    let far = leg_workspace(&quad, LegId::FR, &far, &ProgressBar::hidden());
+    let far = leg_workspace(&quad, LegId::FR, &far, &ProgressBar::hidden()).unwrap();
     assert!(matches!(
         far.samples[0].bound,
         Bound::Unreachable { leg: "FR" }
@@ -161,7 +161,8 @@ fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() 
         &grid,
         ConeModel::Exact,
         &ProgressBar::hidden(),
-    );
+    )
+    .unwrap();
     let weight = 13.0 * 9.81;
     let centre = &st[4];
     assert!(centre.reachable);
@@ -673,7 +674,7 @@ fn check_leg_workspace(
     use leg_dynamics::MIN_FOOT_SEPARATION;
     use leg_sim::workspace::kinematic::{REQUIRED_ACCELERATION, REQUIRED_SPEED, leg_stance};
     let pose = nominal_pose(quad);
-    let ws = leg_workspace(quad, LegId::FR, grid, &ProgressBar::hidden());
+    let ws = leg_workspace(quad, LegId::FR, grid, &ProgressBar::hidden()).unwrap();
     let under = quad.leg_under(LegId::FR, &pose).unwrap();
     let p = quad.leg().params();
     for (index, sample) in ws.samples.iter().enumerate() {
@@ -815,7 +816,7 @@ fn a_workspace_touches_its_boundary_where_an_inside_sample_is_on_a_face() {
         ([0.05, 0.3, 0.0], [5, 9, 1]),
     ] {
         let grid = Grid::around(nominal, half, counts).unwrap();
-        let ws = leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden());
+        let ws = leg_workspace(&quad, LegId::FR, &grid, &ProgressBar::hidden()).unwrap();
         let touches = ws
             .samples
             .iter()
@@ -828,7 +829,11 @@ fn a_workspace_touches_its_boundary_where_an_inside_sample_is_on_a_face() {
         assert_eq!(ws.frontier(0), frontier);
     }
     let small = Grid::around(nominal, [0.05; 3], [5; 3]).unwrap();
-    assert!(leg_workspace(&quad, LegId::FR, &small, &ProgressBar::hidden()).touches_boundary(0));
+    assert!(
+        leg_workspace(&quad, LegId::FR, &small, &ProgressBar::hidden())
+            .unwrap()
+            .touches_boundary(0)
+    );
 }
 
 /// Standing on the nominal feet in the nominal pose, the four legs of the symmetric preset
@@ -847,7 +852,9 @@ fn a_tie_names_the_first_leg_and_the_first_limit() {
     });
     assert!(margins.iter().all(|m| *m == margins[0]), "{margins:?}");
     let one = Grid::around(pose.position, [0.0; 3], [1; 3]).unwrap();
-    let sample = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden()).samples[0];
+    let sample = robot_workspace(&quad, &feet, &one, &[0.0], &ProgressBar::hidden())
+        .unwrap()
+        .samples[0];
     assert!(sample.inside && sample.margin == margins[0]);
     assert!(
         matches!(sample.bound, Bound::JointLimit { leg: "FR", .. }),
@@ -861,4 +868,42 @@ fn a_tie_names_the_first_leg_and_the_first_limit() {
     let stance = leg_stance(&quad, LegId::FR, &nominal_pose(&quad), &foot).unwrap();
     assert_eq!(stance.margin, 0.05);
     assert_eq!(stance.nearest, fr_q1_limit(true));
+}
+
+/// An analysis's samples are counted against the one limit (grid points times yaws, at
+/// most [`MAX_GRID_POINTS`]) before any work: a robot's workspace of too many is refused at
+/// once (taking them would take hours), its progress bar never started.
+#[test]
+fn an_analysis_takes_at_most_the_limit_of_samples() {
+    use leg_sim::workspace::{MAX_GRID_POINTS, SamplesError, sample_count};
+    let grid = |n: usize| Grid::new([0.0; 3], [1.0; 3], [n, n, n]).unwrap();
+    // 215³ = 9 938 375 points: one grid; at 3 yaws, too many.
+    assert_eq!(sample_count(&grid(215), 1), Ok(9_938_375));
+    assert_eq!(sample_count(&grid(149), 3), Ok(9_923_847));
+    let too_many = sample_count(&grid(150), 3).unwrap_err();
+    assert_eq!(
+        too_many,
+        SamplesError::TooMany {
+            points: 3_375_000,
+            yaws: 3
+        }
+    );
+    let text = too_many.to_string();
+    assert!(
+        text.contains("10125000 samples") && text.contains(&MAX_GRID_POINTS.to_string()),
+        "{text}"
+    );
+    // A product that overflows is too many, not a small number.
+    let line = Grid::new([0.0; 3], [1.0; 3], [MAX_GRID_POINTS, 1, 1]).unwrap();
+    assert!(matches!(
+        sample_count(&line, usize::MAX),
+        Err(SamplesError::TooMany { .. })
+    ));
+    let quad = Quadruped::<f64>::preset().unwrap();
+    let feet = quad.nominal_feet(&nominal_pose(&quad));
+    let bar = ProgressBar::hidden();
+    let yaws = [0.0, 0.1, 0.2];
+    let refused = robot_workspace(&quad, &feet, &grid(150), &yaws, &bar);
+    assert_eq!(refused, Err(too_many));
+    assert_eq!(bar.length(), None, "no work started");
 }

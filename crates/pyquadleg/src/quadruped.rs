@@ -490,7 +490,7 @@ impl Quadruped {
             Some(y) => crate::workspace::yaws(y, &grid)?,
             None => vec![0.0],
         };
-        Ok(crate::workspace::robot(py, &self.inner, &grid, &yaws))
+        crate::workspace::robot(py, &self.inner, &grid, &yaws)
     }
 
     /// Leg `leg`'s kinematic workspace (docs/model.md §19): the foot positions (m, in the
@@ -509,7 +509,7 @@ impl Quadruped {
     ) -> PyResult<crate::workspace::Workspace> {
         let grid = crate::workspace::grid(lower, upper, counts)?;
         let leg = crate::workspace::leg_id(leg)?;
-        Ok(crate::workspace::leg(py, &self.inner, leg, &grid))
+        crate::workspace::leg(py, &self.inner, leg, &grid)
     }
 
     /// The static workspace (Fig. 4, docs/model.md §19): per level body position (m, W) on

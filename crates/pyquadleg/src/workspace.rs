@@ -12,7 +12,7 @@ use pythonize::pythonize;
 
 use crate::args::{described, instance, integer, text};
 use crate::arrays::{array, array_out, reserve, vector};
-use crate::errors::{argument_error, argument_error_text, value_error};
+use crate::errors::{argument_error, argument_error_text, memory_error, value_error};
 use crate::forces::{cone_model, force_error};
 use crate::quadruped::QuadrupedParams;
 
@@ -302,12 +302,26 @@ pub fn robot(
     quad: &leg_dynamics::Quadruped<f64>,
     grid: &Grid,
     yaws: &[f64],
-) -> Workspace {
+) -> PyResult<Workspace> {
     let inner = py.detach(|| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
         kinematic::robot_workspace(quad, &feet, grid, yaws, &ProgressBar::hidden())
     });
-    Workspace { inner }
+    Ok(Workspace {
+        inner: inner.map_err(|e| samples_error("yaws", &e))?,
+    })
+}
+
+/// An analysis's samples that are too many (checked by the arguments already) or whose
+/// memory cannot be reserved, blamed on `argument`.
+fn samples_error(argument: &str, e: &workspace::SamplesError) -> PyErr {
+    match e {
+        workspace::SamplesError::Memory { .. } => memory_error(
+            argument,
+            format!("asks for more than can be allocated: {e}"),
+        ),
+        _ => argument_error(argument, format!("asks for too many samples: {e}")),
+    }
 }
 
 /// A leg's kinematic workspace (no GIL held).
@@ -316,9 +330,11 @@ pub fn leg(
     quad: &leg_dynamics::Quadruped<f64>,
     leg: LegId,
     grid: &Grid,
-) -> Workspace {
+) -> PyResult<Workspace> {
     let inner = py.detach(|| kinematic::leg_workspace(quad, leg, grid, &ProgressBar::hidden()));
-    Workspace { inner }
+    Ok(Workspace {
+        inner: inner.map_err(|e| samples_error("counts", &e))?,
+    })
 }
 
 /// The static workspace (docs/model.md §19, Fig. 4) over a grid of level body positions in
@@ -417,6 +433,7 @@ pub fn static_ws(
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
         statics::static_workspace(quad, &feet, &grid, model, &ProgressBar::hidden())
     });
+    let samples = samples.map_err(|e| samples_error("counts", &e))?;
     Ok(StaticWorkspace { grid, samples })
 }
 

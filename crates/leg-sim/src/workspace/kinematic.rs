@@ -12,7 +12,7 @@ use leg_dynamics::{BodyPose, KneeBend, LegError, LegId, MIN_FOOT_SEPARATION, Qua
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{Bound, Grid, nominal_pose};
+use super::{Bound, Grid, SamplesError, nominal_pose, reserve_samples, sample_count};
 
 /// The foot speed a leg must reach in every direction (m/s).
 pub const REQUIRED_SPEED: f64 = 0.3;
@@ -155,19 +155,24 @@ impl Workspace {
 /// the ground) within their joint limits without interference, the platform above the
 /// ground. Progress goes to `progress`, its length set to the samples' count (positions
 /// times yaws).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for more than [`super::MAX_GRID_POINTS`] samples,
+/// [`SamplesError::Memory`] if their memory cannot be reserved; both before any work.
 pub fn robot_workspace(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
     grid: &Grid,
     yaws: &[f64],
     progress: &ProgressBar,
-) -> Workspace {
+) -> Result<Workspace, SamplesError> {
     let (separation, (a, b)) = quad.adjacent_feet_distance(feet);
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
-    let total = n * yaws.len();
+    let total = sample_count(grid, yaws.len())?;
+    let mut samples = reserve_samples(total)?;
     progress.set_length(total as u64);
-    let samples = (0..total)
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
@@ -183,12 +188,13 @@ pub fn robot_workspace(
             };
             sample(point, yaw, outcome)
         })
-        .collect();
-    Workspace {
+        // Into the room reserved: no allocation here.
+        .collect_into_vec(&mut samples);
+    Ok(Workspace {
         grid: *grid,
         yaws: yaws.to_vec(),
         samples,
-    }
+    })
 }
 
 /// The least margin over the four legs standing on `feet` (W) under `pose`, or the first
@@ -241,17 +247,24 @@ fn sample(point: Vector3<f64>, yaw: f64, outcome: Result<(f64, Bound), Bound>) -
 /// other feet at the nominal stance, clear of the platform, the ground and the other feet,
 /// and with at least [`REQUIRED_SPEED`] and [`REQUIRED_ACCELERATION`] in every direction
 /// (the joint speed and torque limits of `quad`).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for a grid of more than [`super::MAX_GRID_POINTS`] points,
+/// [`SamplesError::Memory`] if the samples' memory cannot be reserved; both before any
+/// work.
 pub fn leg_workspace(
     quad: &Quadruped<f64>,
     leg: LegId,
     grid: &Grid,
     progress: &ProgressBar,
-) -> Workspace {
+) -> Result<Workspace, SamplesError> {
     let pose = nominal_pose(quad);
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
-    progress.set_length(grid.len() as u64);
-    let samples = (0..grid.len())
+    let total = sample_count(grid, 1)?;
+    let mut samples = reserve_samples(total)?;
+    progress.set_length(total as u64);
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
@@ -284,10 +297,10 @@ pub fn leg_workspace(
             });
             sample(foot_h, 0.0, outcome)
         })
-        .collect();
-    Workspace {
+        .collect_into_vec(&mut samples);
+    Ok(Workspace {
         grid: *grid,
         yaws: vec![0.0],
         samples,
-    }
+    })
 }

@@ -27,8 +27,73 @@ pub struct Grid {
     pub counts: [usize; 3],
 }
 
-/// The most points an analysis grid may have.
+/// The most points an analysis grid may have, and the most samples an analysis may take
+/// (a robot's workspace takes its grid's points at each yaw): the one limit of the
+/// workspace analyses, for the CLI and Python alike.
 pub const MAX_GRID_POINTS: usize = 10_000_000;
+
+/// Why an analysis cannot take its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SamplesError {
+    /// More samples than [`MAX_GRID_POINTS`]: grid points times yaws.
+    TooMany {
+        /// The grid's points.
+        points: usize,
+        /// The yaws.
+        yaws: usize,
+    },
+    /// The memory of the samples could not be reserved.
+    Memory {
+        /// The samples.
+        samples: usize,
+        /// Their bytes.
+        bytes: usize,
+    },
+}
+
+impl std::fmt::Display for SamplesError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::TooMany { points, yaws } => write!(
+                f,
+                "{points} grid points at {yaws} yaws are {} samples, more than the limit of {MAX_GRID_POINTS}",
+                points.saturating_mul(yaws)
+            ),
+            Self::Memory { samples, bytes } => write!(
+                f,
+                "cannot reserve the memory of {samples} samples ({bytes} bytes)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SamplesError {}
+
+/// The samples of an analysis over `grid` at `yaws` yaws: their count, checked against
+/// [`MAX_GRID_POINTS`] before any work or memory is spent on them.
+///
+/// # Errors
+/// [`SamplesError::TooMany`].
+pub fn sample_count(grid: &Grid, yaws: usize) -> Result<usize, SamplesError> {
+    let points = grid.len();
+    match points.checked_mul(yaws) {
+        Some(samples) if samples <= MAX_GRID_POINTS => Ok(samples),
+        _ => Err(SamplesError::TooMany { points, yaws }),
+    }
+}
+
+/// An empty vector with room for `samples`, reserved fallibly: too little memory is an
+/// error, not an abort.
+fn reserve_samples<T>(samples: usize) -> Result<Vec<T>, SamplesError> {
+    let mut out = Vec::new();
+    out.try_reserve_exact(samples)
+        .map_err(|_| SamplesError::Memory {
+            samples,
+            bytes: samples.saturating_mul(size_of::<T>()),
+        })?;
+    Ok(out)
+}
 
 /// Why a grid cannot be sampled.
 #[derive(Debug, Clone, PartialEq)]

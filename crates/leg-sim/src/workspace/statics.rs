@@ -8,8 +8,8 @@ use leg_dynamics::{BodyPose, LegId, Quadruped};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::Grid;
 use super::kinematic::leg_stance;
+use super::{Grid, SamplesError, reserve_samples, sample_count};
 use crate::forces::{ConeModel, Load, load_margin, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
@@ -38,15 +38,22 @@ pub struct StaticSample {
 }
 
 /// The static workspace over `grid` (body positions, level, in W), feet fixed at `feet` (W).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for a grid of more than [`super::MAX_GRID_POINTS`] points,
+/// [`SamplesError::Memory`] if the samples' memory cannot be reserved; both before any
+/// work. (Each sample's margins and binding constraints are allocated as it is taken.)
 pub fn static_workspace(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
     grid: &Grid,
     cone: ConeModel,
     progress: &ProgressBar,
-) -> Vec<StaticSample> {
-    progress.set_length(grid.len() as u64);
-    (0..grid.len())
+) -> Result<Vec<StaticSample>, SamplesError> {
+    let total = sample_count(grid, 1)?;
+    let mut samples = reserve_samples(total)?;
+    progress.set_length(total as u64);
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
@@ -89,5 +96,6 @@ pub fn static_workspace(
                 binding,
             }
         })
-        .collect()
+        .collect_into_vec(&mut samples);
+    Ok(samples)
 }
