@@ -707,34 +707,64 @@ fn output_to_a_fifo_is_written_through() {
     std::fs::remove_dir_all(&root).unwrap();
 }
 
-/// `--out /dev/null` writes into the device (a run checked for its cost and its errors,
-/// its output thrown away): the device node stays, and nothing is made in /dev.
+/// A character device to write to that no one else needs: as root (who could replace
+/// /dev/null had the writer a bug) a private node of /dev/null's kind in `dir`, made with
+/// mknod; otherwise /dev/null itself, which only root could replace. `None` if neither.
+#[cfg(unix)]
+fn character_device(dir: &Path) -> Option<std::path::PathBuf> {
+    let root = std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    match root {
+        Ok(false) => Some(std::path::PathBuf::from("/dev/null")),
+        Ok(true) => {
+            let node = dir.join("null");
+            let made = std::process::Command::new("mknod")
+                .args(["-m", "666"])
+                .arg(&node)
+                .args(["c", "1", "3"])
+                .status();
+            made.is_ok_and(|s| s.success()).then_some(node)
+        }
+        Err(_) => None,
+    }
+}
+
+/// `--out` a character device (`/dev/null`: a run checked for its cost and its errors, its
+/// output thrown away) writes into the device: the node stays, and nothing is made beside
+/// it.
 #[cfg(unix)]
 #[test]
-fn output_to_dev_null_keeps_the_device() {
+fn output_to_a_character_device_keeps_the_device() {
     use std::os::unix::fs::FileTypeExt;
-    let null = Path::new("/dev/null");
-    if std::fs::OpenOptions::new().write(true).open(null).is_err() {
-        eprintln!("skipped: /dev/null is not writable");
+    let dir = temporary_folder("char-device");
+    let Some(device) = character_device(&dir) else {
+        eprintln!("skipped: no character device to write to");
         return;
-    }
-    write_text(null, "anything").unwrap();
-    let dir = temporary_folder("dev-null");
+    };
+    let is_device = || {
+        std::fs::metadata(&device)
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    };
+    assert!(is_device());
+    write_text(&device, "anything").unwrap();
+    assert!(is_device());
     let file = dir.join("s.toml");
     std::fs::write(&file, BASE).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_leg-sim"))
-        .args(["simulate", file.to_str().unwrap(), "--out", "/dev/null"])
+        .arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(&device)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
-    assert!(
-        std::fs::metadata(null)
-            .unwrap()
-            .file_type()
-            .is_char_device()
-    );
-    let partial = std::fs::read_dir("/dev")
+    assert!(is_device());
+    let partial = std::fs::read_dir(device.parent().unwrap())
         .unwrap()
         .filter(|e| {
             e.as_ref()
