@@ -49,3 +49,18 @@ pub use simulate::{
     LoopConfig, LoopError, MAX_TICKS, Stop, Trajectory, simulate, simulate_lanes, simulate_until,
 };
 pub use study::paper::{PAPER_MANOEUVRES, Study, paper_study};
+
+/// A number for a one-line message: in decimal where that is short, in scientific notation
+/// where decimal would run to hundreds of digits (`1e308`, `1e-200`).
+pub(crate) struct Shown(pub f64);
+
+impl core::fmt::Display for Shown {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-4..1e16).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}

@@ -209,6 +209,16 @@ pub enum ReferenceError {
         /// The time before it (s).
         previous: f64,
     },
+    /// Waypoint times so far apart that the segment's duration `t[index] − t[index − 1]`
+    /// overflows: the move between them could not be interpolated.
+    TimesTooFarApart {
+        /// The waypoint.
+        index: usize,
+        /// Its time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
     /// No waypoints.
     NoWaypoints,
     /// Unequal numbers of waypoint times and angles.
@@ -252,6 +262,13 @@ impl fmt::Display for ReferenceError {
                 f,
                 "t[{index}] = {t} must be after t[{}] = {previous}: waypoint times increase strictly",
                 index - 1
+            ),
+            Self::TimesTooFarApart { index, t, previous } => write!(
+                f,
+                "t[{index}] = {} is too far after t[{}] = {}: their difference overflows",
+                crate::Shown(t),
+                index - 1,
+                crate::Shown(previous)
             ),
             Self::NoWaypoints => f.write_str("waypoints need at least one (t, q)"),
             Self::WaypointCounts { times, angles } => write!(
@@ -323,12 +340,13 @@ impl Reference {
     }
 
     /// Minimum-jerk moves through the waypoints `(t[k], q[k])` (s, rad), checked: at least
-    /// one, as many angles as times, finite, times strictly increasing.
+    /// one, as many angles as times, finite, times strictly increasing and each segment's
+    /// duration finite.
     ///
     /// # Errors
     /// [`ReferenceError::NoWaypoints`], [`ReferenceError::WaypointCounts`],
     /// [`ReferenceError::NotFiniteTime`], [`ReferenceError::NotFiniteAngle`],
-    /// [`ReferenceError::NotIncreasing`].
+    /// [`ReferenceError::NotIncreasing`], [`ReferenceError::TimesTooFarApart`].
     pub fn waypoints(t: Vec<f64>, q: Vec<Vector3<f64>>) -> Result<Self, ReferenceError> {
         if t.len() != q.len() {
             return Err(ReferenceError::WaypointCounts {
@@ -350,6 +368,14 @@ impl Reference {
             finite_angles("q", Some(index), angles)?;
             if index > 0 && !(time > t[index - 1]) {
                 return Err(ReferenceError::NotIncreasing {
+                    index,
+                    t: time,
+                    previous: t[index - 1],
+                });
+            }
+            // An infinite duration would hold the earlier angles for the whole segment.
+            if index > 0 && !(time - t[index - 1]).is_finite() {
+                return Err(ReferenceError::TimesTooFarApart {
                     index,
                     t: time,
                     previous: t[index - 1],

@@ -25,6 +25,15 @@ pub const DORMAND_PRINCE_MAX_STEPS: u32 = 1000;
 /// The control rates a loop may run at (Hz): 10⁻³ to 10⁷.
 pub const RATE_RANGE: (f64, f64) = (1e-3, 1e7);
 
+/// The least Dormand–Prince tolerance, relative or absolute: `f64::EPSILON`, the spacing of
+/// doubles at 1. The state's angles and speeds are of order 1 (rad, rad/s), and a step
+/// cannot be checked to an accuracy finer than their rounding: below it the error
+/// estimate is rounding noise, the step shrinks until the control period runs out of
+/// steps ([`DORMAND_PRINCE_MAX_STEPS`]) and the run fails at its first tick (the settled
+/// paper leg from `atol` ≈ 10⁻³⁰, `scenarios/custom_leg_computed_torque.toml` from
+/// 10⁻²²). At this bound every scenario of the repository runs.
+pub const MIN_TOLERANCE: f64 = f64::EPSILON;
+
 /// The most substeps of a fixed-step integrator per control period.
 pub const MAX_SUBSTEPS: u32 = 10_000;
 
@@ -66,7 +75,7 @@ pub enum LoopError {
         /// The substeps given.
         substeps: u32,
     },
-    /// A Dormand–Prince tolerance that is not positive and finite.
+    /// A Dormand–Prince tolerance that is below [`MIN_TOLERANCE`] or not finite.
     Tolerance {
         /// `"rtol"` or `"atol"`.
         name: &'static str,
@@ -101,9 +110,11 @@ impl core::fmt::Display for LoopError {
             Self::Substeps { substeps } => {
                 write!(f, "substeps must be 1 to {MAX_SUBSTEPS}, got {substeps}")
             }
-            Self::Tolerance { name, value } => {
-                write!(f, "{name} must be a positive, finite number, got {value}")
-            }
+            Self::Tolerance { name, value } => write!(
+                f,
+                "{name} must be a finite number of at least {MIN_TOLERANCE:e} (the rounding of a state of order 1), got {}",
+                crate::Shown(value)
+            ),
             Self::Duration { duration } => write!(
                 f,
                 "the duration must be a non-negative, finite number of s, got {duration}"
@@ -128,8 +139,8 @@ impl LoopConfig {
     /// # Errors
     /// [`LoopError::Rate`] for a rate that is not positive and finite,
     /// [`LoopError::Substeps`] for a fixed-step integrator with no substeps,
-    /// [`LoopError::Tolerance`] for a Dormand–Prince tolerance that is not positive and
-    /// finite.
+    /// [`LoopError::Tolerance`] for a Dormand–Prince tolerance below [`MIN_TOLERANCE`] or
+    /// not finite.
     pub fn new(rate: f64, integrator: Integrator) -> Result<Self, LoopError> {
         if !(rate >= RATE_RANGE.0 && rate <= RATE_RANGE.1) {
             return Err(LoopError::Rate { rate });
@@ -142,7 +153,7 @@ impl LoopConfig {
             }
             Integrator::DormandPrince { rtol, atol } => {
                 for (name, value) in [("rtol", rtol), ("atol", atol)] {
-                    if !(value > 0.0 && value.is_finite()) {
+                    if !(value >= MIN_TOLERANCE && value.is_finite()) {
                         return Err(LoopError::Tolerance { name, value });
                     }
                 }

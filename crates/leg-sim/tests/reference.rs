@@ -207,6 +207,25 @@ fn checked_constructors_name_what_is_wrong_and_build_what_is_right() {
     assert_eq!(err.to_string(), "t[1] must be finite (s), got inf");
     let err = Reference::waypoints(vec![0.0, 1.0], vec![q, nan]).unwrap_err();
     assert_eq!(err.to_string(), "q[1][1] must be finite (rad), got NaN");
+    // Times whose difference overflows: an infinite segment would hold its first angles
+    // throughout (τ = 0), so they are refused; the widest that do not are exact.
+    let err = Reference::waypoints(vec![-1.7e308, 1.7e308], vec![q, to]).unwrap_err();
+    assert_eq!(
+        err,
+        ReferenceError::TimesTooFarApart {
+            index: 1,
+            t: 1.7e308,
+            previous: -1.7e308
+        }
+    );
+    assert_eq!(
+        err.to_string(),
+        "t[1] = 1.7e308 is too far after t[0] = -1.7e308: their difference overflows"
+    );
+    let half = f64::MAX / 2.0;
+    let wide = Reference::waypoints(vec![-half, half], vec![q, to]).unwrap();
+    // t = 0 is the middle of the move, where the minimum-jerk profile is at one half.
+    assert_eq!(wide.at(0.0).q, q + (to - q) * 0.5);
 }
 
 /// The profile's second derivative by central differences of its first, and its known

@@ -168,10 +168,18 @@ fn loop_limits_are_inclusive_at_their_edges() {
         other => panic!("{other:?}"),
     }
     let dp = |rtol, atol| LoopConfig::new(1.0, Integrator::DormandPrince { rtol, atol });
-    assert!(dp(1e-300, f64::MAX).is_ok());
+    // The least tolerance is the spacing of doubles at 1, inclusive; there is no most.
+    let least = leg_sim::simulate::MIN_TOLERANCE;
+    assert_eq!(least, f64::EPSILON);
+    assert!(dp(least, f64::MAX).is_ok() && dp(f64::MAX, least).is_ok());
+    let below = least - least * f64::EPSILON;
+    assert!(below < least);
     for (rtol, atol, name) in [
         (0.0, 1.0, "rtol"),
+        (below, 1.0, "rtol"),
+        (1e-300, f64::MAX, "rtol"),
         (1.0, -1.0, "atol"),
+        (1.0, below, "atol"),
         (1.0, f64::INFINITY, "atol"),
     ] {
         match dp(rtol, atol) {
