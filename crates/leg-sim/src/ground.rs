@@ -30,7 +30,10 @@ pub struct GroundParams {
     /// Depth `d` of the surface below the hip along the normal (m).
     pub depth: f64,
     /// The normal into the ground, in H (any length but zero; normalised).
-    #[serde(default = "default_normal")]
+    #[serde(
+        default = "default_normal",
+        deserialize_with = "leg_dynamics::serde_support::exactly_three"
+    )]
     pub normal: [f64; 3],
     /// Normal stiffness `k` (N/m), positive.
     #[serde(default = "default_stiffness")]

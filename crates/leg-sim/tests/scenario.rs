@@ -455,3 +455,333 @@ stiffness = 5e4
     let air = parse(MINIMAL).unwrap();
     assert!(air.ground.is_none() && air.run().unwrap().contact_force.is_empty());
 }
+
+/// The envelope a state must stay in (±10⁴ rad) in degrees: the bound of every angle a
+/// scenario gives, the initial state's and the reference's alike.
+fn envelope_deg() -> f64 {
+    leg_sim::simulate::MAX_STATE.to_degrees()
+}
+
+#[test]
+fn every_reference_angle_is_bounded_like_the_initial_state() {
+    let limit = envelope_deg();
+    let step = |q: &str| MINIMAL.replace("q_deg = [10.0, 0.0, 90.0]", &format!("q_deg = {q}"));
+    let moving = |from: &str, to: &str| {
+        MINIMAL.replace(
+            "kind = \"step\"\nq_deg = [10.0, 0.0, 90.0]",
+            &format!("kind = \"minimum_jerk\"\nfrom_deg = {from}\nto_deg = {to}\nduration = 0.01"),
+        )
+    };
+    let initial = MINIMAL.replace("q_deg = [0.0, 0.0, 90.0]", "q_deg = [1e308, 1.0, 1.0]");
+    for (text, key, value) in [
+        (initial, "initial.q_deg[0]", 1e308),
+        (step("[1e308, 1.0, 1.0]"), "reference.q_deg[0]", 1e308),
+        (step("[0.0, 0.0, -6e5]"), "reference.q_deg[2]", -6e5),
+        (
+            moving("[0.0, 0.0, 0.0]", "[0.0, 1e308, 0.0]"),
+            "reference.to_deg[1]",
+            1e308,
+        ),
+        (
+            moving("[-1e6, 0.0, 0.0]", "[0.0, 0.0, 0.0]"),
+            "reference.from_deg[0]",
+            -1e6,
+        ),
+    ] {
+        let (found, err) = error_key(&text);
+        assert_eq!(found, key, "{err}");
+        match err {
+            ScenarioError::OutOfRange {
+                value: v, limit: l, ..
+            } => assert_eq!((v, l), (value, limit)),
+            other => panic!("{other:?}"),
+        }
+    }
+    // At the bound itself, accepted.
+    let edge = format!("[{}, 0.0, 90.0]", limit);
+    let s = parse(&step(&edge)).unwrap();
+    assert_eq!(s.reference.at(0.0).q.x, limit.to_radians());
+    assert!(parse(&moving(&edge, "[0.0, 0.0, 0.0]")).is_ok());
+}
+
+/// Waypoint angles are bounded as the scenario's own angles, and waypoint times so that
+/// every segment's duration is a number: `±1.7e308` s apart is an overflow, not a move
+/// that never starts; the widest times that do not overflow interpolate exactly.
+#[test]
+fn waypoint_angles_are_bounded_and_their_times_do_not_overflow() {
+    use leg_sim::scenario::WaypointsError;
+    let dir = std::env::temp_dir().join(format!("leg-sim-wp-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = "duration = 0.05\n[initial]\nsettled = true\n[reference]\nkind = \"waypoints\"\nfile = \"w.csv\"\n";
+    let with_rows = |rows: &str| {
+        std::fs::write(
+            dir.join("w.csv"),
+            format!("t_s,q1_deg,q2_deg,q3_deg\n{rows}"),
+        )
+        .unwrap();
+        Scenario::from_toml(text, &dir)
+    };
+    let waypoints_error = |rows: &str| match with_rows(rows) {
+        Err(ScenarioError::Waypoints { error, .. }) => error,
+        other => panic!("{rows}: {other:?}"),
+    };
+    let limit = envelope_deg();
+    assert_eq!(
+        waypoints_error("0.0,0,0,90\n0.02,0,1e308,80\n"),
+        WaypointsError::AngleOutOfRange {
+            line: 3,
+            joint: 1,
+            value: 1e308,
+            limit
+        }
+    );
+    let err = waypoints_error("-1.7e308,0,0,90\n1.7e308,30,0,90\n");
+    assert_eq!(
+        err,
+        WaypointsError::TimesTooFarApart {
+            line: 3,
+            t: 1.7e308,
+            previous: -1.7e308
+        }
+    );
+    let message = with_rows("-1.7e308,0,0,90\n1.7e308,30,0,90\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.starts_with("reference.file: ") && message.contains("line 3"),
+        "{message}"
+    );
+    // Half of f64::MAX either side: the segment's duration is f64::MAX, and t = 0 is its
+    // middle, where the minimum-jerk move is halfway.
+    let s = with_rows(&format!(
+        "{:e},0,0,90\n{:e},30,0,90\n",
+        -f64::MAX / 2.0,
+        f64::MAX / 2.0
+    ))
+    .unwrap();
+    let r = s.reference.at(0.0);
+    assert_eq!(r.q.x, 15f64.to_radians());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `[ground] normal` is exactly three numbers, as every fixed-size array of a scenario.
+#[test]
+fn the_ground_normal_is_exactly_three_numbers() {
+    for normal in ["[0.0, 0.0, 1.0, 5.0]", "[0.0, 1.0]"] {
+        let text = format!("{MINIMAL}\n[ground]\ndepth = 0.1\nnormal = {normal}\n");
+        let (key, err) = error_key(&text);
+        assert_eq!(key, "ground.normal", "{err}");
+    }
+}
+
+/// A section is a table: written as an array it is refused at its key, not read by
+/// position into its fields.
+#[test]
+fn sections_written_as_arrays_are_refused() {
+    for (section, key) in [
+        ("ground = [1.0]", "ground"),
+        ("leg = [0.05]", "leg"),
+        (
+            "controller = [\"pd\", \"full\", [1.0, 1.0, 1.0], [0.1, 0.1, 0.1]]",
+            "controller",
+        ),
+        ("loop = [1000.0]", "loop"),
+        ("foot_force = [[0.1, [0.0, 0.0, -1.0]]]", "foot_force[0]"),
+        (
+            "foot_force = [{ t = 0.1, force = [0.0, 0.0, -1.0] }, [0.2]]",
+            "foot_force[1]",
+        ),
+    ] {
+        // At the top, before the first header.
+        let text = format!("{section}\n{MINIMAL}");
+        let (found, err) = error_key(&text);
+        assert_eq!(found, key, "{section}: {err}");
+        assert!(
+            err.to_string()
+                .starts_with(&format!("{key}: expected a table")),
+            "{err}"
+        );
+        assert!(
+            matches!(
+                err,
+                ScenarioError::Syntax {
+                    position: Some((1, _)),
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+    }
+    let initial = "duration = 0.05\ninitial = [true]\n[reference]\nkind = \"step\"\nq_deg = [1.0, 0.0, 90.0]\n";
+    assert_eq!(error_key(initial).0, "initial");
+    let reference = "duration = 0.05\nreference = [\"step\", [1.0, 0.0, 90.0]]\n";
+    assert_eq!(error_key(reference).0, "reference");
+}
+
+/// A key defined twice is named by its key path, with the duplicate's line.
+#[test]
+fn a_duplicate_key_is_named_by_its_key_path() {
+    let minimal = MINIMAL.trim_start();
+    for (text, key, line) in [
+        (
+            format!("duration = 1.0\n{minimal}"),
+            "duration".to_string(),
+            2,
+        ),
+        (
+            minimal.replace("kind = \"step\"", "kind = \"step\"\nkind = \"step\""),
+            "reference.kind".to_string(),
+            6,
+        ),
+        (
+            format!("{minimal}[reference]\n"),
+            "reference".to_string(),
+            7,
+        ),
+        (
+            format!("{minimal}[leg]\nm2 = 1.0\nm2 = 2.0\n"),
+            "leg.m2".to_string(),
+            9,
+        ),
+        (
+            format!(
+                "{minimal}[[foot_force]]\nt = 0.1\nforce = [0.0, 0.0, 1.0]\n[[foot_force]]\nt = 0.2\nt = 0.3\n"
+            ),
+            "foot_force[1].t".to_string(),
+            12,
+        ),
+        (
+            format!("ground = {{ depth = 0.1, depth = 0.2 }}\n{minimal}"),
+            "ground.depth".to_string(),
+            1,
+        ),
+        // After a header, an inline table is that table's.
+        (
+            format!("{minimal}ground = {{ depth = 0.1, depth = 0.2 }}\n"),
+            "reference.ground.depth".to_string(),
+            7,
+        ),
+        // Dotted keys of two tables, interleaved: the path as written decides.
+        (
+            format!("leg.m2 = 1.0\ncontroller.m2 = 1.0\nleg.m2 = 2.0\n{minimal}"),
+            "leg.m2".to_string(),
+            3,
+        ),
+    ] {
+        let (found, err) = error_key(&text);
+        assert_eq!(found, key, "{text}\n{err}");
+        match &err {
+            ScenarioError::Syntax {
+                reason,
+                position: Some((l, _)),
+                ..
+            } => {
+                assert!(reason.contains("duplicate key"), "{err}");
+                assert_eq!(*l, line, "{err}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // From the CLI: one line, the key first, exit code 2.
+    let dir = std::env::temp_dir().join(format!("leg-sim-dup-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("dup.toml");
+    std::fs::write(&file, format!("duration = 1.0\n{minimal}")).unwrap();
+    let out = dir.join("out.csv");
+    let (code, stderr) = leg_sim(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with(&format!(
+            "leg-sim: {}: duration: duplicate key (line 2",
+            file.display()
+        )),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A leg the dynamics' bounds refuse is named by the fields the bound implicates: one
+/// field where the bound names one, every field of the block for an ill-conditioned mass
+/// matrix.
+#[test]
+fn a_leg_refused_by_the_dynamics_bounds_names_its_fields() {
+    let with = |section: &str| format!("{MINIMAL}\n{section}\n");
+    let yaw = with(
+        "[leg]\ninertia1 = [0.0, 0.0, 0.0]\ninertia2 = [0.0, 1e-3, 1e-3]\ninertia3 = [0.0, 1e-4, 1e-4]",
+    );
+    let (key, err) = error_key(&yaw);
+    assert_eq!(
+        key, "leg.inertia1, leg.inertia2, leg.inertia3, leg.armature[0]",
+        "{err}"
+    );
+    assert!(
+        matches!(
+            err,
+            ScenarioError::Leg {
+                error: leg_dynamics::LegError::IllConditionedMassMatrix { block: "yaw", .. },
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let pitch = with("[leg]\ninertia3 = [0.0, 0.0, 0.0]\nm3 = 5e-324");
+    let (key, err) = error_key(&pitch);
+    assert!(
+        key.starts_with("leg.inertia2, leg.inertia3, leg.m2, leg.m3"),
+        "{err}"
+    );
+    assert!(key.split(", ").all(|k| k.starts_with("leg.")), "{key}");
+    for (section, key) in [
+        ("[leg]\nm3 = 1e9", "leg.m3"),
+        ("[leg]\ngravity = [0.0, 0.0, -1e9]", "leg.gravity"),
+        ("[leg]\nviscous = [1e9, 0.0, 0.0]", "leg.viscous"),
+    ] {
+        assert_eq!(error_key(&with(section)).0, key, "{section}");
+    }
+}
+
+/// Dormand–Prince's tolerances are checked against the range it can run in: below the
+/// spacing of doubles at 1 (rad, rad/s), f64::EPSILON, the error estimate is rounding
+/// noise and the step shrinks until the period runs out of steps, which was a run that
+/// failed at its first tick; at that bound the run completes.
+#[test]
+fn dormand_prince_tolerances_are_ones_it_can_meet() {
+    let dp = |tolerances: &str| {
+        MINIMAL.replace(
+            "[initial]\nq_deg = [0.0, 0.0, 90.0]",
+            "[initial]\nsettled = true",
+        ) + &format!("[loop]\nintegrator = \"dormand_prince\"\n{tolerances}\n")
+    };
+    for (tolerances, key, value) in [
+        ("atol = 1e-200", "loop.atol", 1e-200),
+        ("atol = 1e-30", "loop.atol", 1e-30),
+        ("rtol = 1e-17", "loop.rtol", 1e-17),
+        ("atol = 5e-324", "loop.atol", 5e-324),
+    ] {
+        let (found, err) = error_key(&dp(tolerances));
+        assert_eq!(found, key, "{err}");
+        match err {
+            ScenarioError::Loop {
+                error: leg_sim::LoopError::Tolerance { value: v, .. },
+                ..
+            } => assert_eq!(v, value),
+            other => panic!("{other:?}"),
+        }
+        assert!(err_text(&dp(tolerances)).contains(&format!("{:e}", f64::EPSILON)));
+    }
+    let at_bound = format!("rtol = {:e}\natol = {:e}", f64::EPSILON, f64::EPSILON);
+    let run = parse(&dp(&at_bound)).unwrap().run().unwrap();
+    assert_eq!(run.t.len(), 51);
+    assert!(run.q.iter().all(|q| q.iter().all(|x| x.is_finite())));
+}
+
+fn err_text(text: &str) -> String {
+    parse(text).unwrap_err()
+}

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use leg_dynamics::LegError;
 
 use super::waypoints::WaypointsError;
+use crate::Shown;
 use crate::ground::GroundError;
 use crate::simulate::LoopError;
 
@@ -91,7 +92,8 @@ pub enum ScenarioError {
     },
     /// The `[leg]` parameters make no leg.
     Leg {
-        /// The key, e.g. `leg.m2`, `leg.inertia3[0]`.
+        /// The key, e.g. `leg.m2`, `leg.inertia3[0]`; for a bound that several fields make
+        /// up (the mass matrix's conditioning), each of them: `leg.inertia1, leg.inertia2, …`.
         key: String,
         /// leg-dynamics' reason.
         error: LegError,
@@ -171,6 +173,12 @@ impl ScenarioError {
             LegError::NonPositiveTorqueLimit { joint, .. } => format!("leg.torque_limit[{joint}]"),
             LegError::InvalidJointLimits { joint, .. } => format!("leg.joint_lower[{joint}]"),
             LegError::DynamicsOutOfRange { name, .. } => format!("leg.{name}"),
+            // A bound of a block of the mass matrix: every field that makes up the block.
+            LegError::IllConditionedMassMatrix { fields, .. } => fields
+                .split(", ")
+                .map(|field| format!("leg.{field}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             _ => "leg".to_string(),
         };
         Self::Leg { key, error }
@@ -224,7 +232,7 @@ impl fmt::Display for ScenarioError {
             Self::Conflict { other, .. } => write!(f, "excludes {other}"),
             Self::NotApplicable { context, .. } => write!(f, "does not apply with {context}"),
             Self::OutOfRange { value, limit, .. } => {
-                write!(f, "{value} is beyond ±{limit}")
+                write!(f, "{} is beyond ±{limit}", Shown(*value))
             }
             Self::NotFinite { value, .. } => write!(f, "must be finite, got {value}"),
             Self::NotPositive { value, .. } => {

@@ -21,6 +21,7 @@
 //! rate_hz = 1000.0
 //! integrator = "rk4"             # rk4 | semi_implicit_euler | dormand_prince
 //! substeps = 10                  # rk4 and semi_implicit_euler
+//! # rtol = 1e-10; atol = 1e-12   # dormand_prince: each at least f64::EPSILON
 //!
 //! [initial]
 //! settled = true                 # at rest where the controller holds the first reference
@@ -41,9 +42,13 @@
 //! # friction = 0.5               # μ;    slip_speed = 0.01 m/s
 //! ```
 //!
-//! An unknown key, a wrong type or an invalid value is a [`ScenarioError`] that names its key
-//! path (`loop.rate_hz`, `reference.q_deg[2]`, `foot_force[1].t`, `leg.a2`); the schema's
-//! errors come with their line and column.
+//! Every section is a table (`ground = [1.0]` is refused, not read by position), every
+//! array of three is exactly three numbers, and every angle, initial or reference (in the
+//! file or a waypoint CSV), lies within ±[`MAX_ANGLE_DEG`], the state's envelope.
+//!
+//! An unknown key, a duplicate key, a wrong type or an invalid value is a [`ScenarioError`]
+//! that names its key path (`loop.rate_hz`, `reference.q_deg[2]`, `foot_force[1].t`,
+//! `leg.a2`); the schema's errors come with their line and column.
 
 mod error;
 mod schema;
@@ -119,7 +124,19 @@ impl Scenario {
             reason: e.message().to_string(),
             position: e.span().map(|span| position(text, span.start)),
         };
-        let mut root = DeTable::parse(text).map_err(|e| syntax(String::new(), &e))?;
+        let (mut root, errors) = DeTable::parse_recoverable(text);
+        if let Some(e) = errors.first() {
+            // A duplicate key is named by its key path, which the parser does not give.
+            let key = if e.message() == "duplicate key" {
+                e.span()
+                    .and_then(|span| duplicate_key_path(text, root.get_ref(), span))
+                    .unwrap_or_default()
+            } else {
+                String::new()
+            };
+            return Err(syntax(key, e));
+        }
+        sections_are_tables(text, root.get_ref())?;
         take_preset(root.get_mut())?;
         let file: ScenarioFile =
             serde_path_to_error::deserialize(toml::de::Deserializer::from(root)).map_err(|e| {
@@ -173,6 +190,110 @@ fn position(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// The sections: a table each (serde would read an array by position).
+const SECTIONS: [&str; 6] = [
+    "leg",
+    "controller",
+    "loop",
+    "initial",
+    "reference",
+    "ground",
+];
+
+/// Every section of [`SECTIONS`] and every `[[foot_force]]` entry is a table, else a
+/// [`ScenarioError::Syntax`] at its key: `ground = [1.0]` is not a `[ground]`.
+fn sections_are_tables(text: &str, root: &DeTable<'_>) -> Result<(), ScenarioError> {
+    let not_a_table = |key: String, value: &toml::Spanned<DeValue<'_>>| ScenarioError::Syntax {
+        key,
+        reason: format!("expected a table, got {}", value.get_ref().type_str()),
+        position: Some(position(text, value.span().start)),
+    };
+    for name in SECTIONS {
+        if let Some(value) = root.get(name)
+            && !matches!(value.get_ref(), DeValue::Table(_))
+        {
+            return Err(not_a_table(name.to_string(), value));
+        }
+    }
+    if let Some(DeValue::Array(entries)) = root.get("foot_force").map(toml::Spanned::get_ref) {
+        for (index, entry) in entries.iter().enumerate() {
+            if !matches!(entry.get_ref(), DeValue::Table(_)) {
+                return Err(not_a_table(format!("foot_force[{index}]"), entry));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The key path of the duplicate key at `span` of `text`: of the keys parsed into `root`
+/// (the first definition kept, or for a table's second header the table at that header)
+/// the last up to it whose path ends in the dotted key as written there (`kind`, `leg.m2`,
+/// `[reference]`'s `reference`). Both definitions are in one table, which no header can
+/// return to: no other key of that path lies between them.
+fn duplicate_key_path(
+    text: &str,
+    root: &DeTable<'_>,
+    span: core::ops::Range<usize>,
+) -> Option<String> {
+    let before = text.get(..span.start)?;
+    // The dotted key the duplicate ends: back over key characters, dots and blanks.
+    let dotted_start = before
+        .rfind(|c: char| !(c.is_ascii_alphanumeric() || "_-.\"' \t".contains(c)))
+        .map_or(0, |i| i + 1);
+    let unquote = |part: &str| {
+        let part = part.trim();
+        let quoted = |q: char| part.strip_prefix(q).and_then(|p| p.strip_suffix(q));
+        quoted('"')
+            .or_else(|| quoted('\''))
+            .unwrap_or(part)
+            .to_string()
+    };
+    let written: Vec<String> = text
+        .get(dotted_start..span.end)?
+        .split('.')
+        .map(unquote)
+        .collect();
+    let (name, written) = (written.last()?.clone(), written.join("."));
+    let mut best: Option<(usize, String)> = None;
+    visit_keys(root, "", &mut |path, key_start, key| {
+        let ends_so = path == written || path.ends_with(&format!(".{written}"));
+        if key == name
+            && ends_so
+            && key_start <= span.start
+            && best.as_ref().is_none_or(|(at, _)| key_start > *at)
+        {
+            best = Some((key_start, path.to_string()));
+        }
+    });
+    best.map(|(_, path)| path)
+}
+
+/// Calls `found(path, start, key)` for every key under `table` (at `prefix`), with the byte
+/// offset its definition starts at.
+fn visit_keys(table: &DeTable<'_>, prefix: &str, found: &mut dyn FnMut(&str, usize, &str)) {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.get_ref().to_string()
+        } else {
+            format!("{prefix}.{}", key.get_ref())
+        };
+        found(&path, key.span().start, key.get_ref());
+        visit_value(value.get_ref(), &path, found);
+    }
+}
+
+fn visit_value(value: &DeValue<'_>, path: &str, found: &mut dyn FnMut(&str, usize, &str)) {
+    match value {
+        DeValue::Table(table) => visit_keys(table, path, found),
+        DeValue::Array(items) => {
+            for (index, item) in items.iter().enumerate() {
+                visit_value(item.get_ref(), &format!("{path}[{index}]"), found);
+            }
+        }
+        _ => {}
+    }
+}
+
 /// Removes `leg.preset` so that `[leg]` is `LegParams`' own schema; `"paper"`, the only
 /// preset, is the schema's default anyway.
 fn take_preset(root: &mut DeTable<'_>) -> Result<(), ScenarioError> {
@@ -205,23 +326,28 @@ fn finite(key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     }
 }
 
-/// `v` finite and within ±[`MAX_STATE`] (in the unit `scale` converts to), else the error
-/// at `key[j]`.
-fn in_envelope(key: &str, v: [f64; 3], scale: f64) -> Result<Vector3<f64>, ScenarioError> {
+/// `v` finite and within ±`limit`, else the error at `key[j]`.
+fn in_envelope(key: &str, v: [f64; 3], limit: f64) -> Result<Vector3<f64>, ScenarioError> {
     let v = finite(key, v)?;
-    match v.iter().position(|x| (x * scale).abs() > MAX_STATE) {
+    match v.iter().position(|x| x.abs() > limit) {
         Some(j) => Err(ScenarioError::OutOfRange {
             key: format!("{key}[{j}]"),
             value: v[j],
-            limit: MAX_STATE / scale,
+            limit,
         }),
-        None => Ok(v * scale),
+        None => Ok(v),
     }
 }
 
-/// Angles in degrees at `key`, finite, in radians.
+/// The largest magnitude of an angle a scenario gives (deg), initial or reference, in a
+/// file or a waypoint CSV: the state's envelope, [`MAX_STATE`] rad (about 572 958°). An
+/// initial angle beyond it would stop the run at once, a reference beyond it drive the
+/// state out of it.
+pub const MAX_ANGLE_DEG: f64 = MAX_STATE * (180.0 / core::f64::consts::PI);
+
+/// Angles in degrees at `key`, finite and within ±[`MAX_ANGLE_DEG`], in radians.
 fn angles(key: &str, deg: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-    Ok(finite(key, deg)?.map(f64::to_radians))
+    Ok(in_envelope(key, deg, MAX_ANGLE_DEG)?.map(f64::to_radians))
 }
 
 /// [`ScenarioError::NotApplicable`] for each key of `keys` that is given.
@@ -395,8 +521,8 @@ fn initial_state(i: &InitialSection) -> Result<Option<State>, ScenarioError> {
             other: "initial.settled = true",
         }),
         (false, Some(q)) => Ok(Some(State {
-            q: in_envelope("initial.q_deg", q, core::f64::consts::PI / 180.0)?,
-            qd: in_envelope("initial.qd", i.qd.unwrap_or_default(), 1.0)?,
+            q: angles("initial.q_deg", q)?,
+            qd: in_envelope("initial.qd", i.qd.unwrap_or_default(), MAX_STATE)?,
         })),
         (false, None) => Err(ScenarioError::Missing {
             key: "initial.q_deg".into(),

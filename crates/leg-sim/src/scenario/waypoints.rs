@@ -5,6 +5,7 @@ use std::path::Path;
 
 use leg_dynamics::nalgebra::Vector3;
 
+use crate::Shown;
 use crate::reference::{Reference, ReferenceError};
 
 /// The header a waypoint file must have: time (s) and the three angles (deg).
@@ -36,6 +37,26 @@ pub enum WaypointsError {
         /// The time (s).
         t: f64,
     },
+    /// A time so far after the one before that their difference overflows.
+    TimesTooFarApart {
+        /// Line in the file.
+        line: usize,
+        /// The time (s).
+        t: f64,
+        /// The time before it (s).
+        previous: f64,
+    },
+    /// An angle beyond ±[`super::MAX_ANGLE_DEG`], the state's envelope.
+    AngleOutOfRange {
+        /// Line in the file.
+        line: usize,
+        /// The joint, 0 to 2 (`q1_deg` to `q3_deg`).
+        joint: usize,
+        /// The angle (deg).
+        value: f64,
+        /// The largest magnitude allowed (deg).
+        limit: f64,
+    },
     /// No rows.
     Empty,
 }
@@ -51,6 +72,23 @@ impl fmt::Display for WaypointsError {
             ),
             Self::Row { line } => write!(f, "line {line}: every value must be a finite number"),
             Self::NotIncreasing { line, t } => write!(f, "line {line}: time {t} does not increase"),
+            Self::TimesTooFarApart { line, t, previous } => write!(
+                f,
+                "line {line}: time {} is too far after {}: their difference overflows",
+                Shown(*t),
+                Shown(*previous)
+            ),
+            Self::AngleOutOfRange {
+                line,
+                joint,
+                value,
+                limit,
+            } => write!(
+                f,
+                "line {line}: q{}_deg = {} is beyond ±{limit}",
+                joint + 1,
+                Shown(*value)
+            ),
             Self::Empty => f.write_str("no waypoints"),
         }
     }
@@ -83,6 +121,15 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
             .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
             .collect::<Option<_>>()
             .ok_or(WaypointsError::Row { line })?;
+        let limit = super::MAX_ANGLE_DEG;
+        if let Some(joint) = values[1..].iter().position(|v| v.abs() > limit) {
+            return Err(WaypointsError::AngleOutOfRange {
+                line,
+                joint,
+                value: values[joint + 1],
+                limit,
+            });
+        }
         t.push(values[0]);
         q.push(Vector3::new(
             values[1].to_radians(),
@@ -94,6 +141,13 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
     Reference::waypoints(t, q).map_err(|e| match e {
         ReferenceError::NotIncreasing { index, t, .. } => {
             WaypointsError::NotIncreasing { line: index + 2, t }
+        }
+        ReferenceError::TimesTooFarApart { index, t, previous } => {
+            WaypointsError::TimesTooFarApart {
+                line: index + 2,
+                t,
+                previous,
+            }
         }
         ReferenceError::NoWaypoints => WaypointsError::Empty,
         other => WaypointsError::Read {
