@@ -456,10 +456,17 @@ stiffness = 5e4
     assert!(air.ground.is_none() && air.run().unwrap().contact_force.is_empty());
 }
 
-/// The envelope a state must stay in (±10⁴ rad) in degrees: the bound of every angle a
-/// scenario gives, the initial state's and the reference's alike.
+/// The envelope a state must stay in (±10⁴ rad) in degrees: the largest number of degrees
+/// whose radians lie within it, the bound of every angle a scenario gives, the initial
+/// state's and the reference's alike.
 fn envelope_deg() -> f64 {
-    leg_sim::simulate::MAX_STATE.to_degrees()
+    let max = leg_sim::simulate::MAX_STATE;
+    let mut deg = max.to_degrees();
+    while deg.to_radians() > max {
+        deg = deg.next_down();
+    }
+    assert!(deg.next_up().to_radians() > max);
+    deg
 }
 
 #[test]
@@ -497,11 +504,21 @@ fn every_reference_angle_is_bounded_like_the_initial_state() {
             other => panic!("{other:?}"),
         }
     }
-    // At the bound itself, accepted.
-    let edge = format!("[{}, 0.0, 90.0]", limit);
+    assert_eq!(limit, leg_sim::scenario::MAX_ANGLE_DEG);
+    // At the bound itself, accepted, a state the run may take; one ulp beyond, refused.
+    let edge = format!("[{limit}, 0.0, 90.0]");
     let s = parse(&step(&edge)).unwrap();
     assert_eq!(s.reference.at(0.0).q.x, limit.to_radians());
     assert!(parse(&moving(&edge, "[0.0, 0.0, 0.0]")).is_ok());
+    // A run of no ticks starts there (its one sample within the envelope; a tick on, PD
+    // drives 10⁴ rad back at speeds beyond it).
+    let start = MINIMAL
+        .replace("q_deg = [0.0, 0.0, 90.0]", &format!("q_deg = {edge}"))
+        .replace("duration = 0.05", "duration = 0.0");
+    let run = parse(&start).unwrap().run().unwrap();
+    assert_eq!((run.t.len(), run.q[0].x), (1, limit.to_radians()));
+    let beyond = format!("[{}, 0.0, 90.0]", limit.next_up());
+    assert_eq!(error_key(&step(&beyond)).0, "reference.q_deg[0]");
 }
 
 /// Waypoint angles are bounded as the scenario's own angles, and waypoint times so that

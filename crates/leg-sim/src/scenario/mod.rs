@@ -326,28 +326,44 @@ fn finite(key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     }
 }
 
-/// `v` finite and within ±`limit`, else the error at `key[j]`.
-fn in_envelope(key: &str, v: [f64; 3], limit: f64) -> Result<Vector3<f64>, ScenarioError> {
+/// Speeds (rad/s) at `key`, finite and within ±[`MAX_STATE`], else the error at `key[j]`.
+fn speeds(key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     let v = finite(key, v)?;
-    match v.iter().position(|x| x.abs() > limit) {
+    match v.iter().position(|x| x.abs() > MAX_STATE) {
         Some(j) => Err(ScenarioError::OutOfRange {
             key: format!("{key}[{j}]"),
             value: v[j],
-            limit,
+            limit: MAX_STATE,
         }),
         None => Ok(v),
     }
 }
 
 /// The largest magnitude of an angle a scenario gives (deg), initial or reference, in a
-/// file or a waypoint CSV: the state's envelope, [`MAX_STATE`] rad (about 572 958°). An
-/// initial angle beyond it would stop the run at once, a reference beyond it drive the
-/// state out of it.
-pub const MAX_ANGLE_DEG: f64 = MAX_STATE * (180.0 / core::f64::consts::PI);
+/// file or a waypoint CSV: the state's envelope, [`MAX_STATE`] rad (about 572 958°), the
+/// largest number of degrees whose radians lie within it (`MAX_STATE` in degrees rounds
+/// up, one ulp beyond). An initial angle beyond it would stop the run at once, a reference
+/// beyond it drive the state out of it.
+pub const MAX_ANGLE_DEG: f64 = (MAX_STATE * (180.0 / core::f64::consts::PI)).next_down();
 
-/// Angles in degrees at `key`, finite and within ±[`MAX_ANGLE_DEG`], in radians.
+/// Whether an angle of `deg` degrees is, in radians, beyond the state's envelope: checked
+/// after the conversion, so that an angle at [`MAX_ANGLE_DEG`] is a state the run takes.
+fn beyond_envelope(deg: f64) -> bool {
+    deg.to_radians().abs() > MAX_STATE
+}
+
+/// Angles in degrees at `key`, finite and within the state's envelope (±[`MAX_ANGLE_DEG`]),
+/// in radians; else the error at `key[j]`.
 fn angles(key: &str, deg: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-    Ok(in_envelope(key, deg, MAX_ANGLE_DEG)?.map(f64::to_radians))
+    let deg = finite(key, deg)?;
+    match deg.iter().position(|&x| beyond_envelope(x)) {
+        Some(j) => Err(ScenarioError::OutOfRange {
+            key: format!("{key}[{j}]"),
+            value: deg[j],
+            limit: MAX_ANGLE_DEG,
+        }),
+        None => Ok(deg.map(f64::to_radians)),
+    }
 }
 
 /// [`ScenarioError::NotApplicable`] for each key of `keys` that is given.
@@ -522,7 +538,7 @@ fn initial_state(i: &InitialSection) -> Result<Option<State>, ScenarioError> {
         }),
         (false, Some(q)) => Ok(Some(State {
             q: angles("initial.q_deg", q)?,
-            qd: in_envelope("initial.qd", i.qd.unwrap_or_default(), MAX_STATE)?,
+            qd: speeds("initial.qd", i.qd.unwrap_or_default())?,
         })),
         (false, None) => Err(ScenarioError::Missing {
             key: "initial.q_deg".into(),

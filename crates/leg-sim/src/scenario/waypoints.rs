@@ -121,13 +121,12 @@ pub fn waypoints_from_csv(path: &Path) -> Result<Reference, WaypointsError> {
             .map(|v| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
             .collect::<Option<_>>()
             .ok_or(WaypointsError::Row { line })?;
-        let limit = super::MAX_ANGLE_DEG;
-        if let Some(joint) = values[1..].iter().position(|v| v.abs() > limit) {
+        if let Some(joint) = values[1..].iter().position(|&v| super::beyond_envelope(v)) {
             return Err(WaypointsError::AngleOutOfRange {
                 line,
                 joint,
                 value: values[joint + 1],
-                limit,
+                limit: super::MAX_ANGLE_DEG,
             });
         }
         t.push(values[0]);
