@@ -64,3 +64,31 @@ impl core::fmt::Display for Shown {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Shown;
+
+    /// Decimal from 10⁻⁴ up to below 10¹⁶ (and zero, and what is not finite), scientific
+    /// outside, either sign.
+    #[test]
+    fn numbers_are_shown_short() {
+        let shown = |x: f64| Shown(x).to_string();
+        for (x, text) in [
+            (0.0, "0"),
+            (90.0, "90"),
+            (-2.5, "-2.5"),
+            (1e-4, "0.0001"),
+            (9.9e15, "9900000000000000"),
+            (1e16, "1e16"),
+            (-1e308, "-1e308"),
+            (5e-5, "5e-5"),
+            (-1e-200, "-1e-200"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(shown(x), text, "{x:e}");
+        }
+    }
+}

@@ -703,15 +703,18 @@ fn output_to_a_fifo_is_written_through() {
         eprintln!("skipped: no mkfifo");
         return;
     }
-    let reader = {
+    // The reader's text comes back through a channel, waited for a bounded time: a writer
+    // that replaced the FIFO, or never opened it, would leave the reader waiting forever.
+    let (sent, read) = std::sync::mpsc::channel();
+    {
         let fifo = fifo.clone();
-        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
-    };
+        std::thread::spawn(move || sent.send(std::fs::read_to_string(fifo).unwrap()));
+    }
     write_text(&fifo, "t,q\n0,1\n").unwrap();
-    // Checked before joining: had the FIFO been replaced, the reader would wait forever.
     let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
     assert!(kind.is_fifo(), "{kind:?}");
-    assert_eq!(reader.join().unwrap(), "t,q\n0,1\n");
+    let text = read.recv_timeout(std::time::Duration::from_secs(30));
+    assert_eq!(text.as_deref(), Ok("t,q\n0,1\n"), "what the reader got");
     std::fs::remove_dir_all(&root).unwrap();
 }
 
