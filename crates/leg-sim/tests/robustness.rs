@@ -795,5 +795,11 @@ fn output_onto_a_folder_is_refused() {
     assert_eq!(err.path, root);
     assert!(err.to_string().contains("is a folder"), "{err}");
     assert!(root.is_dir());
+    // Below a file, where nothing can be: an error naming the path, nothing made.
+    std::fs::write(root.join("file"), "mine").unwrap();
+    let under = root.join("file").join("run.csv");
+    let err = write_text(&under, "x").unwrap_err();
+    assert_eq!(err.path, under);
+    assert_eq!(std::fs::read_to_string(root.join("file")).unwrap(), "mine");
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -106,8 +106,8 @@ pub fn write_atomically(
             };
             return Err(WriteError::new(path, format!("is {what}")));
         }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(WriteError::new(path, e)),
+        // Nothing there (or nothing reachable): made below, which says what is wrong.
+        Err(_) => {}
     }
     let target = link_target(path).map_err(|e| WriteError::new(path, e))?;
     let folder = folder_of(&target);
