@@ -46,10 +46,20 @@ fn a_set_flag_stops_every_study_and_workspace_before_it_starts() {
             .unwrap()
             .is_none()
     );
-    assert!(robot_workspace_until(&quad, &feet, &grid, &[0.0], &hidden, &stop).is_none());
-    assert!(leg_workspace_until(&quad, LegId::FR, &grid, &hidden, &stop).is_none());
     assert!(
-        static_workspace_until(&quad, &feet, &grid, ConeModel::Exact, &hidden, &stop).is_none()
+        robot_workspace_until(&quad, &feet, &grid, &[0.0], &hidden, &stop)
+            .unwrap()
+            .is_none()
+    );
+    assert!(
+        leg_workspace_until(&quad, LegId::FR, &grid, &hidden, &stop)
+            .unwrap()
+            .is_none()
+    );
+    assert!(
+        static_workspace_until(&quad, &feet, &grid, ConeModel::Exact, &hidden, &stop)
+            .unwrap()
+            .is_none()
     );
     assert!(
         requirements::monte_carlo_until(quad.params(), 5, 1, &hidden, &stop)
@@ -72,10 +82,15 @@ fn a_flag_never_set_gives_the_plain_result() {
     let grid = Grid::new([-0.2; 3], [0.2; 3], [6, 5, 4]).unwrap();
     let hidden = ProgressBar::hidden();
     // NaN margins outside: compared as printed, which tells NaN from a number.
-    let until = leg_workspace_until(&quad, LegId::HL, &grid, &hidden, &never).unwrap();
+    let until = leg_workspace_until(&quad, LegId::HL, &grid, &hidden, &never)
+        .unwrap()
+        .unwrap();
     assert_eq!(
         format!("{until:?}"),
-        format!("{:?}", leg_workspace(&quad, LegId::HL, &grid, &hidden))
+        format!(
+            "{:?}",
+            leg_workspace(&quad, LegId::HL, &grid, &hidden).unwrap()
+        )
     );
     assert!(until.samples.iter().any(|s| s.inside) && until.samples.iter().any(|s| !s.inside));
 }

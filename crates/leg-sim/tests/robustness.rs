@@ -168,10 +168,18 @@ fn loop_limits_are_inclusive_at_their_edges() {
         other => panic!("{other:?}"),
     }
     let dp = |rtol, atol| LoopConfig::new(1.0, Integrator::DormandPrince { rtol, atol });
-    assert!(dp(1e-300, f64::MAX).is_ok());
+    // The least tolerance is the spacing of doubles at 1, inclusive; there is no most.
+    let least = leg_sim::simulate::MIN_TOLERANCE;
+    assert_eq!(least, f64::EPSILON);
+    assert!(dp(least, f64::MAX).is_ok() && dp(f64::MAX, least).is_ok());
+    let below = least - least * f64::EPSILON;
+    assert!(below < least);
     for (rtol, atol, name) in [
         (0.0, 1.0, "rtol"),
+        (below, 1.0, "rtol"),
+        (1e-300, f64::MAX, "rtol"),
         (1.0, -1.0, "atol"),
+        (1.0, below, "atol"),
         (1.0, f64::INFINITY, "atol"),
     ] {
         match dp(rtol, atol) {
@@ -613,4 +621,185 @@ fn a_bad_foot_force_schedule_is_named_by_its_entry() {
             assert!(text.contains(word), "{text:?} lacks {word:?}");
         }
     }
+}
+
+/// A fresh, empty folder for one test.
+fn temporary_folder(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("leg-sim-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A symbolic link stays a link: the file it points to is replaced, staged beside that
+/// file (not beside the link), through a chain of links and for a link to no file yet.
+#[cfg(unix)]
+#[test]
+fn output_through_a_symbolic_link_keeps_the_link() {
+    use std::os::unix::fs::symlink;
+    let root = temporary_folder("symlink");
+    let (data, links) = (root.join("data"), root.join("links"));
+    std::fs::create_dir_all(&data).unwrap();
+    std::fs::create_dir_all(&links).unwrap();
+    std::fs::write(data.join("run.csv"), "old").unwrap();
+    // A relative target, taken from the link's folder; and a link to that link.
+    symlink("../data/run.csv", links.join("run.csv")).unwrap();
+    symlink("run.csv", links.join("again.csv")).unwrap();
+    for (link, text) in [("run.csv", "new"), ("again.csv", "newer")] {
+        let path = links.join(link);
+        write_text(&path, text).unwrap();
+        assert!(
+            std::fs::symlink_metadata(&path)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_to_string(data.join("run.csv")).unwrap(), text);
+    }
+    assert_eq!(
+        std::fs::read_link(links.join("run.csv")).unwrap(),
+        Path::new("../data/run.csv")
+    );
+    // Only the link's target changed: nothing was left or made in either folder.
+    let names = |dir: &Path| {
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(&data), ["run.csv"]);
+    assert_eq!(names(&links), ["again.csv", "run.csv"]);
+    // A link to a file not there yet: the file is made where the link points.
+    symlink(data.join("later.csv"), links.join("later.csv")).unwrap();
+    write_text(&links.join("later.csv"), "first").unwrap();
+    assert!(
+        std::fs::symlink_metadata(links.join("later.csv"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(
+        std::fs::read_to_string(data.join("later.csv")).unwrap(),
+        "first"
+    );
+    // A link to itself has no end: an error, not a loop.
+    symlink("loop.csv", links.join("loop.csv")).unwrap();
+    let err = write_text(&links.join("loop.csv"), "x").unwrap_err();
+    assert!(err.to_string().contains("symbolic links"), "{err}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// A FIFO is written through, to whoever reads it, and stays a FIFO.
+#[cfg(unix)]
+#[test]
+fn output_to_a_fifo_is_written_through() {
+    use std::os::unix::fs::FileTypeExt;
+    let root = temporary_folder("fifo");
+    let fifo = root.join("pipe");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: no mkfifo");
+        return;
+    }
+    // The reader's text comes back through a channel, waited for a bounded time: a writer
+    // that replaced the FIFO, or never opened it, would leave the reader waiting forever.
+    let (sent, read) = std::sync::mpsc::channel();
+    {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || sent.send(std::fs::read_to_string(fifo).unwrap()));
+    }
+    write_text(&fifo, "t,q\n0,1\n").unwrap();
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "{kind:?}");
+    let text = read.recv_timeout(std::time::Duration::from_secs(30));
+    assert_eq!(text.as_deref(), Ok("t,q\n0,1\n"), "what the reader got");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// A character device to write to that no one else needs: as root (who could replace
+/// /dev/null had the writer a bug) a private node of /dev/null's kind in `dir`, made with
+/// mknod; otherwise /dev/null itself, which only root could replace. `None` if neither.
+#[cfg(unix)]
+fn character_device(dir: &Path) -> Option<std::path::PathBuf> {
+    let root = std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    match root {
+        Ok(false) => Some(std::path::PathBuf::from("/dev/null")),
+        Ok(true) => {
+            let node = dir.join("null");
+            let made = std::process::Command::new("mknod")
+                .args(["-m", "666"])
+                .arg(&node)
+                .args(["c", "1", "3"])
+                .status();
+            made.is_ok_and(|s| s.success()).then_some(node)
+        }
+        Err(_) => None,
+    }
+}
+
+/// `--out` a character device (`/dev/null`: a run checked for its cost and its errors, its
+/// output thrown away) writes into the device: the node stays, and nothing is made beside
+/// it.
+#[cfg(unix)]
+#[test]
+fn output_to_a_character_device_keeps_the_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = temporary_folder("char-device");
+    let Some(device) = character_device(&dir) else {
+        eprintln!("skipped: no character device to write to");
+        return;
+    };
+    let is_device = || {
+        std::fs::metadata(&device)
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    };
+    assert!(is_device());
+    write_text(&device, "anything").unwrap();
+    assert!(is_device());
+    let file = dir.join("s.toml");
+    std::fs::write(&file, BASE).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_leg-sim"))
+        .arg("simulate")
+        .arg(&file)
+        .arg("--out")
+        .arg(&device)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(is_device());
+    let partial = std::fs::read_dir(device.parent().unwrap())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(".leg-sim-"))
+        })
+        .count();
+    assert_eq!(partial, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// What is neither a file, a link, a FIFO nor a character device is refused by name.
+#[cfg(unix)]
+#[test]
+fn output_onto_a_folder_is_refused() {
+    let root = temporary_folder("onto-folder");
+    let err = write_text(&root, "x").unwrap_err();
+    assert_eq!(err.path, root);
+    assert!(err.to_string().contains("is a folder"), "{err}");
+    assert!(root.is_dir());
+    // Below a file, where nothing can be: an error naming the path, nothing made.
+    std::fs::write(root.join("file"), "mine").unwrap();
+    let under = root.join("file").join("run.csv");
+    let err = write_text(&under, "x").unwrap_err();
+    assert_eq!(err.path, under);
+    assert_eq!(std::fs::read_to_string(root.join("file")).unwrap(), "mine");
+    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -603,12 +603,13 @@ impl Leg {
     }
 
     /// The force polytope at the joint angles `q` (rad, (3,)) of the torque limits
-    /// `torque_limit` (N m, (3,), each positive and finite); the same as
-    /// `force_polytope(leg, q, torque_limit)`.
+    /// `torque_limit` (N m, (3,), each positive and at most 1e8; the leg's own if None); the
+    /// same as `force_polytope(leg, q, torque_limit)`.
+    #[pyo3(signature = (q, torque_limit=None))]
     fn force_polytope(
         slf: &Bound<'_, Self>,
         q: &Bound<'_, PyAny>,
-        torque_limit: &Bound<'_, PyAny>,
+        torque_limit: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::statics::ForcePolytope> {
         crate::statics::force_polytope(slf.as_any(), q, torque_limit)
     }

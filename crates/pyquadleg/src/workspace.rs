@@ -12,7 +12,7 @@ use pythonize::pythonize;
 
 use crate::args::{described, instance, integer, text};
 use crate::arrays::{array, array_out, reserve, vector};
-use crate::errors::{argument_error, argument_error_text, value_error};
+use crate::errors::{argument_error, argument_error_text, memory_error, value_error};
 use crate::forces::{cone_model, force_error};
 use crate::interrupt::run_cancellable;
 use crate::quadruped::QuadrupedParams;
@@ -307,8 +307,23 @@ pub fn robot(
     let inner = run_cancellable(py, "kinematic_workspace", |cancel| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
         kinematic::robot_workspace_until(quad, &feet, grid, yaws, &ProgressBar::hidden(), cancel)
+            .transpose()
     })?;
-    Ok(Workspace { inner })
+    Ok(Workspace {
+        inner: inner.map_err(|e| samples_error("yaws", &e))?,
+    })
+}
+
+/// An analysis's samples that are too many (checked by the arguments already) or whose
+/// memory cannot be reserved, blamed on `argument`.
+fn samples_error(argument: &str, e: &workspace::SamplesError) -> PyErr {
+    match e {
+        workspace::SamplesError::Memory { .. } => memory_error(
+            argument,
+            format!("asks for more than can be allocated: {e}"),
+        ),
+        _ => argument_error(argument, format!("asks for too many samples: {e}")),
+    }
 }
 
 /// A leg's kinematic workspace (no GIL held; Ctrl-C stops it).
@@ -319,9 +334,11 @@ pub fn leg(
     grid: &Grid,
 ) -> PyResult<Workspace> {
     let inner = run_cancellable(py, "leg_workspace", |cancel| {
-        kinematic::leg_workspace_until(quad, leg, grid, &ProgressBar::hidden(), cancel)
+        kinematic::leg_workspace_until(quad, leg, grid, &ProgressBar::hidden(), cancel).transpose()
     })?;
-    Ok(Workspace { inner })
+    Ok(Workspace {
+        inner: inner.map_err(|e| samples_error("counts", &e))?,
+    })
 }
 
 /// The static workspace (docs/model.md §19, Fig. 4) over a grid of level body positions in
@@ -419,7 +436,9 @@ pub fn static_ws(
     let samples = run_cancellable(py, "static_workspace", |cancel| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
         statics::static_workspace_until(quad, &feet, &grid, model, &ProgressBar::hidden(), cancel)
+            .transpose()
     })?;
+    let samples = samples.map_err(|e| samples_error("counts", &e))?;
     Ok(StaticWorkspace { grid, samples })
 }
 

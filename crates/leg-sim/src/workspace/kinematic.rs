@@ -14,7 +14,7 @@ use leg_dynamics::{BodyPose, KneeBend, LegError, LegId, MIN_FOOT_SEPARATION, Qua
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{Bound, Grid, nominal_pose};
+use super::{Bound, Grid, SamplesError, nominal_pose, reserve_samples, sample_count};
 
 /// The foot speed a leg must reach in every direction (m/s).
 pub const REQUIRED_SPEED: f64 = 0.3;
@@ -157,20 +157,24 @@ impl Workspace {
 /// the ground) within their joint limits without interference, the platform above the
 /// ground. Progress goes to `progress`, its length set to the samples' count (positions
 /// times yaws).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for more than [`super::MAX_GRID_POINTS`] samples,
+/// [`SamplesError::Memory`] if their memory cannot be reserved; both before any work.
 pub fn robot_workspace(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
     grid: &Grid,
     yaws: &[f64],
     progress: &ProgressBar,
-) -> Workspace {
+) -> Result<Workspace, SamplesError> {
     let never = AtomicBool::new(false);
     robot_workspace_until(quad, feet, grid, yaws, progress, &never)
-        .unwrap_or_else(|| unreachable!("never cancelled"))
+        .map(|done| done.unwrap_or_else(|| unreachable!("never cancelled")))
 }
 
-/// [`robot_workspace`], giving `None` if `cancel` is set (by another thread) before the
-/// last sample: the samples not yet started are skipped.
+/// [`robot_workspace`], giving `Ok(None)` if `cancel` is set (by another thread) before it
+/// returns: the samples not yet started are skipped.
 pub fn robot_workspace_until(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
@@ -178,20 +182,22 @@ pub fn robot_workspace_until(
     yaws: &[f64],
     progress: &ProgressBar,
     cancel: &AtomicBool,
-) -> Option<Workspace> {
+) -> Result<Option<Workspace>, SamplesError> {
     let (separation, (a, b)) = quad.adjacent_feet_distance(feet);
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
-    let total = n * yaws.len();
+    let total = sample_count(grid, yaws.len())?;
+    let mut samples = reserve_samples(total)?;
     progress.set_length(total as u64);
-    let samples = (0..total)
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
-            if cancel.load(Ordering::Relaxed) {
-                return None;
-            }
             let (yaw, point) = (yaws[index / n], grid.point(index % n));
+            if cancel.load(Ordering::Relaxed) {
+                // Skipped: a cancelled run's samples are discarded.
+                return sample(point, yaw, Err(Bound::Body));
+            }
             let pose = BodyPose::new(point, Vector3::new(0.0, 0.0, yaw));
             let outcome = if feet_clear {
                 robot_stance(quad, &pose, feet)
@@ -201,14 +207,18 @@ pub fn robot_workspace_until(
                     other: b.name(),
                 })
             };
-            Some(sample(point, yaw, outcome))
+            sample(point, yaw, outcome)
         })
-        .collect::<Option<_>>()?;
-    Some(Workspace {
+        // Into the room reserved: no allocation here.
+        .collect_into_vec(&mut samples);
+    if cancel.load(Ordering::Relaxed) {
+        return Ok(None);
+    }
+    Ok(Some(Workspace {
         grid: *grid,
         yaws: yaws.to_vec(),
         samples,
-    })
+    }))
 }
 
 /// The least margin over the four legs standing on `feet` (W) under `pose`, or the first
@@ -261,38 +271,46 @@ fn sample(point: Vector3<f64>, yaw: f64, outcome: Result<(f64, Bound), Bound>) -
 /// other feet at the nominal stance, clear of the platform, the ground and the other feet,
 /// and with at least [`REQUIRED_SPEED`] and [`REQUIRED_ACCELERATION`] in every direction
 /// (the joint speed and torque limits of `quad`).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for a grid of more than [`super::MAX_GRID_POINTS`] points,
+/// [`SamplesError::Memory`] if the samples' memory cannot be reserved; both before any
+/// work.
 pub fn leg_workspace(
     quad: &Quadruped<f64>,
     leg: LegId,
     grid: &Grid,
     progress: &ProgressBar,
-) -> Workspace {
+) -> Result<Workspace, SamplesError> {
     let never = AtomicBool::new(false);
     leg_workspace_until(quad, leg, grid, progress, &never)
-        .unwrap_or_else(|| unreachable!("never cancelled"))
+        .map(|done| done.unwrap_or_else(|| unreachable!("never cancelled")))
 }
 
-/// [`leg_workspace`], giving `None` if `cancel` is set (by another thread) before the last
-/// point: the points not yet started are skipped.
+/// [`leg_workspace`], giving `Ok(None)` if `cancel` is set (by another thread) before it
+/// returns: the points not yet started are skipped.
 pub fn leg_workspace_until(
     quad: &Quadruped<f64>,
     leg: LegId,
     grid: &Grid,
     progress: &ProgressBar,
     cancel: &AtomicBool,
-) -> Option<Workspace> {
+) -> Result<Option<Workspace>, SamplesError> {
     let pose = nominal_pose(quad);
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
-    progress.set_length(grid.len() as u64);
-    let samples = (0..grid.len())
+    let total = sample_count(grid, 1)?;
+    let mut samples = reserve_samples(total)?;
+    progress.set_length(total as u64);
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
-            if cancel.load(Ordering::Relaxed) {
-                return None;
-            }
             let foot_h = grid.point(index);
+            if cancel.load(Ordering::Relaxed) {
+                // Skipped: a cancelled run's samples are discarded.
+                return sample(foot_h, 0.0, Err(Bound::Body));
+            }
             let outcome = leg_stance(quad, leg, &pose, &foot_h).and_then(|stance| {
                 let mut feet = nominal_feet;
                 feet[leg.index()] = quad.foot_in_world(leg, &pose, &stance.q);
@@ -319,12 +337,16 @@ pub fn leg_workspace_until(
                 }
                 Ok((stance.margin, stance.nearest))
             });
-            Some(sample(foot_h, 0.0, outcome))
+            sample(foot_h, 0.0, outcome)
         })
-        .collect::<Option<_>>()?;
-    Some(Workspace {
+        // Into the room reserved: no allocation here.
+        .collect_into_vec(&mut samples);
+    if cancel.load(Ordering::Relaxed) {
+        return Ok(None);
+    }
+    Ok(Some(Workspace {
         grid: *grid,
         yaws: vec![0.0],
         samples,
-    })
+    }))
 }

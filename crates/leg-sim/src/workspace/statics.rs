@@ -10,8 +10,8 @@ use leg_dynamics::{BodyPose, LegId, Quadruped};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::Grid;
 use super::kinematic::leg_stance;
+use super::{Grid, SamplesError, reserve_samples, sample_count};
 use crate::forces::{ConeModel, Load, load_margin, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
@@ -40,19 +40,28 @@ pub struct StaticSample {
 }
 
 /// The static workspace over `grid` (body positions, level, in W), feet fixed at `feet` (W).
+///
+/// # Errors
+/// [`SamplesError::TooMany`] for a grid of more than [`super::MAX_GRID_POINTS`] points,
+/// [`SamplesError::Memory`] if the samples' memory cannot be reserved; both before any
+/// work. (Each sample's margins and binding constraints are allocated as it is taken.)
 pub fn static_workspace(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
     grid: &Grid,
     cone: ConeModel,
     progress: &ProgressBar,
-) -> Vec<StaticSample> {
+) -> Result<Vec<StaticSample>, SamplesError> {
     let never = AtomicBool::new(false);
-    static_workspace_until(quad, feet, grid, cone, progress, &never).unwrap_or_default()
+    static_workspace_until(quad, feet, grid, cone, progress, &never)
+        .map(|done| done.unwrap_or_else(|| unreachable!("never cancelled")))
 }
 
-/// [`static_workspace`], giving `None` if `cancel` is set (by another thread) before the
-/// last point: the points not yet started are skipped.
+/// [`static_workspace`], giving `Ok(None)` if `cancel` is set (by another thread) before it
+/// returns: the points not yet started are skipped.
+///
+/// # Errors
+/// As [`static_workspace`].
 pub fn static_workspace_until(
     quad: &Quadruped<f64>,
     feet: &[Vector3<f64>; 4],
@@ -60,31 +69,33 @@ pub fn static_workspace_until(
     cone: ConeModel,
     progress: &ProgressBar,
     cancel: &AtomicBool,
-) -> Option<Vec<StaticSample>> {
-    progress.set_length(grid.len() as u64);
-    (0..grid.len())
+) -> Result<Option<Vec<StaticSample>>, SamplesError> {
+    let total = sample_count(grid, 1)?;
+    let mut samples = reserve_samples(total)?;
+    progress.set_length(total as u64);
+    (0..total)
         .into_par_iter()
         .progress_with(progress.clone())
         .map(|index| {
-            if cancel.load(Ordering::Relaxed) {
-                return None;
-            }
             let point = grid.point(index);
             let pose = BodyPose::level(point);
             let position = [point.x, point.y, point.z];
+            let unreachable = || StaticSample {
+                position,
+                reachable: false,
+                margins: vec![None; STANCES.len()],
+                binding: vec![Vec::new(); STANCES.len()],
+            };
+            if cancel.load(Ordering::Relaxed) {
+                // Skipped: a cancelled run's samples are discarded.
+                return unreachable();
+            }
             let mut q = [Vector3::zeros(); 4];
             for ((leg, foot_w), out) in LegId::ALL.iter().zip(feet).zip(q.iter_mut()) {
                 let foot_h = quad.foot_in_hip(*leg, &pose, foot_w);
                 match leg_stance(quad, *leg, &pose, &foot_h) {
                     Ok(stance) => *out = stance.q,
-                    Err(_) => {
-                        return Some(StaticSample {
-                            position,
-                            reachable: false,
-                            margins: vec![None; STANCES.len()],
-                            binding: vec![Vec::new(); STANCES.len()],
-                        });
-                    }
+                    Err(_) => return unreachable(),
                 }
             }
             let (margins, binding) = STANCES
@@ -101,12 +112,16 @@ pub fn static_workspace_until(
                         })
                 })
                 .unzip();
-            Some(StaticSample {
+            StaticSample {
                 position,
                 reachable: true,
                 margins,
                 binding,
-            })
+            }
         })
-        .collect()
+        .collect_into_vec(&mut samples);
+    if cancel.load(Ordering::Relaxed) {
+        return Ok(None);
+    }
+    Ok(Some(samples))
 }

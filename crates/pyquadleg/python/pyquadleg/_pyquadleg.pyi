@@ -331,7 +331,7 @@ class Leg:
         within the torque limits `torque_limit` (N m, (3,), positive, inf for none), gravity
         held (docs/model.md §17); zero at a singular configuration, negative where gravity
         alone exceeds a joint's limit. A float, or an (N,) array."""
-    def force_polytope(self, q: _ArrayLike, torque_limit: _ArrayLike) -> ForcePolytope:
+    def force_polytope(self, q: _ArrayLike, torque_limit: Optional[_ArrayLike] = None) -> ForcePolytope:
         """The force polytope at the joint angles `q` (rad, (3,)) of the torque limits
         `torque_limit` (N m, (3,), each positive and finite); the same as
         `force_polytope(leg, q, torque_limit)`."""
