@@ -386,7 +386,7 @@ fn table1_foot_loads_are_each_horizontal_load_either_way_with_the_support() {
 /// the loads' stream is derived with).
 #[test]
 fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
-    use leg_sim::study::montecarlo::sample_params;
+    use leg_sim::study::montecarlo::sample_around;
     let mut params = QuadrupedParams::preset();
     params.leg.gravity = Vector3::new(0.5, 0.0, 9.8);
     params.leg.torque_limit = Vector3::new(2.0, 8.0, 3.5);
@@ -394,7 +394,7 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
     for seed in [7, 0x7ab1e1] {
         for index in 0..20 {
             let (quad, scale) = requirements::design(&params, seed, index).unwrap();
-            let drawn = sample_params(seed, index, Spread::Uniform).unwrap();
+            let drawn = sample_around(&params.leg, seed, index, Spread::Uniform).unwrap();
             let leg = quad.leg().params();
             assert_eq!(
                 (leg.a2, leg.m3, leg.inertia2),
@@ -423,7 +423,7 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
                 "{scale:?}"
             );
             // Not the leg's own first three factors (d1, a2, a3).
-            let nominal = LegParams::<f64>::paper_default();
+            let nominal = params.leg;
             let leg_factors = [
                 leg.d1 / nominal.d1,
                 leg.a2 / nominal.a2,
@@ -447,6 +447,44 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
         (mean - 1.0).abs() < 0.02 && spread > 0.08,
         "mean {mean}, spread {spread}"
     );
+}
+
+/// The Monte Carlo draws around the quadruped's own leg, not the paper's: a 0.16 m shank's
+/// designs centre on 0.16 m (their mean within the ± 10 % uniform draw's standard error),
+/// keep its other dimensions' centres, and fare otherwise than a 0.08 m shank's.
+#[test]
+fn the_requirements_monte_carlo_draws_around_the_given_leg() {
+    let short = QuadrupedParams::preset();
+    let mut long = short;
+    long.leg.a3 = 0.16;
+    long.leg.r3 = 0.08;
+    long.leg.inertia3 = leg_dynamics::bar_inertia(long.leg.m3, 0.16, 0.02);
+    let samples = 200u64;
+    let designs: Vec<LegParams<f64>> = (0..samples)
+        .map(|i| *requirements::design(&long, 3, i).unwrap().0.leg().params())
+        .collect();
+    let mean =
+        |f: &dyn Fn(&LegParams<f64>) -> f64| designs.iter().map(f).sum::<f64>() / samples as f64;
+    // Uniform on ±10 %: standard deviation 0.1/√3 of the nominal; 4 standard errors.
+    let within = |drawn: f64, nominal: f64| {
+        (drawn / nominal - 1.0).abs() < 4.0 * 0.1 / 3f64.sqrt() / (samples as f64).sqrt()
+    };
+    for (name, drawn, nominal) in [
+        ("a3", mean(&|p| p.a3), long.leg.a3),
+        ("r3", mean(&|p| p.r3), long.leg.r3),
+        ("a2", mean(&|p| p.a2), long.leg.a2),
+        ("m3", mean(&|p| p.m3), long.leg.m3),
+        ("inertia3.y", mean(&|p| p.inertia3.y), long.leg.inertia3.y),
+    ] {
+        assert!(within(drawn, nominal), "{name}: mean {drawn} vs {nominal}");
+    }
+    let run = |p: &QuadrupedParams<f64>| {
+        requirements::monte_carlo(p, 40, 3, &ProgressBar::hidden()).unwrap()
+    };
+    let (a, b) = (run(&short), run(&long));
+    assert_ne!(a.sizing_p95, b.sizing_p95);
+    // A longer shank needs more knee torque for the same foot loads.
+    assert!(b.sizing_p95[2] > a.sizing_p95[2], "{a:?} {b:?}");
 }
 
 /// The Monte Carlo's summary against the designs it is made of: the share passing all and

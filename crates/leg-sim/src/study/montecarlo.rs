@@ -5,6 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
 use leg_dynamics::control::PdGains;
+use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{Leg, LegError, LegParams, bar_inertia};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -62,10 +63,29 @@ pub struct MonteCarlo {
 /// mass at mid-link), link thickness and each link's mass drawn within Table 1's ± 10 %;
 /// inertias of links 2 and 3 recomputed as bars of the drawn size, link 1's scaled with its
 /// mass. Each sample has its own random stream, so results do not depend on scheduling.
+/// The paper's leg drawn by [`sample_around`].
 ///
 /// # Errors
 /// A [`LegError`] if a drawn leg is invalid (possible only for a normal spread's far tails).
 pub fn sample_params(seed: u64, index: u64, spread: Spread) -> Result<LegParams<f64>, LegError> {
+    sample_around(&LegParams::paper_default(), seed, index, spread)
+}
+
+/// The leg of sample `index` of the run with `seed` drawn around `nominal`: `d1`, `a2`,
+/// `a3`, a link thickness and each link's mass within Table 1's ± 10 % of `nominal`'s; the
+/// centres of mass at the same fraction of their links; link 1's inertia scaled with its
+/// mass, links 2 and 3's as a bar's of the drawn mass, length and thickness (each link's
+/// nominal section `t = √(6 I_xx / m)`, so that a nominal bar stays a bar); the rest of
+/// `nominal` unchanged. Each sample has its own random stream.
+///
+/// # Errors
+/// A [`LegError`] if a drawn leg is invalid.
+pub fn sample_around(
+    nominal: &LegParams<f64>,
+    seed: u64,
+    index: u64,
+    spread: Spread,
+) -> Result<LegParams<f64>, LegError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index);
     let normal = Normal::new(0.0, TABLE1_TOLERANCE / 2.0).expect("positive standard deviation");
@@ -73,28 +93,29 @@ pub fn sample_params(seed: u64, index: u64, spread: Spread) -> Result<LegParams<
         Spread::Uniform => 1.0 + rng.random_range(-TABLE1_TOLERANCE..=TABLE1_TOLERANCE),
         Spread::Normal => 1.0 + normal.sample(&mut rng),
     };
-    let nominal = LegParams::<f64>::paper_default();
-    let (d1, a2, a3, t) = (
-        nominal.d1 * factor(),
-        nominal.a2 * factor(),
-        nominal.a3 * factor(),
-        0.02 * factor(),
-    );
+    let (f_d1, f_a2, f_a3, f_t) = (factor(), factor(), factor(), factor());
+    let (d1, a2, a3) = (nominal.d1 * f_d1, nominal.a2 * f_a2, nominal.a3 * f_a3);
     let (f1, f2, f3) = (factor(), factor(), factor());
     let (m1, m2, m3) = (nominal.m1 * f1, nominal.m2 * f2, nominal.m3 * f3);
+    // A bar's moments scaled from the nominal link's (componentwise; a zero one stays zero).
+    let bar = |inertia: Vector3<f64>, m0: f64, l0: f64, m: f64, l: f64| {
+        let t0 = (6.0 * inertia.x / m0).sqrt();
+        let (from, to) = (bar_inertia(m0, l0, t0), bar_inertia(m, l, t0 * f_t));
+        inertia.zip_zip_map(&from, &to, |i, a, b| if a == 0.0 { i } else { i * (b / a) })
+    };
     let params = LegParams {
         d1,
         a2,
         a3,
-        r2: a2 / 2.0,
-        r3: a3 / 2.0,
+        r2: a2 * (nominal.r2 / nominal.a2),
+        r3: a3 * (nominal.r3 / nominal.a3),
         m1,
         m2,
         m3,
         inertia1: nominal.inertia1 * f1,
-        inertia2: bar_inertia(m2, a2, t),
-        inertia3: bar_inertia(m3, a3, t),
-        ..nominal
+        inertia2: bar(nominal.inertia2, nominal.m2, nominal.a2, m2, a2),
+        inertia3: bar(nominal.inertia3, nominal.m3, nominal.a3, m3, a3),
+        ..*nominal
     };
     params.validate()?;
     Ok(params)

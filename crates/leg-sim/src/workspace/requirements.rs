@@ -17,7 +17,7 @@ use serde::Serialize;
 
 use super::kinematic::{REQUIRED_ACCELERATION, REQUIRED_SPEED, leg_stance};
 use super::{Grid, nominal_pose};
-use crate::study::montecarlo::{Spread, TABLE1_TOLERANCE, sample_params};
+use crate::study::montecarlo::{Spread, TABLE1_TOLERANCE, sample_around};
 
 /// Half the displacement box (m): Table 1's 0.08 m longitudinal, 0.05 m lateral and 0.06 m
 /// vertical travel.
@@ -245,8 +245,8 @@ impl Least {
     }
 }
 
-/// The Table 1 Monte Carlo: the share of designs within Table 1's ± 10 % (the leg's lengths,
-/// thickness and masses as in [`sample_params`], and each foot load) that pass every
+/// The Table 1 Monte Carlo: the share of designs within Table 1's ± 10 % of a quadruped's
+/// leg (its lengths, thickness and masses as in [`sample_around`], and each foot load) that pass every
 /// requirement, and the number passing each.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RequirementsMonteCarlo {
@@ -264,7 +264,7 @@ pub struct RequirementsMonteCarlo {
 }
 
 /// Design number `index` of the Monte Carlo drawn with `seed` around `params`: the leg
-/// drawn within Table 1's tolerances ([`sample_params`], uniform) with `params`' torque and
+/// drawn within Table 1's tolerances of `params.leg` ([`sample_around`], uniform) with `params`' torque and
 /// joint limits and gravity, on `params`' platform; and the loads' scale, each component
 /// drawn uniformly within ±[`TABLE1_TOLERANCE`] of 1 from a stream of its own.
 ///
@@ -275,7 +275,7 @@ pub fn design(
     seed: u64,
     index: u64,
 ) -> Result<(Quadruped<f64>, [f64; 3]), LegError> {
-    let drawn = sample_params(seed, index, Spread::Uniform)?;
+    let drawn = sample_around(&params.leg, seed, index, Spread::Uniform)?;
     let leg = LegParams {
         torque_limit: params.leg.torque_limit,
         joint_lower: params.leg.joint_lower,
