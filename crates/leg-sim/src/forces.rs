@@ -1,7 +1,10 @@
 //! Force distribution over the stance feet (`docs/model.md` §18): the ground forces that
 //! hold the robot in equilibrium within every foot's torque, normal-force and friction
-//! limits, with the least `Σ ‖F‖²`, solved by the conic solver Clarabel; and the load
-//! margin, the largest factor by which the external wrench could grow.
+//! limits, with the least `Σ ‖F‖²`, solved by the conic solver Clarabel; the load
+//! margin, the largest factor by which the external wrench could grow; and the interval of
+//! factors that can be held ([`load_interval`]): with a least normal force `f_min > 0`, or
+//! legs whose own weight needs torque, it can start above 0 (and above 1: the actual load
+//! too light to press every foot down with `f_min`).
 //!
 //! The problem is stated in the world frame W (z toward the ground, the ground's normal
 //! `n = (0, 0, 1)` pointing into it). For stance foot i, `F_i` is the ground's force on the
@@ -151,12 +154,59 @@ pub struct Distribution {
     pub torques: Vec<Vector3<f64>>,
     /// `Σ ‖F_i‖²` (N²); NaN when infeasible.
     pub objective: f64,
-    /// The constraints at their limits: at the solution, or when infeasible at the largest
-    /// feasible scale of the external wrench ([`load_margin`]), the ones that stop it.
+    /// The constraints at their limits: at the solution, or when infeasible the ones that
+    /// stop the external wrench at the nearer end of the scales that can be held
+    /// ([`load_interval`]: at the largest if the wrench is too large, at the least if too
+    /// small); none when no scale can be held.
     pub binding: Vec<Binding>,
     /// Interior-point iterations of the solve; 0 when no inequality binds and the answer is
     /// the closed-form least-norm one of equilibrium, or the support polygon decided.
     pub iterations: u32,
+    /// Why no distribution exists; `None` when feasible.
+    pub infeasibility: Option<Infeasibility>,
+}
+
+/// Why a force distribution is infeasible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Infeasibility {
+    /// The centre of mass's projection is outside the stance feet's support polygon (under
+    /// a vertical load on level feet): no ground forces can hold it.
+    OutsideSupport,
+    /// No scale of the external wrench can be held (say, a torque limit below what a leg's
+    /// own weight needs, or a normal-force floor no equilibrium meets).
+    NoLoad,
+    /// The wrench exceeds the largest that can be held: [`load_margin`] below 1; `binding`
+    /// names the constraints at that scale.
+    TooLarge {
+        /// The largest factor held.
+        greatest: f64,
+    },
+    /// The wrench is below the least that can be held (the normal-force floors `f_min`
+    /// need more load to press every foot down); `binding` names the constraints at that
+    /// scale.
+    TooSmall {
+        /// The least factor held.
+        least: f64,
+    },
+}
+
+impl std::fmt::Display for Infeasibility {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::OutsideSupport => {
+                f.write_str("the centre of mass is outside the stance feet's support polygon")
+            }
+            Self::NoLoad => f.write_str("no scale of the load can be held"),
+            Self::TooLarge { greatest } => write!(
+                f,
+                "the load exceeds the largest that can be held, {greatest} times it"
+            ),
+            Self::TooSmall { least } => write!(
+                f,
+                "the load is below the least that can be held, {least} times it"
+            ),
+        }
+    }
 }
 
 /// The result of [`load_margin`].
@@ -168,6 +218,45 @@ pub struct LoadMargin {
     pub factor: Option<f64>,
     /// The constraints at their limits at that scale.
     pub binding: Vec<Binding>,
+}
+
+/// The result of [`load_interval`]: the factors `λ` for which the wrench `λ (f_ext, m_ext)`
+/// can be held form the interval `[least, greatest]` (a convex set of the line: the
+/// feasible `(F, λ)` are convex). Both are `None` when no factor can be held.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadInterval {
+    /// The least factor `λ ≥ 0` held.
+    pub least: Option<f64>,
+    /// The constraints at their limits at `least` (the ones that stop a lighter load).
+    pub least_binding: Vec<Binding>,
+    /// The largest factor held, [`load_margin`]'s (`+∞` if no constraint bounds it).
+    pub greatest: Option<f64>,
+    /// The constraints at their limits at `greatest`.
+    pub greatest_binding: Vec<Binding>,
+}
+
+impl LoadInterval {
+    /// Whether the factor `scale` is held: `least ≤ scale ≤ greatest` (1: the actual load).
+    #[must_use]
+    pub fn holds(&self, scale: f64) -> bool {
+        matches!((self.least, self.greatest), (Some(lo), Some(hi)) if lo <= scale && scale <= hi)
+    }
+
+    /// Why the factor 1 is not held, and the constraints that stop it: above the interval,
+    /// those at `greatest`; below it, those at `least`; for a factor held to within the
+    /// solver's tolerance (a distribution found infeasible there), the nearer end's.
+    fn why_not_held(self) -> (Infeasibility, Vec<Binding>) {
+        match (self.least, self.greatest) {
+            (Some(least), Some(greatest)) => {
+                if greatest < 1.0 || (least <= 1.0 && greatest - 1.0 <= 1.0 - least) {
+                    (Infeasibility::TooLarge { greatest }, self.greatest_binding)
+                } else {
+                    (Infeasibility::TooSmall { least }, self.least_binding)
+                }
+            }
+            _ => (Infeasibility::NoLoad, self.greatest_binding),
+        }
+    }
 }
 
 /// Why a problem could not be posed or solved.
@@ -228,7 +317,12 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
     check(problem, cone)?;
     let k = problem.feet.len();
     if outside_support_polygon(problem) {
-        return Ok(Distribution::infeasible(k, Vec::new(), 0));
+        return Ok(Distribution::infeasible(
+            k,
+            Infeasibility::OutsideSupport,
+            Vec::new(),
+            0,
+        ));
     }
     let program = Program::new(problem, cone, Objective::LeastForces);
     if let Some(x) = program.least_norm() {
@@ -243,10 +337,18 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
             solution.iterations,
         )),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            let margin = load_margin(problem, cone)?;
+            let upper = load_margin(problem, cone)?;
+            // Too large a wrench needs no least factor to say so.
+            let (why, binding) = match upper.factor {
+                Some(greatest) if greatest < 1.0 => {
+                    (Infeasibility::TooLarge { greatest }, upper.binding)
+                }
+                _ => widened(problem, cone, upper)?.why_not_held(),
+            };
             Ok(Distribution::infeasible(
                 k,
-                margin.binding,
+                why,
+                binding,
                 solution.iterations,
             ))
         }
@@ -293,6 +395,75 @@ pub fn load_margin(problem: &ForceProblem, cone: ConeModel) -> Result<LoadMargin
             status: format!("{status:?}"),
         }),
     }
+}
+
+/// The interval of factors `λ` by which `problem`'s external wrench can be scaled and
+/// still be held, `[least, greatest]`: `greatest` is [`load_margin`]'s, `least` the same
+/// program's with `λ` minimised (0 without solving when zero forces hold `λ = 0`: no
+/// normal-force floor and every leg's gravity torque within its limits). The minimum's
+/// objective is `λ ‖(f_ext, m_ext)‖`, the least load in N, so that the solver's absolute
+/// tolerances are in N: a least factor far below 1 is then found as accurately as a large
+/// one.
+///
+/// # Errors
+/// As [`distribute`].
+pub fn load_interval(problem: &ForceProblem, cone: ConeModel) -> Result<LoadInterval, ForceError> {
+    widened(problem, cone, load_margin(problem, cone)?)
+}
+
+/// The interval whose greatest factor is `upper`'s, widened down to the least factor.
+fn widened(
+    problem: &ForceProblem,
+    cone: ConeModel,
+    upper: LoadMargin,
+) -> Result<LoadInterval, ForceError> {
+    let mut interval = LoadInterval {
+        least: None,
+        least_binding: Vec::new(),
+        greatest: upper.factor,
+        greatest_binding: upper.binding,
+    };
+    if interval.greatest.is_none() {
+        return Ok(interval);
+    }
+    let k = problem.feet.len();
+    if unloaded_holds(problem) {
+        interval.least = Some(0.0);
+        interval.least_binding = binding(problem, cone, &vec![Vector3::zeros(); k]);
+        return Ok(interval);
+    }
+    let solution = Program::new(problem, cone, Objective::SmallestLoad).solve()?;
+    match solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let forces = (0..k).map(|i| force_of(&solution.x, i)).collect::<Vec<_>>();
+            interval.least = solution.x.get(3 * k).copied();
+            interval.least_binding = binding(problem, cone, &forces);
+        }
+        // The largest was feasible; a certificate here is the solver's disagreement at
+        // the border of feasibility: no factor is held.
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            interval.greatest = None;
+            interval.greatest_binding.clear();
+        }
+        status => {
+            return Err(ForceError::Solver {
+                status: format!("{status:?}"),
+            });
+        }
+    }
+    Ok(interval)
+}
+
+/// Whether zero forces hold a zero wrench: no normal-force floor, and every leg's torque
+/// with no foot force (its gravity torque) within its limits.
+fn unloaded_holds(problem: &ForceProblem) -> bool {
+    problem.contact.normal_min() <= 0.0
+        && problem.feet.iter().all(|foot| {
+            foot.torque_bias
+                .iter()
+                .zip(foot.torque_limit.iter())
+                .all(|(b, t)| b.abs() <= *t)
+        })
 }
 
 fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
@@ -452,6 +623,15 @@ enum Objective {
     LeastForces,
     /// Maximise the wrench's scale λ (one more variable).
     LargestLoad,
+    /// Minimise the wrench's scale λ (one more variable).
+    SmallestLoad,
+}
+
+impl Objective {
+    /// Whether the wrench is scaled by a variable λ.
+    fn scales_load(self) -> bool {
+        self != Self::LeastForces
+    }
 }
 
 /// The conic program in Clarabel's form: minimise `½ xᵀ P x + cᵀ x` subject to
@@ -461,6 +641,8 @@ enum Objective {
 struct Program {
     variables: usize,
     objective: Objective,
+    /// `‖(f_ext, m_ext)‖` (N, N m).
+    load_size: f64,
     rows: Vec<(usize, usize, f64)>,
     b: Vec<f64>,
     cones: Vec<SupportedConeT<f64>>,
@@ -469,17 +651,18 @@ struct Program {
 impl Program {
     fn new(problem: &ForceProblem, cone: ConeModel, objective: Objective) -> Self {
         let k = problem.feet.len();
-        let variables = 3 * k + usize::from(objective == Objective::LargestLoad);
+        let variables = 3 * k + usize::from(objective.scales_load());
         let mut program = Self {
             variables,
             objective,
+            load_size: problem.force.norm().hypot(problem.moment.norm()),
             rows: Vec::new(),
             b: Vec::new(),
             cones: Vec::new(),
         };
         program.equilibrium(problem);
         program.inequalities(problem, cone);
-        if objective == Objective::LargestLoad {
+        if objective.scales_load() {
             // λ ≥ 0: a load that pulls the robot off the ground is not a margin.
             program.row(&[(3 * k, -1.0)], 0.0);
             if let Some(SupportedConeT::NonnegativeConeT(rows)) = program.cones.last_mut() {
@@ -508,7 +691,7 @@ impl Program {
     /// `Σ F + λ f = 0`, `Σ r × F + λ m = 0`: rows of the zero cone.
     fn equilibrium(&mut self, problem: &ForceProblem) {
         let k = problem.feet.len();
-        let scaled = self.objective == Objective::LargestLoad;
+        let scaled = self.objective.scales_load();
         let wrench = [problem.force, problem.moment];
         for (block, w) in wrench.iter().enumerate() {
             for axis in 0..3 {
@@ -701,9 +884,13 @@ impl Program {
                 ),
                 vec![0.0; n],
             ),
-            Objective::LargestLoad => {
+            Objective::LargestLoad | Objective::SmallestLoad => {
                 let mut c = vec![0.0; n];
-                c[n - 1] = -1.0;
+                c[n - 1] = if self.objective == Objective::LargestLoad {
+                    -1.0
+                } else {
+                    self.load_size
+                };
                 (CscMatrix::zeros((n, n)), c)
             }
         };
@@ -805,8 +992,8 @@ impl Shape {
 }
 
 /// How many program shapes a thread keeps a solver for: the five stance sets of the static
-/// workspace, two objectives, with room to spare.
-const SOLVER_CACHE: usize = 12;
+/// workspace, three objectives, with room to spare.
+const SOLVER_CACHE: usize = 16;
 
 thread_local! {
     static SOLVERS: std::cell::RefCell<Vec<(Shape, DefaultSolver<f64>)>> =
@@ -881,6 +1068,9 @@ pub struct StanceForces {
     pub problem: ForceProblem,
     /// Its solution.
     pub distribution: Distribution,
+    /// Per leg, its gravity torque `G(q)` under the pose (N m): the torques that hold it with
+    /// no foot force (a stance foot's `b_i`).
+    pub gravity_torques: [Vector3<f64>; 4],
 }
 
 impl Distribution {
@@ -904,12 +1094,13 @@ impl Distribution {
             objective,
             binding,
             iterations,
+            infeasibility: None,
         }
     }
 
-    /// No distribution: zero forces and torques for `feet` feet, the `binding` constraints
-    /// that stop the load, after `iterations`.
-    fn infeasible(feet: usize, binding: Vec<Binding>, iterations: u32) -> Self {
+    /// No distribution, for the reason `why`: zero forces and torques for `feet` feet, the
+    /// `binding` constraints that stop the load, after `iterations`.
+    fn infeasible(feet: usize, why: Infeasibility, binding: Vec<Binding>, iterations: u32) -> Self {
         Self {
             feasible: false,
             forces: vec![Vector3::zeros(); feet],
@@ -917,6 +1108,7 @@ impl Distribution {
             objective: f64::NAN,
             binding,
             iterations,
+            infeasibility: Some(why),
         }
     }
 }
@@ -928,18 +1120,27 @@ impl StanceForces {
         self.per_leg(&self.distribution.forces)
     }
 
-    /// Per leg, the joint torques (N m): zero for a swing leg or when infeasible.
+    /// Per leg, the joint torques (N m): a stance leg's `u_i` (zero when infeasible); a
+    /// swing leg's, the torques that hold it against gravity at its pose, `G(q)` (what its
+    /// motors must give, feasible or not).
     pub fn torques(&self) -> [Vector3<f64>; 4] {
-        self.per_leg(&self.distribution.torques)
+        let mut out = self.gravity_torques;
+        self.fill_stance(&mut out, &self.distribution.torques);
+        out
     }
 
     fn per_leg(&self, values: &[Vector3<f64>]) -> [Vector3<f64>; 4] {
         let mut out = [Vector3::zeros(); 4];
+        self.fill_stance(&mut out, values);
+        out
+    }
+
+    /// Writes `values` (one per stance foot, in order) into the stance legs' slots of `out`.
+    fn fill_stance(&self, out: &mut [Vector3<f64>; 4], values: &[Vector3<f64>]) {
         let stance_legs = out.iter_mut().zip(self.stance).filter(|(_, on)| *on);
         for ((slot, _), value) in stance_legs.zip(values) {
             *slot = *value;
         }
-        out
     }
 }
 
@@ -982,11 +1183,20 @@ pub fn distribute_stance(
 ) -> Result<StanceForces, StanceError> {
     let (q, problem) = stance_program(quad, pose, feet, stance, load)?;
     let distribution = distribute(&problem, cone).map_err(StanceError::Force)?;
+    let mut gravity_torques = [Vector3::zeros(); 4];
+    for ((leg, q), g) in LegId::ALL.iter().zip(&q).zip(&mut gravity_torques) {
+        *g = quad
+            .leg_under(*leg, pose)
+            .map_err(StanceError::Leg)?
+            .at(q)
+            .gravity_torque();
+    }
     Ok(StanceForces {
         q,
         stance,
         problem,
         distribution,
+        gravity_torques,
     })
 }
 

@@ -168,25 +168,33 @@ fn small_grids_write_every_file_with_the_library_s_numbers() {
     let volume = yaw0["volume_m3"].as_f64().unwrap();
     assert!((volume - yaw0["inside"].as_f64().unwrap() * cell).abs() < 1e-12);
 
-    // The static workspace: 5 × 5 rows, a margin and a binding column per stance set.
+    // The static workspace: 5 × 5 rows, a margin, a binding, a held, a least factor and its
+    // binding column per stance set.
     let mut header = vec!["x_m", "y_m", "z_m", "reachable"];
-    let margins: Vec<String> = STANCES
+    let columns: Vec<String> = ["margin", "binding", "held", "least", "least_binding"]
         .iter()
-        .map(|(s, _)| format!("margin_{}", s.replace(' ', "_")))
+        .flat_map(|prefix| {
+            STANCES
+                .iter()
+                .map(move |(s, _)| format!("{prefix}_{}", s.replace(' ', "_")))
+        })
         .collect();
-    let bindings: Vec<String> = STANCES
-        .iter()
-        .map(|(s, _)| format!("binding_{}", s.replace(' ', "_")))
-        .collect();
-    header.extend(margins.iter().map(String::as_str));
-    header.extend(bindings.iter().map(String::as_str));
+    header.extend(columns.iter().map(String::as_str));
     let statics = records(&dir.join("static_workspace.csv"), &header);
     assert_eq!(statics.len(), 25);
+    let n = STANCES.len();
     for (k, _) in STANCES.iter().enumerate() {
+        // Inside: the actual weight held, the factor 1 between the least factor and the margin.
         let inside: Vec<_> = statics
             .iter()
-            .filter(|r| number(&r[4 + k]) >= 1.0)
+            .filter(|r| &r[4 + 2 * n + k] == "true")
             .collect();
+        for r in &inside {
+            assert!(
+                number(&r[4 + 3 * n + k]) <= 1.0 && 1.0 <= number(&r[4 + k]),
+                "{r:?}"
+            );
+        }
         let stance = &json["statics"]["stances"][k];
         assert_eq!(stance["inside"], inside.len());
         assert_eq!(stance["inside_share"], inside.len() as f64 / 25.0);
@@ -206,6 +214,8 @@ fn small_grids_write_every_file_with_the_library_s_numbers() {
         assert_eq!(number(&row[2]), -0.11, "the nominal height");
         if &row[3] == "false" {
             assert!((4..4 + STANCES.len()).all(|c| row[c].is_empty()));
+            assert!((4 + 3 * n..4 + 4 * n).all(|c| row[c].is_empty()));
+            assert!((4 + 2 * n..4 + 3 * n).all(|c| &row[c] == "false"));
         }
     }
     assert!(json["statics"]["stances"][0]["inside"].as_u64().unwrap() > 0);

@@ -392,7 +392,29 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
         s.problem.feet.iter().map(|f| f.name).collect::<Vec<_>>(),
         ["FR", "FL", "HR"]
     );
-    assert_eq!(s.torques()[3], Vector3::zeros());
+    assert_eq!(&s.torques()[..3], &s.distribution.torques[..]);
+    // The swing leg's torques hold it against gravity at its pose: the slope of its
+    // potential energy, by central differences.
+    let swing = quad.leg_under(leg_dynamics::LegId::HL, &pose).unwrap();
+    let h = 1e-6;
+    for j in 0..3 {
+        let energy = |dq: f64| {
+            let mut q = s.q[3];
+            q[j] += dq;
+            swing.at(&q).potential_energy()
+        };
+        let slope = (energy(h) - energy(-h)) / (2.0 * h);
+        assert!(
+            (s.torques()[3][j] - slope).abs() < 1e-6 * (1.0 + slope.abs()),
+            "q{}: {} vs {slope}",
+            j + 1,
+            s.torques()[3][j]
+        );
+    }
+    assert!(
+        s.torques()[3].norm() > 0.1,
+        "a swing leg needs torque to be held"
+    );
     // A foot out of reach names its leg.
     let mut far = feet;
     far[1].y -= 0.5;
@@ -909,4 +931,114 @@ fn a_stance_problem_moves_with_the_body_and_maps_forces_by_the_world_jacobian() 
             leg.name()
         );
     }
+}
+
+/// Three feet on level ground under a vertical load `W`: the vertical forces are fixed by
+/// equilibrium (the centre of mass's barycentric weights `w_i` times the load), the
+/// horizontal ones free to vanish, so with no torque limit the factors held are
+/// `[max f_min / (W w_i), min f_max / (W w_i)]`.
+fn tripod(weights: [f64; 3], normal_min: f64, normal_max: f64) -> ForceProblem {
+    let corners = [
+        Vector3::new(0.3, 0.0, 0.1),
+        Vector3::new(-0.1, 0.25, 0.1),
+        Vector3::new(-0.15, -0.2, 0.1),
+    ];
+    // The centre of mass at Σ w_i c_i: positions relative to it.
+    let centre: Vector3<f64> = corners.iter().zip(weights).map(|(c, w)| c * w).sum();
+    let feet = corners
+        .iter()
+        .enumerate()
+        .map(|(i, c)| foot(i, c - Vector3::new(centre.x, centre.y, 0.0)))
+        .collect();
+    problem(
+        feet,
+        FrictionCone::new(0.5, normal_min, normal_max).unwrap(),
+        Vector3::new(0.0, 0.0, 100.0),
+    )
+}
+
+#[test]
+fn the_factors_held_are_an_interval_above_the_normal_force_floor() {
+    use leg_sim::forces::{Infeasibility, load_interval};
+    let weights = [0.6, 0.3, 0.1];
+    for cone in both() {
+        // f_min = 20 N: the 10 % foot needs twice the load; f_max = 500 N: the 60 % foot
+        // allows 500 / 60 of it.
+        let p = tripod(weights, 20.0, 500.0);
+        let i = load_interval(&p, cone).unwrap();
+        let (lo, hi) = (i.least.unwrap(), i.greatest.unwrap());
+        assert!(
+            relative_eq(lo, 2.0) && relative_eq(hi, 500.0 / 60.0),
+            "{i:?}"
+        );
+        assert!(!i.holds(1.0) && i.holds(3.0) && !i.holds(9.0));
+        assert!(
+            i.least_binding
+                .iter()
+                .any(|b| b.foot == 2 && b.constraint == Constraint::NormalMin),
+            "{i:?}"
+        );
+        assert!(
+            i.greatest_binding
+                .iter()
+                .any(|b| b.foot == 0 && b.constraint == Constraint::NormalMax),
+            "{i:?}"
+        );
+        // The weight itself is too light, and the distribution says so and why.
+        let d = distribute(&p, cone).unwrap();
+        assert!(!d.feasible);
+        assert!(
+            matches!(d.infeasibility, Some(Infeasibility::TooSmall { least }) if relative_eq(least, 2.0)),
+            "{d:?}"
+        );
+        assert_eq!(d.binding, i.least_binding);
+        // Scaled into the interval, it stands; beyond it, too large.
+        for (scale, feasible) in [(2.1, true), (8.3, true), (8.4, false), (1.9, false)] {
+            let scaled = ForceProblem {
+                force: p.force * scale,
+                ..p.clone()
+            };
+            let d = distribute(&scaled, cone).unwrap();
+            assert_eq!(d.feasible, feasible, "scale {scale}");
+            assert_eq!(d.infeasibility.is_none(), feasible, "scale {scale}");
+            if scale > 8.0 && !feasible {
+                assert!(
+                    matches!(d.infeasibility, Some(Infeasibility::TooLarge { greatest })
+                        if relative_eq(greatest * scale, 500.0 / 60.0)),
+                    "{d:?}"
+                );
+            }
+        }
+        // With no floor, zero forces hold a zero load: the interval starts at 0.
+        let free = tripod(weights, 0.0, 500.0);
+        let i = load_interval(&free, cone).unwrap();
+        assert_eq!(i.least, Some(0.0));
+        assert!(i.holds(1.0));
+    }
+}
+
+#[test]
+fn an_infeasible_stance_says_why() {
+    use leg_sim::forces::{Infeasibility, load_interval};
+    // The centre of mass beyond the triangle (a negative barycentric weight).
+    let outside = tripod([0.7, 0.5, -0.2], 1.0, 500.0);
+    let d = distribute(&outside, ConeModel::Exact).unwrap();
+    assert!(!d.feasible);
+    assert_eq!(d.infeasibility, Some(Infeasibility::OutsideSupport));
+    assert!(
+        d.infeasibility
+            .unwrap()
+            .to_string()
+            .contains("support polygon")
+    );
+    let i = load_interval(&outside, ConeModel::Exact).unwrap();
+    assert_eq!((i.least, i.greatest), (None, None));
+    assert!(!i.holds(1.0));
+    // A torque limit below what a foot's own leg weight needs: no load at all.
+    let mut weak = tripod([0.4, 0.3, 0.3], 1.0, 500.0);
+    weak.feet[0].torque_bias = Vector3::new(0.0, 3.0, 0.0);
+    weak.feet[0].torque_map = Matrix3::zeros();
+    weak.feet[0].torque_limit = Vector3::repeat(2.0);
+    let d = distribute(&weak, ConeModel::Exact).unwrap();
+    assert_eq!(d.infeasibility, Some(Infeasibility::NoLoad), "{d:?}");
 }

@@ -190,6 +190,66 @@ fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() 
     );
 }
 
+/// On Fig. 4's 49 × 49 grid (± 0.1 m around the nominal pose) a pose is inside the static workspace exactly where
+/// `distribute_stance` finds forces for the actual weight. A margin of at least 1 is not
+/// enough: with the preset's 1 N least normal force, near a tripod's edge one foot would
+/// carry less than 1 N unless the load were larger, so the factors held start above 1.
+#[test]
+fn a_pose_is_statically_inside_exactly_where_its_feet_hold_the_actual_weight() {
+    use leg_sim::forces::{Infeasibility, Load, distribute_stance};
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    // Fig. 4's grid (pyquadleg's `fig04_static_workspace`).
+    let grid = Grid::around(pose.position, [0.1, 0.1, 0.0], [49, 49, 1]).unwrap();
+    let st = static_workspace(
+        &quad,
+        &feet,
+        &grid,
+        ConeModel::Exact,
+        &ProgressBar::hidden(),
+    );
+    let near_one = |x: Option<f64>| x.is_some_and(|x| (x - 1.0).abs() < 1e-6);
+    let mut too_light = [0usize; 5];
+    let mut held = [0usize; 5];
+    for s in st.iter().filter(|s| s.reachable) {
+        let pose = BodyPose::level(Vector3::from(s.position));
+        for (k, (name, stance)) in STANCES.iter().enumerate() {
+            if near_one(s.least_loads[k]) || near_one(s.margins[k]) {
+                continue;
+            }
+            let d = distribute_stance(&quad, &pose, &feet, *stance, Load::NONE, ConeModel::Exact)
+                .unwrap()
+                .distribution;
+            let at = format!("{name} at {:?}: {s:?}", s.position);
+            assert_eq!(s.held[k], d.feasible, "{at}");
+            assert_eq!(s.least_loads[k].is_some(), s.margins[k].is_some(), "{at}");
+            held[k] += usize::from(s.held[k]);
+            if let (Some(lo), Some(hi)) = (s.least_loads[k], s.margins[k]) {
+                assert!(lo <= hi, "{at}");
+                assert_eq!(s.held[k], lo <= 1.0 && 1.0 <= hi, "{at}");
+                if hi >= 1.0 && lo > 1.0 {
+                    too_light[k] += 1;
+                    assert!(
+                        matches!(d.infeasibility, Some(Infeasibility::TooSmall { least })
+                            if (least - lo).abs() < 1e-6 * lo),
+                        "{at}: {d:?}"
+                    );
+                    assert!(
+                        s.least_binding[k]
+                            .iter()
+                            .any(|b| b.ends_with("normal force min")),
+                        "{at}"
+                    );
+                }
+            }
+        }
+    }
+    println!("held per stance set: {held:?}; margin >= 1 but too light: {too_light:?}");
+    assert!(held.iter().all(|&n| n > 0), "{held:?}");
+    assert!(too_light[1..].iter().all(|&n| n > 0), "{too_light:?}");
+}
+
 /// Table 1's displacement box around the foot `nominal` (m, in H): 9 × 7 × 7 points over
 /// ±[`BOX_HALF`], laid out here rather than by the library's grid.
 fn box_feet(nominal: Vector3<f64>) -> Vec<Vector3<f64>> {

@@ -281,8 +281,8 @@ pub fn workspace(s: &WorkspaceSummary) -> String {
         md,
         "\n## Static workspace\n\n\
          Level body over {}, feet fixed at the nominal stance, {} friction cone: {} of the \
-         positions are reachable. Inside: the stance can hold at least the robot's weight \
-         (load margin ≥ 1).\n\n\
+         positions are reachable. Inside: the stance holds the robot's actual weight (the \
+         factor 1 between the least factor on the weight it holds and its load margin).\n\n\
          | stance | inside | grid encloses it |\n|---|---:|---|\n",
         grid(&st.grid),
         describe_cone(s.settings.cone),

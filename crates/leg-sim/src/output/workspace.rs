@@ -8,9 +8,11 @@
 //!   encloses it, the static workspace's share inside per stance set);
 //! - `robot_workspace.csv`, `leg_workspace.csv`: `x_m, y_m, z_m, yaw_deg, inside, bound,
 //!   bound_kind, margin_rad` per sample (the body's position in W, or the foot's in H);
-//! - `static_workspace.csv`: `x_m, y_m, z_m, reachable`, then a `margin_<stance>` column and
-//!   a `binding_<stance>` column (constraints joined with `;`) per stance set of
-//!   [`STANCES`];
+//! - `static_workspace.csv`: `x_m, y_m, z_m, reachable`, then per stance set of [`STANCES`] a
+//!   `margin_<stance>` column (the largest factor on the weight held), a `binding_<stance>`
+//!   column (constraints joined with `;`), a `held_<stance>` column (the actual weight held:
+//!   inside), a `least_<stance>` column (the least factor held) and a
+//!   `least_binding_<stance>` column;
 //! - `requirements.csv`: `name, pass, margin, unit, detail` per requirement;
 //! - `summary.md`: [`markdown::workspace`] of the summary.
 //!
@@ -242,7 +244,8 @@ impl KinematicSummary {
 pub struct StanceSummary {
     /// The stance set (`"all"`, `"no FR"`, …).
     pub stance: &'static str,
-    /// Positions inside: load margin at least 1.
+    /// Positions inside: the actual weight held (the factor 1 between the least factor held
+    /// and the load margin).
     pub inside: usize,
     /// Their share of all the grid's positions (0 to 1).
     pub inside_share: f64,
@@ -292,15 +295,11 @@ impl StaticSummary {
     }
 }
 
-/// Sample `sample` is inside the static workspace of stance set `stance`: a load margin of
-/// at least 1.
+/// Sample `sample` is inside the static workspace of stance set `stance`: its feet hold the
+/// actual weight (not merely some load at least as large: a least normal force can make a
+/// lighter one infeasible).
 pub fn is_statically_inside(sample: &StaticSample, stance: usize) -> bool {
-    sample
-        .margins
-        .get(stance)
-        .copied()
-        .flatten()
-        .is_some_and(|m| m >= 1.0)
+    sample.held.get(stance).copied().unwrap_or(false)
 }
 
 /// `workspace.json`: the analyses of `leg-sim workspace` in short.
@@ -425,8 +424,10 @@ pub fn write_kinematic_csv(path: &Path, workspace: &Workspace) -> Result<(), Wri
 }
 
 /// Writes the static workspace: `x_m, y_m, z_m, reachable`, then `margin_<stance>` per
-/// stance set (the load margin; empty where none can be held) and `binding_<stance>` per
-/// stance set (the binding constraints joined with `;`).
+/// stance set (the load margin; empty where none can be held), `binding_<stance>` per
+/// stance set (the binding constraints joined with `;`), `held_<stance>` (the actual weight
+/// held), `least_<stance>` (the least factor held; empty where none) and
+/// `least_binding_<stance>` (the constraints binding there).
 ///
 /// # Errors
 /// The CSV or I/O error, with the file.
@@ -437,21 +438,28 @@ pub fn write_static_csv(path: &Path, samples: &[StaticSample]) -> Result<(), Wri
             .iter()
             .map(|(name, _)| format!("margin_{}", stance_column(name))),
     );
-    header.extend(
-        STANCES
-            .iter()
-            .map(|(name, _)| format!("binding_{}", stance_column(name))),
-    );
-    let rows = samples.iter().map(|s| {
+    for prefix in ["binding", "held", "least", "least_binding"] {
+        header.extend(
+            STANCES
+                .iter()
+                .map(|(name, _)| format!("{prefix}_{}", stance_column(name))),
+        );
+    }
+    let joined = |b: &[Vec<String>], k: usize| b.get(k).map_or(String::new(), |b| b.join(";"));
+    let rows = samples.iter().map(move |s| {
         let [x, y, z] = s.position;
         let mut row = vec![number(x), number(y), number(z), s.reachable.to_string()];
         row.extend(
             (0..STANCES.len())
                 .map(|k| number(s.margins.get(k).copied().flatten().unwrap_or(f64::NAN))),
         );
+        row.extend((0..STANCES.len()).map(|k| joined(&s.binding, k)));
+        row.extend((0..STANCES.len()).map(|k| is_statically_inside(s, k).to_string()));
         row.extend(
-            (0..STANCES.len()).map(|k| s.binding.get(k).map_or(String::new(), |b| b.join(";"))),
+            (0..STANCES.len())
+                .map(|k| number(s.least_loads.get(k).copied().flatten().unwrap_or(f64::NAN))),
         );
+        row.extend((0..STANCES.len()).map(|k| joined(&s.least_binding, k)));
         row
     });
     write_records(path, &header, rows)

@@ -1,6 +1,8 @@
 //! The static workspace (Eqs. 28–29, Fig. 4): the body positions of the kinematic workspace
 //! at which the stance feet can hold the robot, for all four feet and for each three, with
-//! the load margin (the largest factor by which the weight could grow).
+//! the interval of factors on the weight that the feet can hold: with a least normal force
+//! `f_min > 0` it can start above 1 (a weight too light to press every foot down), so a pose
+//! is inside where the actual weight, the factor 1, is in the interval.
 
 use indicatif::{ParallelProgressIterator, ProgressBar};
 use leg_dynamics::nalgebra::Vector3;
@@ -10,7 +12,7 @@ use serde::Serialize;
 
 use super::Grid;
 use super::kinematic::leg_stance;
-use crate::forces::{ConeModel, Load, load_margin, stance_problem};
+use crate::forces::{ConeModel, Load, load_interval, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
 /// lifted).
@@ -29,13 +31,24 @@ pub struct StaticSample {
     pub position: [f64; 3],
     /// Inside the kinematic workspace.
     pub reachable: bool,
+    /// Per stance set of [`STANCES`], whether its feet hold the robot's actual weight (the
+    /// factor 1 is in `[least_loads, margins]`): inside the static workspace.
+    pub held: Vec<bool>,
+    /// Per stance set, the least factor on the robot's weight that its feet can hold;
+    /// `None` where no load can be held or the pose is unreachable.
+    pub least_loads: Vec<Option<f64>>,
     /// Per stance set of [`STANCES`], the load margin: the largest factor on the robot's
-    /// weight that its feet can hold (≥ 1: inside the static workspace); `None` where no
-    /// load can be held or the pose is unreachable.
+    /// weight that its feet can hold; `None` where no load can be held or the pose is
+    /// unreachable.
     pub margins: Vec<Option<f64>>,
+    /// Per stance set, the constraints binding at the least factor.
+    pub least_binding: Vec<Vec<String>>,
     /// Per stance set, the constraints binding at that margin (`"FR torque q2 +"`, `"HL friction"`, …).
     pub binding: Vec<Vec<String>>,
 }
+
+/// One stance set's answer: held, least factor, margin, and the bindings at each.
+type StanceAnswer = (bool, Option<f64>, Option<f64>, Vec<String>, Vec<String>);
 
 /// The static workspace over `grid` (body positions, level, in W), feet fixed at `feet` (W).
 pub fn static_workspace(
@@ -62,32 +75,50 @@ pub fn static_workspace(
                         return StaticSample {
                             position,
                             reachable: false,
+                            held: vec![false; STANCES.len()],
+                            least_loads: vec![None; STANCES.len()],
                             margins: vec![None; STANCES.len()],
+                            least_binding: vec![Vec::new(); STANCES.len()],
                             binding: vec![Vec::new(); STANCES.len()],
                         };
                     }
                 }
             }
-            let (margins, binding) = STANCES
+            let names = |b: &[crate::forces::Binding]| b.iter().map(ToString::to_string).collect();
+            let answers: Vec<StanceAnswer> = STANCES
                 .iter()
                 .map(|(_, stance)| {
                     stance_problem(quad, &pose, &q, *stance, Load::NONE)
                         .ok()
-                        .and_then(|problem| load_margin(&problem, cone).ok())
-                        .map_or((None, Vec::new()), |m| {
+                        .and_then(|problem| load_interval(&problem, cone).ok())
+                        .map_or((false, None, None, Vec::new(), Vec::new()), |i| {
                             (
-                                m.factor,
-                                m.binding.iter().map(ToString::to_string).collect(),
+                                i.holds(1.0),
+                                i.least,
+                                i.greatest,
+                                names(&i.least_binding),
+                                names(&i.greatest_binding),
                             )
                         })
                 })
-                .unzip();
-            StaticSample {
+                .collect();
+            let mut sample = StaticSample {
                 position,
                 reachable: true,
-                margins,
-                binding,
+                held: Vec::with_capacity(STANCES.len()),
+                least_loads: Vec::with_capacity(STANCES.len()),
+                margins: Vec::with_capacity(STANCES.len()),
+                least_binding: Vec::with_capacity(STANCES.len()),
+                binding: Vec::with_capacity(STANCES.len()),
+            };
+            for (held, least, margin, least_binding, binding) in answers {
+                sample.held.push(held);
+                sample.least_loads.push(least);
+                sample.margins.push(margin);
+                sample.least_binding.push(least_binding);
+                sample.binding.push(binding);
             }
+            sample
         })
         .collect()
 }
