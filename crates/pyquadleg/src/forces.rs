@@ -1,9 +1,12 @@
-//! `Quadruped.distribute_forces`, `Quadruped.load_margin` and `ForceDistribution`: leg-sim's
+//! `Quadruped.distribute_forces`, `Quadruped.margin_stance` and `ForceDistribution`: leg-sim's
 //! force distribution over the stance feet (docs/model.md §18) on numpy arrays, in W.
 
-use leg_dynamics::nalgebra::Vector3;
-use leg_dynamics::{BodyPose, LegError};
-use leg_sim::forces::{self, ConeModel, ForceError, Load, StanceError, StanceForces};
+use leg_dynamics::nalgebra::{Matrix3, Vector3};
+use leg_dynamics::{BodyPose, FrictionCone, LegError, LegId};
+use leg_sim::forces::{
+    self, Binding, ConeModel, Constraint, Distribution, ForceError, ForceProblem, Infeasibility,
+    Load, StanceError, StanceFoot, StanceForces,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -96,7 +99,7 @@ fn leg_stance_error(e: &LegError) -> PyErr {
 }
 
 /// The binding constraints as `(leg, constraint)`, e.g. `("FR", "torque q2 +")`.
-fn binding_pairs(binding: &[forces::Binding]) -> Bindings {
+fn binding_pairs(binding: &[Binding]) -> Bindings {
     binding
         .iter()
         .map(|b| (b.name.to_owned(), b.constraint.to_string()))
@@ -129,7 +132,8 @@ pub type Margin = (Option<f64>, Bindings);
 /// and the friction model.
 pub type StanceArgs = (BodyPose<f64>, [Vector3<f64>; 4], Load, ConeModel);
 
-/// The load margin of a quadruped's stance, the core's `margin_stance` (no GIL held). `(factor or None, binding)`.
+/// The load margin of a quadruped's stance, the core's `margin_stance` (no GIL held):
+/// `(factor or None, binding)`.
 pub fn margin(
     py: Python<'_>,
     quad: &leg_dynamics::Quadruped<f64>,
@@ -148,7 +152,8 @@ pub fn margin(
 /// The ground forces that hold the quadruped on its stance feet with the least Σ‖F‖²
 /// (docs/model.md §18), made by `Quadruped.distribute_forces`. Forces in W (N, ground on
 /// foot, z toward the ground: a supporting force has F_z < 0), torques in N m, angles in rad;
-/// per-leg arrays are (4, 3) in the order FR, FL, HR, HL, zero rows for swing feet.
+/// per-leg arrays are (4, 3) in the order FR, FL, HR, HL, zero force rows for swing feet.
+/// It pickles (to ship between processes) and `to_dict()` gives it as plain data.
 #[pyclass(module = "pyquadleg._pyquadleg", frozen)]
 #[derive(Debug)]
 pub struct ForceDistribution {
@@ -179,8 +184,9 @@ impl ForceDistribution {
         four(py, self.inner.forces())
     }
 
-    /// Each leg's joint torques u = G − Jᵀ F_H (N m), (4, 3): zero for a swing leg, all zero
-    /// when infeasible.
+    /// Each leg's joint torques (N m), (4, 3): a stance leg's u = G(q) − Jᵀ F_H (zero when
+    /// infeasible); a swing leg's, the torques that hold it against gravity at its pose,
+    /// G(q), what its motors must give (feasible or not).
     #[getter]
     fn torques<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         four(py, self.inner.torques())
@@ -218,6 +224,51 @@ impl ForceDistribution {
     #[getter]
     fn iterations(&self) -> u32 {
         self.inner.distribution.iterations
+    }
+
+    /// Why no distribution exists, None when feasible: the centre of mass outside the
+    /// support polygon, no scale of the load held, or the load above the largest (below
+    /// the least) factor held, with that factor; `binding` names the constraints there.
+    #[getter]
+    fn infeasibility(&self) -> Option<String> {
+        self.inner
+            .distribution
+            .infeasibility
+            .map(|why| why.to_string())
+    }
+
+    /// Everything as plain data: a dict of `feasible`, `forces`, `torques`, `q` (arrays as
+    /// above), `stance`, `objective`, `binding` (a list of (leg, constraint) pairs),
+    /// `iterations`, `infeasibility` and `problem`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        out.set_item("feasible", self.feasible())?;
+        out.set_item("forces", self.forces(py)?)?;
+        out.set_item("torques", self.torques(py)?)?;
+        out.set_item("q", self.q(py)?)?;
+        out.set_item("stance", self.stance())?;
+        out.set_item("objective", self.objective())?;
+        out.set_item("binding", self.binding())?;
+        out.set_item("iterations", self.iterations())?;
+        out.set_item("infeasibility", self.infeasibility())?;
+        out.set_item("problem", self.problem(py)?)?;
+        Ok(out)
+    }
+
+    /// Pickling and copying: the state that rebuilds this distribution.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (State,))> {
+        Ok((
+            py.get_type::<Self>().getattr("_from_state")?,
+            (state_of(&self.inner),),
+        ))
+    }
+
+    /// The distribution of a pickled state (`__reduce__`'s).
+    #[staticmethod]
+    fn _from_state(state: State) -> PyResult<Self> {
+        Ok(Self {
+            inner: from_state(state)?,
+        })
     }
 
     /// The program's data, to re-solve it: a dict with `legs` (the stance feet's names),
@@ -272,4 +323,190 @@ impl ForceDistribution {
             self.binding()
         )
     }
+}
+
+/// One stance foot's data: name, position, torque bias, torque map (row-major), limits.
+type FootState = (String, [f64; 3], [f64; 3], [f64; 9], [f64; 3]);
+
+/// A problem: feet, (μ, normal_min, normal_max), force, moment.
+type ProblemState = (Vec<FootState>, (f64, f64, f64), [f64; 3], [f64; 3]);
+
+/// A binding constraint: foot, kind (0 torque, 1 normal min, 2 normal max, 3 friction),
+/// joint, upper.
+type BindingState = (usize, u8, usize, bool);
+
+/// A solution: feasible, forces, torques, objective, binding, iterations, infeasibility
+/// (kind: 0 none, 1 outside support, 2 no load, 3 too large, 4 too small; its factor).
+type DistributionState = (
+    bool,
+    Vec<[f64; 3]>,
+    Vec<[f64; 3]>,
+    f64,
+    Vec<BindingState>,
+    u32,
+    (u8, f64),
+);
+
+/// A pickled [`StanceForces`]: q, stance, problem, solution, gravity torques.
+type State = (
+    Vec<[f64; 3]>,
+    [bool; 4],
+    ProblemState,
+    DistributionState,
+    Vec<[f64; 3]>,
+);
+
+fn rows(values: &[Vector3<f64>]) -> Vec<[f64; 3]> {
+    values.iter().map(|v| vector_row(*v)).collect()
+}
+
+fn state_of(s: &StanceForces) -> State {
+    let p = &s.problem;
+    let feet = p
+        .feet
+        .iter()
+        .map(|f| {
+            (
+                f.name.to_owned(),
+                vector_row(f.position),
+                vector_row(f.torque_bias),
+                crate::arrays::matrix_row(f.torque_map),
+                vector_row(f.torque_limit),
+            )
+        })
+        .collect();
+    let c = p.contact;
+    let d = &s.distribution;
+    let binding = d
+        .binding
+        .iter()
+        .map(|b| match b.constraint {
+            Constraint::Torque { joint, upper } => (b.foot, 0, joint, upper),
+            Constraint::NormalMin => (b.foot, 1, 0, false),
+            Constraint::NormalMax => (b.foot, 2, 0, false),
+            Constraint::Friction => (b.foot, 3, 0, false),
+        })
+        .collect();
+    let why = match d.infeasibility {
+        None => (0, f64::NAN),
+        Some(Infeasibility::OutsideSupport) => (1, f64::NAN),
+        Some(Infeasibility::NoLoad) => (2, f64::NAN),
+        Some(Infeasibility::TooLarge { greatest }) => (3, greatest),
+        Some(Infeasibility::TooSmall { least }) => (4, least),
+    };
+    (
+        rows(&s.q),
+        s.stance,
+        (
+            feet,
+            (c.mu(), c.normal_min(), c.normal_max()),
+            vector_row(p.force),
+            vector_row(p.moment),
+        ),
+        (
+            d.feasible,
+            rows(&d.forces),
+            rows(&d.torques),
+            d.objective,
+            binding,
+            d.iterations,
+            why,
+        ),
+        rows(&s.gravity_torques),
+    )
+}
+
+fn bad_state(what: impl std::fmt::Display) -> PyErr {
+    argument_error(
+        "state",
+        format_args!("is not a ForceDistribution's: {what}"),
+    )
+}
+
+fn four_of(what: &str, rows: &[[f64; 3]]) -> PyResult<[Vector3<f64>; 4]> {
+    let [a, b, c, d] = rows else {
+        return Err(bad_state(format_args!(
+            "{what} needs 4 rows, got {}",
+            rows.len()
+        )));
+    };
+    Ok([a, b, c, d].map(|r| Vector3::from(*r)))
+}
+
+fn from_state(state: State) -> PyResult<StanceForces> {
+    let (q, stance, (feet, (mu, normal_min, normal_max), force, moment), solution, gravity) = state;
+    let (feasible, forces, torques, objective, binding, iterations, (why, factor)) = solution;
+    let leg_name = |name: &str| {
+        LegId::ALL
+            .iter()
+            .map(|l| l.name())
+            .find(|n| *n == name)
+            .ok_or_else(|| bad_state(format_args!("no leg is named {name:?}")))
+    };
+    let feet = feet
+        .into_iter()
+        .map(|(name, position, bias, map, limit)| {
+            Ok(StanceFoot {
+                name: leg_name(&name)?,
+                position: Vector3::from(position),
+                torque_bias: Vector3::from(bias),
+                torque_map: Matrix3::from_row_slice(&map),
+                torque_limit: Vector3::from(limit),
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let k = feet.len();
+    if forces.len() != k || torques.len() != k {
+        return Err(bad_state("forces and torques need a row per stance foot"));
+    }
+    let binding = binding
+        .into_iter()
+        .map(|(foot, kind, joint, upper)| {
+            let constraint = match kind {
+                0 if joint < 3 => Constraint::Torque { joint, upper },
+                1 => Constraint::NormalMin,
+                2 => Constraint::NormalMax,
+                3 => Constraint::Friction,
+                _ => return Err(bad_state(format_args!("no constraint of kind {kind}"))),
+            };
+            let name = feet
+                .get(foot)
+                .ok_or_else(|| bad_state(format_args!("no stance foot {foot}")))?
+                .name;
+            Ok(Binding {
+                foot,
+                name,
+                constraint,
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let infeasibility = match why {
+        0 => None,
+        1 => Some(Infeasibility::OutsideSupport),
+        2 => Some(Infeasibility::NoLoad),
+        3 => Some(Infeasibility::TooLarge { greatest: factor }),
+        4 => Some(Infeasibility::TooSmall { least: factor }),
+        _ => return Err(bad_state(format_args!("no infeasibility of kind {why}"))),
+    };
+    let contact = FrictionCone::new(mu, normal_min, normal_max).map_err(bad_state)?;
+    Ok(StanceForces {
+        q: four_of("q", &q)?,
+        stance,
+        problem: ForceProblem {
+            feet,
+            contact,
+            force: Vector3::from(force),
+            moment: Vector3::from(moment),
+        },
+        distribution: Distribution {
+            feasible,
+            forces: forces.iter().map(|r| Vector3::from(*r)).collect(),
+            torques: torques.iter().map(|r| Vector3::from(*r)).collect(),
+            objective,
+            binding,
+            iterations,
+            infeasibility,
+        },
+        gravity_torques: four_of("gravity torques", &gravity)?,
+    })
 }

@@ -449,11 +449,11 @@ impl Quadruped {
     /// the weight plus `load` could grow and still be held, `(λ, binding)` with the
     /// constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
     /// be held (the centre of mass outside the support polygon, a normal-force floor that
-    /// cannot be met). Arguments as `distribute_forces`.
+    /// cannot be met). Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`.
     #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
            text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
-    fn load_margin(
+    fn margin_stance(
         &self,
         py: Python<'_>,
         body_position: &Bound<'_, PyAny>,
@@ -470,14 +470,49 @@ impl Quadruped {
         crate::forces::margin(py, &self.inner, &pose, &feet, stance, load, cone)
     }
 
+    /// Deprecated: `margin_stance` (the name of leg-sim's function; its `load_margin` is the
+    /// margin of a bare problem). Warns with DeprecationWarning.
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
+    #[allow(clippy::too_many_arguments)]
+    fn load_margin(
+        &self,
+        py: Python<'_>,
+        body_position: &Bound<'_, PyAny>,
+        body_rpy: &Bound<'_, PyAny>,
+        feet: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
+        load: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
+        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        moment: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<crate::forces::Margin> {
+        deprecated(
+            py,
+            c"Quadruped.load_margin is deprecated: use Quadruped.margin_stance",
+        )?;
+        self.margin_stance(
+            py,
+            body_position,
+            body_rpy,
+            feet,
+            stance,
+            load,
+            cone,
+            faces,
+            moment,
+        )
+    }
+
     /// The robot's kinematic workspace (Fig. 3, docs/model.md §19): the level body's
     /// positions (m, W) on the grid from `lower` to `upper` with `counts` points per axis
     /// (x fastest), at each yaw of `yaws` (rad), at which all four legs reach their feet,
     /// fixed on the ground at the nominal stance of the nominal pose, within their joint
-    /// limits and clear of the platform and the ground.
+    /// limits and clear of the platform and the ground. leg-sim's
+    /// `kinematic::robot_workspace`.
     #[pyo3(signature = (lower, upper, counts, yaws=None),
            text_signature = "(self, lower, upper, counts, yaws=(0.0,))")]
-    fn kinematic_workspace(
+    fn robot_workspace(
         &self,
         py: Python<'_>,
         lower: &Bound<'_, PyAny>,
@@ -491,6 +526,25 @@ impl Quadruped {
             None => vec![0.0],
         };
         Ok(crate::workspace::robot(py, &self.inner, &grid, &yaws))
+    }
+
+    /// Deprecated: `robot_workspace` (the name of leg-sim's function). Warns with
+    /// DeprecationWarning.
+    #[pyo3(signature = (lower, upper, counts, yaws=None),
+           text_signature = "(self, lower, upper, counts, yaws=(0.0,))")]
+    fn kinematic_workspace(
+        &self,
+        py: Python<'_>,
+        lower: &Bound<'_, PyAny>,
+        upper: &Bound<'_, PyAny>,
+        counts: &Bound<'_, PyAny>,
+        yaws: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<crate::workspace::Workspace> {
+        deprecated(
+            py,
+            c"Quadruped.kinematic_workspace is deprecated: use Quadruped.robot_workspace",
+        )?;
+        self.robot_workspace(py, lower, upper, counts, yaws)
     }
 
     /// Leg `leg`'s kinematic workspace (docs/model.md §19): the foot positions (m, in the
@@ -513,9 +567,10 @@ impl Quadruped {
     }
 
     /// The static workspace (Fig. 4, docs/model.md §19): per level body position (m, W) on
-    /// the grid, the load margin of all four feet and of each tripod, the feet on the
-    /// ground at the nominal stance of the nominal pose. `cone` and `faces` as
-    /// `distribute_forces`.
+    /// the grid, for all four feet and each tripod, whether they hold the robot's actual
+    /// weight and the interval of factors on it they hold (least factor to load margin),
+    /// the feet on the ground at the nominal stance of the nominal pose. `cone` and `faces`
+    /// as `distribute_forces`.
     #[pyo3(signature = (lower, upper, counts, cone="exact", faces=4))]
     fn static_workspace(
         &self,
@@ -532,7 +587,7 @@ impl Quadruped {
 }
 
 impl Quadruped {
-    /// The arguments shared by `distribute_forces` and `load_margin`, converted.
+    /// The arguments shared by `distribute_forces` and `margin_stance`, converted.
     fn force_args(
         &self,
         body_position: &Bound<'_, PyAny>,
@@ -554,4 +609,10 @@ impl Quadruped {
         let cone = crate::forces::cone_model(cone, faces)?;
         Ok((pose, feet, load, cone))
     }
+}
+
+/// Warns with DeprecationWarning at the caller's line (an error if warnings are errors).
+fn deprecated(py: Python<'_>, message: &std::ffi::CStr) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+    PyErr::warn(py, &category, message, 1)
 }

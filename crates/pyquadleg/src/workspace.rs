@@ -323,9 +323,11 @@ pub fn leg(
 
 /// The static workspace (docs/model.md §19, Fig. 4) over a grid of level body positions in
 /// W, the feet on the ground at the nominal stance of the nominal pose; made by
-/// `Quadruped.static_workspace`. Per sample, the load margin of each stance set of
-/// `stances` (all four feet, then each tripod): the largest factor on the robot's weight its
-/// feet can hold (≥ 1: inside); NaN where no load can be held or the pose is unreachable.
+/// `Quadruped.static_workspace`. Per sample and stance set of `stances` (all four feet, then
+/// each tripod): whether its feet hold the robot's actual weight (`held`: inside), and the
+/// interval of factors on the weight they hold, from `least_loads` to `margins` (with a
+/// least normal force it can start above 1: a margin ≥ 1 alone is not inside); NaN where no
+/// load can be held or the pose is unreachable.
 #[pyclass(module = "pyquadleg._pyquadleg", frozen)]
 #[derive(Debug)]
 pub struct StaticWorkspace {
@@ -348,17 +350,37 @@ impl StaticWorkspace {
         v.into_pyarray(py)
     }
 
-    /// The load margins, (M, 5), a column per stance set of `stances`; NaN where none.
+    /// The load margins, (M, 5), a column per stance set of `stances`: the largest factor on
+    /// the robot's weight its feet hold; NaN where none.
     #[getter]
     fn margins<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_stance(py, "margins", |s| &s.margins)
+    }
+
+    /// The least factors on the robot's weight its feet hold, (M, 5); NaN where none.
+    #[getter]
+    fn least_loads<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.per_stance(py, "least_loads", |s| &s.least_loads)
+    }
+
+    /// Whether the feet hold the robot's actual weight, (M, 5) bool: inside the static
+    /// workspace (`least_loads <= 1 <= margins`).
+    #[getter]
+    fn held<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let n = statics::STANCES.len();
-        let mut flat = reserve("margins", self.samples.len(), n)?;
-        for s in &self.samples {
-            flat.extend(s.margins.iter().map(|m| m.unwrap_or(f64::NAN)));
-        }
+        let flat: Vec<bool> = self.samples.iter().flat_map(|s| s.held.clone()).collect();
         let a = numpy::ndarray::Array2::from_shape_vec((self.samples.len(), n), flat)
             .map_err(value_error)?;
         Ok(a.into_pyarray(py).into_any())
+    }
+
+    /// Per sample, per stance set, the constraints binding at its least factor.
+    #[getter]
+    fn least_binding(&self) -> Vec<Vec<Vec<String>>> {
+        self.samples
+            .iter()
+            .map(|s| s.least_binding.clone())
+            .collect()
     }
 
     /// The names of the stance sets: ("all", "no FR", "no FL", "no HR", "no HL").
@@ -394,6 +416,25 @@ impl StaticWorkspace {
             self.grid.counts,
             self.samples.iter().filter(|s| s.reachable).count()
         )
+    }
+}
+
+impl StaticWorkspace {
+    /// One factor per sample and stance set as an (M, 5) array, NaN for none.
+    fn per_stance<'py>(
+        &self,
+        py: Python<'py>,
+        what: &str,
+        of: impl Fn(&statics::StaticSample) -> &Vec<Option<f64>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = statics::STANCES.len();
+        let mut flat = reserve(what, self.samples.len(), n)?;
+        for s in &self.samples {
+            flat.extend(of(s).iter().map(|m| m.unwrap_or(f64::NAN)));
+        }
+        let a = numpy::ndarray::Array2::from_shape_vec((self.samples.len(), n), flat)
+            .map_err(value_error)?;
+        Ok(a.into_pyarray(py).into_any())
     }
 }
 

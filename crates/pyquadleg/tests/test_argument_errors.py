@@ -291,10 +291,10 @@ FUNCTIONS = {
               {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY, "feet": JUNK_ARRAY + [np.zeros((4, 2)), FEET + [0.3, 0, 0]],
                "stance": JUNK_STANCE, "load": [a for a in JUNK_ARRAY if a is not None], "cone": JUNK_TEXT,
                "faces": JUNK_INT + [1025]})
-       for name in ("distribute_forces", "load_margin")},
+       for name in ("distribute_forces", "margin_stance")},
     **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw), {**BOX, extra: value},
               {"lower": JUNK_ARRAY, "upper": JUNK_ARRAY, "counts": JUNK_COUNTS, extra: junk})
-       for name, extra, value, junk in [("kinematic_workspace", "yaws", (0.0,), JUNK_YAWS),
+       for name, extra, value, junk in [("robot_workspace", "yaws", (0.0,), JUNK_YAWS),
                                         ("leg_workspace", "leg", "FR", JUNK_TEXT + ["fr"]),
                                         ("static_workspace", "cone", "exact", JUNK_TEXT)]},
     "table1_requirements": (ql.table1_requirements, {"params": ql.QuadrupedParams.preset(), "load_scale": (1, 1, 1)},

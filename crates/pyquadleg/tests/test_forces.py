@@ -50,14 +50,15 @@ def cross_matrix(r):
     return np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
 
 
-def solve_cvxpy(problem, cone, faces=4, largest_load=False):
+def solve_cvxpy(problem, cone, faces=4, largest_load=False, least_load=False):
     """The program of docs/model.md §18 from the data alone: (objective or λ, forces) or None
-    if infeasible."""
+    if infeasible; λ the largest (`largest_load`) or least (`least_load`) scale held."""
     r = problem["positions"]
     k = len(r)
     F = cp.Variable((k, 3))
-    lam = cp.Variable() if largest_load else 1.0
-    scale = lam if largest_load else 1.0
+    scaled = largest_load or least_load
+    lam = cp.Variable() if scaled else 1.0
+    scale = lam if scaled else 1.0
     cons = [cp.sum(F, axis=0) + scale * problem["force"] == 0,
             sum(cross_matrix(r[i]) @ F[i] for i in range(k)) + scale * problem["moment"] == 0]
     mu, fmin, fmax = problem["mu"], problem["normal_min"], problem["normal_max"]
@@ -74,9 +75,9 @@ def solve_cvxpy(problem, cone, faces=4, largest_load=False):
             for face in range(faces):
                 t = np.array([math.cos(2 * math.pi * face / faces), math.sin(2 * math.pi * face / faces)])
                 cons.append(t @ F[i, :2] <= mu * math.cos(math.pi / faces) * fn)
-    if largest_load:
+    if scaled:
         cons.append(lam >= 0)
-        objective = cp.Maximize(lam)
+        objective = cp.Maximize(lam) if largest_load else cp.Minimize(lam)
     else:
         objective = cp.Minimize(cp.sum_squares(F))
     prob = cp.Problem(objective, cons)
@@ -190,7 +191,7 @@ def test_a_moment_beside_the_load_against_cvxpy(cone):
     with pytest.raises(ql.ArgumentError, match="moment"):
         QUAD.distribute_forces(NOMINAL, np.zeros(3), FEET, moment=(0.0, math.nan, 0.0))
     with pytest.raises(ql.ArgumentError, match="moment"):
-        QUAD.load_margin(NOMINAL, np.zeros(3), FEET, moment=(0.0, 1.0))
+        QUAD.margin_stance(NOMINAL, np.zeros(3), FEET, moment=(0.0, 1.0))
 
 
 def test_pyramids_of_more_faces_against_cvxpy():
@@ -218,7 +219,7 @@ def test_infeasible_cases_are_infeasible_for_both(cone):
         res = QUAD.distribute_forces(NOMINAL, np.zeros(3), FEET, stance=stance, cone=cone)
         assert not res.feasible, lifted
         assert solve_cvxpy(res.problem, cone) is None
-        factor, binding = QUAD.load_margin(NOMINAL, np.zeros(3), FEET, stance=stance, cone=cone)
+        factor, binding = QUAD.margin_stance(NOMINAL, np.zeros(3), FEET, stance=stance, cone=cone)
         assert factor is None and binding == []
 
 
@@ -267,7 +268,7 @@ def test_load_margin_against_cvxpy_and_the_distribution_at_its_edge(cone):
     weight = np.array([0.0, 0.0, MASS * G])
     checked = 0
     for position, rpy, stance, load in CASES[:12]:
-        factor, binding = QUAD.load_margin(position, rpy, FEET, stance=stance, load=load, cone=cone)
+        factor, binding = QUAD.margin_stance(position, rpy, FEET, stance=stance, load=load, cone=cone)
         res = QUAD.distribute_forces(position, rpy, FEET, stance=stance, load=load, cone=cone)
         ref = solve_cvxpy(res.problem, cone, largest_load=True)
         if factor is None:
@@ -287,8 +288,8 @@ def test_load_margin_against_cvxpy_and_the_distribution_at_its_edge(cone):
 
 def test_the_pyramid_is_inside_the_cone():
     for position, rpy, stance, load in CASES:
-        exact, _ = QUAD.load_margin(position, rpy, FEET, stance=stance, load=load)
-        pyramid, _ = QUAD.load_margin(position, rpy, FEET, stance=stance, load=load, cone="pyramid", faces=4)
+        exact, _ = QUAD.margin_stance(position, rpy, FEET, stance=stance, load=load)
+        pyramid, _ = QUAD.margin_stance(position, rpy, FEET, stance=stance, load=load, cone="pyramid", faces=4)
         if pyramid is not None:
             assert exact is not None and pyramid <= exact * (1 + 1e-7)
 
@@ -297,7 +298,7 @@ def test_bad_arguments_name_themselves():
     def names(argument, **kw):
         args = dict(body_position=NOMINAL, body_rpy=np.zeros(3), feet=FEET)
         args.update(kw)
-        for call in (QUAD.distribute_forces, QUAD.load_margin):
+        for call in (QUAD.distribute_forces, QUAD.margin_stance):
             with pytest.raises((ql.ArgumentError, ql.ArgumentTypeError)) as info:
                 call(**args)
             assert info.value.argument == argument and str(info.value).startswith(argument), repr(info.value)
@@ -322,3 +323,94 @@ def test_bad_arguments_name_themselves():
     names("load", load=(0.0, 0.0))
     names("feet", feet=FEET[:3])
     names("body_rpy", body_rpy=(0.0, np.inf, 0.0))
+
+
+def test_a_distribution_pickles_and_is_plain_data_as_a_dict():
+    import copy
+    import pickle
+
+    feasible = QUAD.distribute_forces(NOMINAL, np.zeros(3), FEET, load=(5.0, -3.0, 20.0), moment=(0.0, 0.5, 0.1))
+    # The tripod without FR, the body shifted away from FR: the centre of mass is outside.
+    outside = QUAD.distribute_forces(NOMINAL + [-0.03, -0.03, 0.0], np.zeros(3), FEET, stance=(True, True, True, False))
+    heavy = QUAD.distribute_forces(NOMINAL, np.zeros(3), FEET, load=(0.0, 0.0, 500.0))
+    for res in (feasible, outside, heavy):
+        for back in (pickle.loads(pickle.dumps(res)), copy.deepcopy(res)):
+            a, b = res.to_dict(), back.to_dict()
+            assert a.keys() == b.keys() == {"feasible", "forces", "torques", "q", "stance", "objective", "binding",
+                                            "iterations", "infeasibility", "problem"}
+            for key in a:
+                if key == "problem":
+                    assert a[key].keys() == b[key].keys()
+                    for k in a[key]:
+                        assert np.array_equal(a[key][k], b[key][k]), k
+                else:
+                    assert np.array_equal(a[key], b[key], equal_nan=key == "objective"), key
+            assert repr(back) == repr(res)
+        d = res.to_dict()
+        assert d["feasible"] == res.feasible and d["binding"] == res.binding
+        assert np.array_equal(d["forces"], res.forces) and d["infeasibility"] == res.infeasibility
+    assert feasible.infeasibility is None
+    assert "support polygon" in outside.infeasibility and outside.binding == []
+    # Too heavy: the largest factor held is below 1, and the normal forces stop it there.
+    assert heavy.infeasibility.startswith("the load exceeds the largest that can be held")
+    assert sorted(heavy.binding) == sorted((leg, "normal force max") for leg in LEGS)
+    with pytest.raises(ql.ArgumentError, match="^state"):
+        ql.ForceDistribution._from_state(((), (True,) * 4, ([], (0.5, 1.0, 100.0), (0, 0, 1), (0, 0, 0)),
+                                          (False, [], [], 0.0, [], 0, (9, 0.0)), ()))
+
+
+def test_a_swing_leg_is_held_against_gravity_at_its_pose():
+    rpy = np.array([0.05, -0.04, 0.1])
+    position = NOMINAL + [0.02, 0.02, 0.0]
+    stance = (True, True, True, False)
+    for load in ((0.0, 0.0, 0.0), (0.0, 0.0, 900.0)):
+        res = QUAD.distribute_forces(position, rpy, FEET, stance=stance, load=load)
+        # Its gravity torque under the pose's gravity in its hip frame: the slope of its
+        # potential energy, by central differences.
+        leg = ql.Leg(QP.leg.replace(gravity=tuple(QUAD.gravity_in_hips(rpy)[3])))
+
+        def energy(q):
+            return leg.energy(q, np.zeros(3))[1]
+
+        h = 1e-6
+        slope = [(energy(res.q[3] + h * e) - energy(res.q[3] - h * e)) / (2 * h) for e in np.eye(3)]
+        assert np.allclose(res.torques[3], slope, rtol=1e-6, atol=1e-8), (res.torques[3], slope)
+        assert np.linalg.norm(res.torques[3]) > 0.1
+        assert np.all(res.forces[3] == 0.0)
+    assert not res.feasible and np.all(res.torques[:3] == 0.0)
+
+
+def test_the_old_names_warn_and_answer_as_the_new():
+    new = QUAD.margin_stance(NOMINAL, np.zeros(3), FEET, load=(0.0, 0.0, 10.0))
+    with pytest.warns(DeprecationWarning, match="margin_stance"):
+        old = QUAD.load_margin(NOMINAL, np.zeros(3), FEET, load=(0.0, 0.0, 10.0))
+    assert old == new
+    box = (NOMINAL - 0.01, NOMINAL + 0.01, (2, 2, 2))
+    with pytest.warns(DeprecationWarning, match="robot_workspace"):
+        old_ws = QUAD.kinematic_workspace(*box)
+    assert np.array_equal(old_ws.inside, QUAD.robot_workspace(*box).inside)
+
+
+def test_the_static_workspace_holds_the_actual_weight_against_cvxpy():
+    """On Fig. 4's grid, each pose's least and largest factors on the weight against cvxpy's, and
+    `held` against `distribute_forces` at the actual weight: a margin of at least 1 is not enough
+    where the least factor exceeds 1 (the 1 N least normal force near a tripod's edge)."""
+    sw = QUAD.static_workspace(NOMINAL - [0.1, 0.1, 0.0], NOMINAL + [0.1, 0.1, 0.0], (49, 49, 1))
+    lo, hi, held = sw.least_loads, sw.margins, sw.held
+    light = np.isfinite(lo) & (lo > 1.0 + 1e-6) & (hi >= 1.0)
+    assert np.all(light[:, 1:].sum(axis=0) > 0), light.sum(axis=0)
+    assert not np.any(held & light)
+    rng = np.random.default_rng(5)
+    picks = [(i, k) for i, k in zip(*np.nonzero(light))]
+    others = np.argwhere(sw.reachable[:, None] & np.isfinite(hi) & ~light)
+    picks += [tuple(x) for x in others[rng.choice(len(others), 12, replace=False)]]
+    for i, k in picks:
+        stance = tuple(name == "all" or name != f"no {leg}" for leg in LEGS for name in [sw.stances[k]])
+        res = QUAD.distribute_forces(sw.positions[i], np.zeros(3), FEET, stance=stance)
+        assert res.feasible == held[i, k], (sw.positions[i], sw.stances[k], lo[i, k], hi[i, k])
+        if light[i, k]:
+            assert res.infeasibility.startswith("the load is below the least that can be held")
+        least = solve_cvxpy(res.problem, "exact", least_load=True)[0]
+        largest = solve_cvxpy(res.problem, "exact", largest_load=True)[0]
+        assert lo[i, k] == pytest.approx(least, rel=1e-5, abs=1e-6)
+        assert hi[i, k] == pytest.approx(largest, rel=1e-5)

@@ -23,10 +23,10 @@ FOOT_LOWER, FOOT_UPPER = np.array([-0.02, -0.2, -0.2]), np.array([0.24, 0.2, 0.2
 
 
 def test_the_nominal_pose_is_inside_the_kinematic_workspace():
-    one = QUAD.kinematic_workspace(NOMINAL, NOMINAL, (1, 1, 1))
+    one = QUAD.robot_workspace(NOMINAL, NOMINAL, (1, 1, 1))
     assert one.inside.tolist() == [True] and one.margin[0] > 0
     assert one.bound_kind == ["joint_limit"]
-    ws = QUAD.kinematic_workspace(BODY_LOWER, BODY_UPPER, (9, 9, 9))
+    ws = QUAD.robot_workspace(BODY_LOWER, BODY_UPPER, (9, 9, 9))
     centre = np.flatnonzero(np.all(np.isclose(ws.positions, NOMINAL, atol=1e-12), axis=1))
     assert len(centre) == 1 and ws.inside[centre[0]]
     assert ws.positions.shape == (9 ** 3, 3) and ws.grid_shape == (9, 9, 9)
@@ -44,7 +44,7 @@ def test_the_nominal_pose_is_inside_the_kinematic_workspace():
 
 
 def test_yaws_are_sampled_block_by_block():
-    ws = QUAD.kinematic_workspace(BODY_LOWER, BODY_UPPER, (5, 5, 5), yaws=(0.0, 0.1, -0.3))
+    ws = QUAD.robot_workspace(BODY_LOWER, BODY_UPPER, (5, 5, 5), yaws=(0.0, 0.1, -0.3))
     n = 125
     assert ws.yaw_values == [0.0, 0.1, -0.3] and ws.positions.shape == (3 * n, 3)
     assert np.array_equal(ws.yaws, np.repeat([0.0, 0.1, -0.3], n))
@@ -60,7 +60,7 @@ def test_volumes_converge_as_the_grid_refines(which):
     counts = (9, 17, 33, 65)  # the step halved each time
     for n in counts:
         if which == "robot":
-            ws = QUAD.kinematic_workspace(BODY_LOWER, BODY_UPPER, (n, n, n))
+            ws = QUAD.robot_workspace(BODY_LOWER, BODY_UPPER, (n, n, n))
             assert not ws.touches_boundary()
         else:
             ws = QUAD.leg_workspace(FOOT_LOWER, FOOT_UPPER, (n, n, n))
@@ -165,7 +165,7 @@ def test_the_static_workspace_centre_holds_four_times_the_normal_limit_over_the_
     assert sorted(sw.binding[0][0]) == sorted(f"{leg} normal force max" for leg in QUAD.leg_names())
     assert np.all(np.isnan(sw.margins[0, 1:]))
     # The same margin from the force distribution's own load margin.
-    factor, _ = QUAD.load_margin(NOMINAL, np.zeros(3), QUAD.nominal_feet(NOMINAL, np.zeros(3)))
+    factor, _ = QUAD.margin_stance(NOMINAL, np.zeros(3), QUAD.nominal_feet(NOMINAL, np.zeros(3)))
     assert factor == pytest.approx(sw.margins[0, 0], rel=1e-9)
     # Over a grid: unreachable samples have no margin; each tripod holds its weight somewhere.
     grid = QUAD.static_workspace(NOMINAL - [0.05, 0.05, 0], NOMINAL + [0.05, 0.05, 0], (11, 11, 1))
@@ -180,23 +180,35 @@ def test_bad_arguments_name_themselves():
         assert info.value.argument == argument and str(info.value).startswith(argument), repr(info.value)
 
     box = (BODY_LOWER, BODY_UPPER)
-    names("counts", lambda: QUAD.kinematic_workspace(*box, (0, 3, 3)))
-    names("counts", lambda: QUAD.kinematic_workspace(*box, (3, 3)))
-    names("counts", lambda: QUAD.kinematic_workspace(*box, "abc"))
-    names("counts", lambda: QUAD.kinematic_workspace(*box, (1.5, 3, 3)))
-    names("counts", lambda: QUAD.kinematic_workspace(*box, (10_000, 10_000, 10)))
-    names("upper", lambda: QUAD.kinematic_workspace(BODY_UPPER, BODY_LOWER, (3, 3, 3)))
-    names("lower", lambda: QUAD.kinematic_workspace((np.nan, 0, 0), BODY_UPPER, (3, 3, 3)))
-    names("yaws", lambda: QUAD.kinematic_workspace(*box, (3, 3, 3), yaws=()))
-    names("yaws", lambda: QUAD.kinematic_workspace(*box, (3, 3, 3), yaws=(np.inf,)))
+    names("counts", lambda: QUAD.robot_workspace(*box, (0, 3, 3)))
+    names("counts", lambda: QUAD.robot_workspace(*box, (3, 3)))
+    names("counts", lambda: QUAD.robot_workspace(*box, "abc"))
+    names("counts", lambda: QUAD.robot_workspace(*box, (1.5, 3, 3)))
+    names("counts", lambda: QUAD.robot_workspace(*box, (10_000, 10_000, 10)))
+    names("upper", lambda: QUAD.robot_workspace(BODY_UPPER, BODY_LOWER, (3, 3, 3)))
+    names("lower", lambda: QUAD.robot_workspace((np.nan, 0, 0), BODY_UPPER, (3, 3, 3)))
+    names("yaws", lambda: QUAD.robot_workspace(*box, (3, 3, 3), yaws=()))
+    names("yaws", lambda: QUAD.robot_workspace(*box, (3, 3, 3), yaws=(np.inf,)))
     names("leg", lambda: QUAD.leg_workspace(*box, (3, 3, 3), leg="XX"))
     names("leg", lambda: QUAD.leg_workspace(*box, (3, 3, 3), leg=0))
     names("cone", lambda: QUAD.static_workspace(*box, (1, 1, 1), cone="cubic"))
     names("faces", lambda: QUAD.static_workspace(*box, (1, 1, 1), cone="pyramid", faces=2))
-    ws = QUAD.kinematic_workspace(*box, (3, 3, 3))
+    ws = QUAD.robot_workspace(*box, (3, 3, 3))
     names("yaw_index", lambda: ws.volume(1))
     names("yaw_index", lambda: ws.frontier(-1))
     names("params", lambda: ql.table1_requirements(None))
     names("params", lambda: ql.table1_monte_carlo(QUAD))
     names("samples", lambda: ql.table1_monte_carlo(QP, samples=0))
     names("seed", lambda: ql.table1_monte_carlo(QP, samples=1, seed=-1))
+
+
+def test_table1_monte_carlo_draws_around_the_given_leg():
+    """A 0.16 m shank passes every requirement at its nominal values, the paper's 0.08 m one
+    does not (its foot is too slow): their Monte Carlos differ, each around its own leg."""
+    long = ql.QuadrupedParams(leg=QP.leg.replace(a3=0.16, r3=0.08))
+    assert ql.table1_requirements(long).passed and not ql.table1_requirements(QP).passed
+    short_mc = ql.table1_monte_carlo(QP, samples=40, seed=3)
+    long_mc = ql.table1_monte_carlo(long, samples=40, seed=3)
+    assert long_mc.pass_share > 0.5 > short_mc.pass_share
+    # A longer shank needs more knee torque for the same loads.
+    assert long_mc.sizing_p95[2] > short_mc.sizing_p95[2]

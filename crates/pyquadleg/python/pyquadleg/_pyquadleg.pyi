@@ -265,6 +265,20 @@ class Quadruped:
         faces: int = 4,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> ForceDistribution: ...
+    def margin_stance(
+        self,
+        body_position: _ArrayLike,
+        body_rpy: _ArrayLike,
+        feet: _ArrayLike,
+        stance: Sequence[bool] = (True, True, True, True),
+        load: _ArrayLike = (0.0, 0.0, 0.0),
+        cone: _Cone = "exact",
+        faces: int = 4,
+        moment: _ArrayLike = (0.0, 0.0, 0.0),
+    ) -> Tuple[Optional[float], _Binding]:
+        """The load margin of the stance: the largest factor λ ≥ 0 by which the weight plus
+        `load` could grow and still be held, `(λ, binding)`; `(None, [])` when no scale can be
+        held. Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`."""
     def load_margin(
         self,
         body_position: _ArrayLike,
@@ -275,10 +289,17 @@ class Quadruped:
         cone: _Cone = "exact",
         faces: int = 4,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
-    ) -> Tuple[Optional[float], _Binding]: ...
+    ) -> Tuple[Optional[float], _Binding]:
+        """Deprecated: `margin_stance`. Warns with DeprecationWarning."""
+    def robot_workspace(
+        self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
+    ) -> Workspace:
+        """The robot's kinematic workspace (Fig. 3): the level body's positions on the grid at
+        which all four legs reach their nominal feet. leg-sim's `kinematic::robot_workspace`."""
     def kinematic_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
-    ) -> Workspace: ...
+    ) -> Workspace:
+        """Deprecated: `robot_workspace`. Warns with DeprecationWarning."""
     def leg_workspace(self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, leg: _LegName = "FR") -> Workspace: ...
     def static_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, cone: _Cone = "exact", faces: int = 4
@@ -303,7 +324,13 @@ class ForceDistribution:
     @property
     def iterations(self) -> int: ...
     @property
+    def infeasibility(self) -> Optional[str]:
+        """Why no distribution exists (None when feasible); `binding` names the constraints there."""
+    @property
     def problem(self) -> Dict[str, Any]: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """Everything as plain data: `feasible`, `forces`, `torques`, `q`, `stance`,
+        `objective`, `binding`, `iterations`, `infeasibility` and `problem`."""
 
 @final
 class Workspace:
@@ -342,9 +369,18 @@ class StaticWorkspace:
     @property
     def margins(self) -> _Array: ...
     @property
+    def least_loads(self) -> _Array:
+        """The least factors on the robot's weight its feet hold, (M, 5); NaN where none."""
+    @property
+    def held(self) -> npt.NDArray[np.bool_]:
+        """Whether the feet hold the robot's actual weight, (M, 5): inside the static workspace."""
+    @property
     def stances(self) -> List[str]: ...
     @property
     def binding(self) -> List[List[List[str]]]: ...
+    @property
+    def least_binding(self) -> List[List[List[str]]]:
+        """Per sample, per stance set, the constraints binding at its least factor."""
     @property
     def grid_shape(self) -> Tuple[int, int, int]: ...
     @property

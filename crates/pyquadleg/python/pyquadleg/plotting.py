@@ -288,12 +288,14 @@ def fig03_workspace(quad: Any, robot_ws: Any, leg_ws: Any) -> Any:
 def fig04_static_workspace(static_ws: Any) -> Any:
     """Fig. 4: the static workspace at one height, a panel per stance set (all four feet, each
     tripod), coloured by the load margin (the largest factor on the weight its feet hold), the
-    margin-1 contour bounding the static workspace; grey where the pose is unreachable, white
-    where no load can be held."""
+    contour of the poses where the actual weight is held (``held``: a margin ≥ 1 is not
+    enough where a least normal force needs a larger load) bounding the static workspace;
+    grey where the pose is unreachable, white where no load can be held."""
     plt = _pyplot()
     nx, ny, _ = static_ws.grid_shape
     p = static_ws.positions.reshape(ny, nx, 3)
     margins = static_ws.margins.reshape(ny, nx, -1)
+    held = static_ws.held.reshape(ny, nx, -1).astype(float)
     reachable = static_ws.reachable.reshape(ny, nx)
     fig, axes = plt.subplots(1, 5, figsize=(17, 4.3), sharey=True, layout="constrained")
     top = np.nanmax(margins) if np.isfinite(margins).any() else 1.0
@@ -301,9 +303,8 @@ def fig04_static_workspace(static_ws: Any) -> Any:
         ax.pcolormesh(p[..., 0], p[..., 1], np.where(reachable, np.nan, 0.0), cmap="Greys", vmin=-1, vmax=2,
                       shading="nearest")
         m = ax.pcolormesh(p[..., 0], p[..., 1], margins[..., k], cmap="magma", vmin=0, vmax=top, shading="nearest")
-        if np.nanmax(np.nan_to_num(margins[..., k], nan=0)) > 1:
-            ax.contour(p[..., 0], p[..., 1], np.nan_to_num(margins[..., k], nan=0.0), levels=[1.0],
-                       colors="cyan", linewidths=1.5)
+        if held[..., k].any():
+            ax.contour(p[..., 0], p[..., 1], held[..., k], levels=[0.5], colors="cyan", linewidths=1.5)
         ax.set_title("four feet" if name == "all" else f"tripod, {name[3:]} lifted")
         ax.set_xlabel("x_W (m)")
         ax.set_aspect("equal")
@@ -311,8 +312,8 @@ def fig04_static_workspace(static_ws: Any) -> Any:
     axes[0].invert_yaxis()
     fig.colorbar(m, ax=axes, shrink=0.9, label="load margin (× weight)")
     z = p[0, 0, 2]
-    fig.suptitle(f"Fig. 4: static workspace of the level body at z_W = {z:.2f} m: load margin (cyan: margin 1, "
-                 "the weight just held; white: no load held; grey: unreachable)")
+    fig.suptitle(f"Fig. 4: static workspace of the level body at z_W = {z:.2f} m: load margin (cyan: the bound of "
+                 "the poses holding the weight; white: no load held; grey: unreachable)")
     return fig
 
 
@@ -415,7 +416,7 @@ def write_quadruped_figures(out: Path) -> List[Path]:
     nominal = -float(quad.leg.forward_kinematics(quad.params.nominal_stance)[2])
     centre = np.array([0.0, 0.0, nominal])
     # Boxes enclosing each workspace.
-    robot_ws = quad.kinematic_workspace(centre - [0.12, 0.12, 0.12], centre + [0.12, 0.12, 0.14], (49, 49, 53))
+    robot_ws = quad.robot_workspace(centre - [0.12, 0.12, 0.12], centre + [0.12, 0.12, 0.14], (49, 49, 53))
     leg_ws = quad.leg_workspace((-0.02, -0.2, -0.2), (0.24, 0.2, 0.24), (53, 81, 89))
     static_ws = quad.static_workspace(centre - [0.1, 0.1, 0.0], centre + [0.1, 0.1, 0.0], (49, 49, 1))
     figures = {

@@ -1,6 +1,6 @@
 """Table 1 as requirements (docs/model.md §19) from Python: the core's report and Monte Carlo
 as frozen dataclasses. The workspaces themselves are methods of :class:`~pyquadleg.Quadruped`
-(``kinematic_workspace``, ``leg_workspace``, ``static_workspace``)."""
+(``robot_workspace``, ``leg_workspace``, ``static_workspace``)."""
 
 from __future__ import annotations
 
@@ -37,8 +37,8 @@ class Table1Report:
 
 @dataclass(frozen=True)
 class Table1MonteCarlo:
-    """The share of designs within Table 1's ± 10 % (the leg's lengths, thickness, masses and
-    each foot load) that pass every requirement (``pass_share``, 0 to 1), and per requirement
+    """The share of designs within Table 1's ± 10 % of the given leg (its lengths, thickness,
+    masses and each foot load) that pass every requirement (``pass_share``, 0 to 1), and per requirement
     (``per_requirement``, name to share, in the report's order); ``sizing_p95`` the 95th
     percentile of each joint's sizing torque (N m)."""
 
@@ -61,8 +61,9 @@ def table1_requirements(params: QuadrupedParams, *, load_scale: Optional[Sequenc
 
 def table1_monte_carlo(params: QuadrupedParams, samples: int = 1000, seed: int = 2007) -> Table1MonteCarlo:
     """Table 1's requirements on ``samples`` designs drawn with ``seed`` within Table 1's
-    ± 10 % around ``params`` (its joint and torque limits, platform and contact kept). The
-    same seed gives the same result."""
+    ± 10 % around ``params``: its own leg's lengths, thickness and masses (not the paper's),
+    its joint and torque limits, platform and contact kept. The same seed gives the same
+    result."""
     raw = table1_monte_carlo_raw(params, samples, seed)
     pairs: List[Tuple[str, float]] = [(str(name), float(share)) for name, share in raw["per_requirement"]]
     return Table1MonteCarlo(samples=int(raw["samples"]), seed=int(raw["seed"]), pass_share=float(raw["pass_share"]),
