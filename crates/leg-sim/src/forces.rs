@@ -242,19 +242,17 @@ impl LoadInterval {
         matches!((self.least, self.greatest), (Some(lo), Some(hi)) if lo <= scale && scale <= hi)
     }
 
-    /// Why the factor 1 is not held, and the constraints that stop it: above the interval,
-    /// those at `greatest`; below it, those at `least`; for a factor held to within the
-    /// solver's tolerance (a distribution found infeasible there), the nearer end's.
+    /// Why the factor 1 is not held, and the constraints that stop it, by the nearer end of
+    /// the interval: below its midpoint, `least`'s (1 below the interval, or a distribution
+    /// found infeasible within the solver's tolerance of `least`); otherwise `greatest`'s
+    /// (also when `least` was not solved for, `greatest` being below 1).
     fn why_not_held(self) -> (Infeasibility, Vec<Binding>) {
         match (self.least, self.greatest) {
-            (Some(least), Some(greatest)) => {
-                if greatest < 1.0 || (least <= 1.0 && greatest - 1.0 <= 1.0 - least) {
-                    (Infeasibility::TooLarge { greatest }, self.greatest_binding)
-                } else {
-                    (Infeasibility::TooSmall { least }, self.least_binding)
-                }
+            (_, None) => (Infeasibility::NoLoad, self.greatest_binding),
+            (Some(least), Some(greatest)) if 1.0 < 0.5 * (least + greatest) => {
+                (Infeasibility::TooSmall { least }, self.least_binding)
             }
-            _ => (Infeasibility::NoLoad, self.greatest_binding),
+            (_, Some(greatest)) => (Infeasibility::TooLarge { greatest }, self.greatest_binding),
         }
     }
 }
@@ -338,13 +336,18 @@ pub fn distribute(problem: &ForceProblem, cone: ConeModel) -> Result<Distributio
         )),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             let upper = load_margin(problem, cone)?;
-            // Too large a wrench needs no least factor to say so.
-            let (why, binding) = match upper.factor {
-                Some(greatest) if greatest < 1.0 => {
-                    (Infeasibility::TooLarge { greatest }, upper.binding)
-                }
-                _ => widened(problem, cone, upper)?.why_not_held(),
+            // Too large a wrench needs no least factor to say so (a shortcut: the least
+            // solved for too gives the same reason).
+            let interval = match upper.factor {
+                Some(greatest) if greatest < 1.0 => LoadInterval {
+                    least: None,
+                    least_binding: Vec::new(),
+                    greatest: upper.factor,
+                    greatest_binding: upper.binding,
+                },
+                _ => widened(problem, cone, upper)?,
             };
+            let (why, binding) = interval.why_not_held();
             Ok(Distribution::infeasible(
                 k,
                 why,
@@ -1243,6 +1246,46 @@ fn stance_program(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reason for a wrench not held is the interval's end nearer the factor 1, with the
+    /// constraints binding there: the least's below the interval's midpoint, the greatest's
+    /// above it or when only the greatest is known; none held is no load.
+    #[test]
+    fn the_reason_is_the_nearer_end_of_the_interval() {
+        let at = |foot| {
+            vec![Binding {
+                foot,
+                name: "FR",
+                constraint: Constraint::NormalMin,
+            }]
+        };
+        let interval = |least, greatest| LoadInterval {
+            least,
+            least_binding: at(0),
+            greatest,
+            greatest_binding: at(1),
+        };
+        let too_small = |least| (Infeasibility::TooSmall { least }, at(0));
+        let too_large = |greatest| (Infeasibility::TooLarge { greatest }, at(1));
+        for (least, greatest, expected) in [
+            (Some(0.2), Some(0.8), too_large(0.8)),
+            (Some(1.5), Some(3.0), too_small(1.5)),
+            (Some(1.2), Some(1.3), too_small(1.2)),
+            (Some(0.9), Some(1.05), too_large(1.05)),
+            (Some(2.0), Some(f64::INFINITY), too_small(2.0)),
+            // Held to within the solver's tolerance: the nearer end.
+            (Some(1.0 - 1e-9), Some(5.0), too_small(1.0 - 1e-9)),
+            (Some(0.1), Some(1.0 + 1e-9), too_large(1.0 + 1e-9)),
+            (None, Some(0.5), too_large(0.5)),
+            (None, None, (Infeasibility::NoLoad, at(1))),
+        ] {
+            assert_eq!(
+                interval(least, greatest).why_not_held(),
+                expected,
+                "{least:?} {greatest:?}"
+            );
+        }
+    }
 
     /// A conclusion is a solution or a certificate of infeasibility; a solve that ran out of
     /// iterations, time or progress is not one, and goes to the robust settings.
