@@ -1272,6 +1272,8 @@ mod tests {
             (Some(1.5), Some(3.0), too_small(1.5)),
             (Some(1.2), Some(1.3), too_small(1.2)),
             (Some(0.9), Some(1.05), too_large(1.05)),
+            // At the midpoint itself: the greatest end's.
+            (Some(0.5), Some(1.5), too_large(1.5)),
             (Some(2.0), Some(f64::INFINITY), too_small(2.0)),
             // Held to within the solver's tolerance: the nearer end.
             (Some(1.0 - 1e-9), Some(5.0), too_small(1.0 - 1e-9)),
