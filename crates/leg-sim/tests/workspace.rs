@@ -191,6 +191,67 @@ fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() 
     );
 }
 
+/// On Fig. 4's 49 × 49 grid (± 0.1 m around the nominal pose) a pose is inside the static workspace exactly where
+/// `distribute_stance` finds forces for the actual weight. A margin of at least 1 is not
+/// enough: with the preset's 1 N least normal force, near a tripod's edge one foot would
+/// carry less than 1 N unless the load were larger, so the factors held start above 1.
+#[test]
+fn a_pose_is_statically_inside_exactly_where_its_feet_hold_the_actual_weight() {
+    use leg_sim::forces::{Infeasibility, Load, distribute_stance};
+    let quad = preset();
+    let pose = nominal_pose(&quad);
+    let feet = quad.nominal_feet(&pose);
+    // Fig. 4's grid (pyquadleg's `fig04_static_workspace`).
+    let grid = Grid::around(pose.position, [0.1, 0.1, 0.0], [49, 49, 1]).unwrap();
+    let st = static_workspace(
+        &quad,
+        &feet,
+        &grid,
+        ConeModel::Exact,
+        &ProgressBar::hidden(),
+    )
+    .unwrap();
+    let near_one = |x: Option<f64>| x.is_some_and(|x| (x - 1.0).abs() < 1e-6);
+    let mut too_light = [0usize; 5];
+    let mut held = [0usize; 5];
+    for s in st.iter().filter(|s| s.reachable) {
+        let pose = BodyPose::level(Vector3::from(s.position));
+        for (k, (name, stance)) in STANCES.iter().enumerate() {
+            if near_one(s.least_loads[k]) || near_one(s.margins[k]) {
+                continue;
+            }
+            let d = distribute_stance(&quad, &pose, &feet, *stance, Load::NONE, ConeModel::Exact)
+                .unwrap()
+                .distribution;
+            let at = format!("{name} at {:?}: {s:?}", s.position);
+            assert_eq!(s.held[k], d.feasible, "{at}");
+            assert_eq!(s.least_loads[k].is_some(), s.margins[k].is_some(), "{at}");
+            held[k] += usize::from(s.held[k]);
+            if let (Some(lo), Some(hi)) = (s.least_loads[k], s.margins[k]) {
+                assert!(lo <= hi, "{at}");
+                assert_eq!(s.held[k], lo <= 1.0 && 1.0 <= hi, "{at}");
+                if hi >= 1.0 && lo > 1.0 {
+                    too_light[k] += 1;
+                    assert!(
+                        matches!(d.infeasibility, Some(Infeasibility::TooSmall { least })
+                            if (least - lo).abs() < 1e-6 * lo),
+                        "{at}: {d:?}"
+                    );
+                    assert!(
+                        s.least_binding[k]
+                            .iter()
+                            .any(|b| b.ends_with("normal force min")),
+                        "{at}"
+                    );
+                }
+            }
+        }
+    }
+    println!("held per stance set: {held:?}; margin >= 1 but too light: {too_light:?}");
+    assert!(held.iter().all(|&n| n > 0), "{held:?}");
+    assert!(too_light[1..].iter().all(|&n| n > 0), "{too_light:?}");
+}
+
 /// Table 1's displacement box around the foot `nominal` (m, in H): 9 × 7 × 7 points over
 /// ±[`BOX_HALF`], laid out here rather than by the library's grid.
 fn box_feet(nominal: Vector3<f64>) -> Vec<Vector3<f64>> {
@@ -387,7 +448,7 @@ fn table1_foot_loads_are_each_horizontal_load_either_way_with_the_support() {
 /// the loads' stream is derived with).
 #[test]
 fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
-    use leg_sim::study::montecarlo::sample_params;
+    use leg_sim::study::montecarlo::sample_around;
     let mut params = QuadrupedParams::preset();
     params.leg.gravity = Vector3::new(0.5, 0.0, 9.8);
     params.leg.torque_limit = Vector3::new(2.0, 8.0, 3.5);
@@ -395,7 +456,7 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
     for seed in [7, 0x7ab1e1] {
         for index in 0..20 {
             let (quad, scale) = requirements::design(&params, seed, index).unwrap();
-            let drawn = sample_params(seed, index, Spread::Uniform).unwrap();
+            let drawn = sample_around(&params.leg, seed, index, Spread::Uniform).unwrap();
             let leg = quad.leg().params();
             assert_eq!(
                 (leg.a2, leg.m3, leg.inertia2),
@@ -424,7 +485,7 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
                 "{scale:?}"
             );
             // Not the leg's own first three factors (d1, a2, a3).
-            let nominal = LegParams::<f64>::paper_default();
+            let nominal = params.leg;
             let leg_factors = [
                 leg.d1 / nominal.d1,
                 leg.a2 / nominal.a2,
@@ -448,6 +509,44 @@ fn a_monte_carlo_design_keeps_the_robots_limits_and_draws_its_loads_apart() {
         (mean - 1.0).abs() < 0.02 && spread > 0.08,
         "mean {mean}, spread {spread}"
     );
+}
+
+/// The Monte Carlo draws around the quadruped's own leg, not the paper's: a 0.16 m shank's
+/// designs centre on 0.16 m (their mean within the ± 10 % uniform draw's standard error),
+/// keep its other dimensions' centres, and fare otherwise than a 0.08 m shank's.
+#[test]
+fn the_requirements_monte_carlo_draws_around_the_given_leg() {
+    let short = QuadrupedParams::preset();
+    let mut long = short;
+    long.leg.a3 = 0.16;
+    long.leg.r3 = 0.08;
+    long.leg.inertia3 = leg_dynamics::bar_inertia(long.leg.m3, 0.16, 0.02);
+    let samples = 200u64;
+    let designs: Vec<LegParams<f64>> = (0..samples)
+        .map(|i| *requirements::design(&long, 3, i).unwrap().0.leg().params())
+        .collect();
+    let mean =
+        |f: &dyn Fn(&LegParams<f64>) -> f64| designs.iter().map(f).sum::<f64>() / samples as f64;
+    // Uniform on ±10 %: standard deviation 0.1/√3 of the nominal; 4 standard errors.
+    let within = |drawn: f64, nominal: f64| {
+        (drawn / nominal - 1.0).abs() < 4.0 * 0.1 / 3f64.sqrt() / (samples as f64).sqrt()
+    };
+    for (name, drawn, nominal) in [
+        ("a3", mean(&|p| p.a3), long.leg.a3),
+        ("r3", mean(&|p| p.r3), long.leg.r3),
+        ("a2", mean(&|p| p.a2), long.leg.a2),
+        ("m3", mean(&|p| p.m3), long.leg.m3),
+        ("inertia3.y", mean(&|p| p.inertia3.y), long.leg.inertia3.y),
+    ] {
+        assert!(within(drawn, nominal), "{name}: mean {drawn} vs {nominal}");
+    }
+    let run = |p: &QuadrupedParams<f64>| {
+        requirements::monte_carlo(p, 40, 3, &ProgressBar::hidden()).unwrap()
+    };
+    let (a, b) = (run(&short), run(&long));
+    assert_ne!(a.sizing_p95, b.sizing_p95);
+    // A longer shank needs more knee torque for the same foot loads.
+    assert!(b.sizing_p95[2] > a.sizing_p95[2], "{a:?} {b:?}");
 }
 
 /// The Monte Carlo's summary against the designs it is made of: the share passing all and

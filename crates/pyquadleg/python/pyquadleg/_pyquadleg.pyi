@@ -478,15 +478,21 @@ class Quadruped:
         cone: _Cone = "exact",
         faces: int = 4,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
-    ) -> ForceDistribution:
-        """The ground forces (N, W) that hold the robot with its body at the pose and its feet
-        at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
-        feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
-        mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every
-        foot's torque limits, normal force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
-        cone) or "pyramid" (the inscribed pyramid of `faces` faces). Angles from stance
-        inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
-        raises an ArgumentError naming `feet`, the leg and the joint."""
+    ) -> ForceDistribution: ...
+    def margin_stance(
+        self,
+        body_position: _ArrayLike,
+        body_rpy: _ArrayLike,
+        feet: _ArrayLike,
+        stance: Sequence[bool] = (True, True, True, True),
+        load: _ArrayLike = (0.0, 0.0, 0.0),
+        cone: _Cone = "exact",
+        faces: int = 4,
+        moment: _ArrayLike = (0.0, 0.0, 0.0),
+    ) -> Tuple[Optional[float], _Binding]:
+        """The load margin of the stance: the largest factor λ ≥ 0 by which the weight plus
+        `load` could grow and still be held, `(λ, binding)`; `(None, [])` when no scale can be
+        held. Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`."""
     def load_margin(
         self,
         body_position: _ArrayLike,
@@ -498,25 +504,17 @@ class Quadruped:
         faces: int = 4,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> Tuple[Optional[float], _Binding]:
-        """The load margin of the stance (docs/model.md §18): the largest factor λ ≥ 0 by which
-        the weight plus `load` could grow and still be held, `(λ, binding)` with the
-        constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
-        be held (the centre of mass outside the support polygon, a normal-force floor that
-        cannot be met). Arguments as `distribute_forces`."""
+        """Deprecated: `margin_stance`. Warns with DeprecationWarning."""
+    def robot_workspace(
+        self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
+    ) -> Workspace:
+        """The robot's kinematic workspace (Fig. 3): the level body's positions on the grid at
+        which all four legs reach their nominal feet. leg-sim's `kinematic::robot_workspace`."""
     def kinematic_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
     ) -> Workspace:
-        """The robot's kinematic workspace (Fig. 3, docs/model.md §19): the level body's
-        positions (m, W) on the grid from `lower` to `upper` with `counts` points per axis
-        (x fastest), at each yaw of `yaws` (rad), at which all four legs reach their feet,
-        fixed on the ground at the nominal stance of the nominal pose, within their joint
-        limits and clear of the platform and the ground."""
-    def leg_workspace(self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, leg: _LegName = "FR") -> Workspace:
-        """Leg `leg`'s kinematic workspace (docs/model.md §19): the foot positions (m, in the
-        leg's hip frame H) on the grid that it reaches within its joint limits, the body in
-        the nominal pose and the other feet at the nominal stance, clear of the platform, the
-        ground and the other feet, with a foot speed of 0.3 m/s and an acceleration of
-        3 m/s² in every direction."""
+        """Deprecated: `robot_workspace`. Warns with DeprecationWarning."""
+    def leg_workspace(self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, leg: _LegName = "FR") -> Workspace: ...
     def static_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, cone: _Cone = "exact", faces: int = 4
     ) -> StaticWorkspace:
@@ -561,15 +559,13 @@ class ForceDistribution:
         """Interior-point iterations of the solve; 0 when no inequality binds and the answer is
         the closed-form least-norm one of equilibrium, or the support polygon decided."""
     @property
-    def problem(self) -> Dict[str, Any]:
-        """The program's data, to re-solve it: a dict with `legs` (the stance feet's names),
-        per stance foot `positions` (k, 3) relative to the centre of mass (m, W),
-        `torque_maps` (k, 3, 3) M_i and `torque_biases` (k, 3) b_i with u_i = b_i − M_i F_i
-        (m and N m), `torque_limits` (k, 3) (N m, inf for none); `force` (3,) and `moment`
-        (3,), the external wrench at the centre of mass, the weight included (N, N m, W), so
-        that Σ F_i + force = 0 and Σ r_i × F_i + moment = 0; `mu`, `normal_min` and
-        `normal_max` (N) of every foot's contact with the ground (normal (0, 0, 1) in W, into
-        the ground: f_n = −F_z)."""
+    def infeasibility(self) -> Optional[str]:
+        """Why no distribution exists (None when feasible); `binding` names the constraints there."""
+    @property
+    def problem(self) -> Dict[str, Any]: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """Everything as plain data: `feasible`, `forces`, `torques`, `q`, `stance`,
+        `objective`, `binding`, `iterations`, `infeasibility` and `problem`."""
 
 @final
 class Workspace:
@@ -641,15 +637,22 @@ class StaticWorkspace:
     def margins(self) -> _Array:
         """The load margins, (M, 5), a column per stance set of `stances`; NaN where none."""
     @property
-    def stances(self) -> List[str]:
-        """The names of the stance sets: ("all", "no FR", "no FL", "no HR", "no HL")."""
+    def least_loads(self) -> _Array:
+        """The least factors on the robot's weight its feet hold, (M, 5); NaN where none."""
+    @property
+    def held(self) -> npt.NDArray[np.bool_]:
+        """Whether the feet hold the robot's actual weight, (M, 5): inside the static workspace."""
+    @property
+    def stances(self) -> List[str]: ...
     @property
     def binding(self) -> List[List[List[str]]]:
         """Per sample, per stance set, the constraints binding at its margin ("FR torque q2 +",
         "HL friction", …)."""
     @property
-    def grid_shape(self) -> Tuple[int, int, int]:
-        """Points per axis (nx, ny, nz)."""
+    def least_binding(self) -> List[List[List[str]]]:
+        """Per sample, per stance set, the constraints binding at its least factor."""
+    @property
+    def grid_shape(self) -> Tuple[int, int, int]: ...
     @property
     def spacing(self) -> _Vec3:
         """The grid's spacing per axis (m)."""
