@@ -6,15 +6,14 @@
 //! component of `Δq_max = q_max − q` and `Δq_min = q − q_min` (rad): zero on a frontier
 //! bounded by a joint.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
-use indicatif::{ParallelProgressIterator, ProgressBar};
+use indicatif::ProgressBar;
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, KneeBend, LegError, LegId, MIN_FOOT_SEPARATION, Quadruped};
-use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{Bound, Grid, SamplesError, nominal_pose, reserve_samples, sample_count};
+use super::{Bound, Grid, SamplesError, nominal_pose, sample_count, take_samples};
 
 /// The foot speed a leg must reach in every direction (m/s).
 pub const REQUIRED_SPEED: f64 = 0.3;
@@ -187,34 +186,20 @@ pub fn robot_workspace_until(
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
     let total = sample_count(grid, yaws.len())?;
-    let mut samples = reserve_samples(total)?;
-    progress.set_length(total as u64);
-    (0..total)
-        .into_par_iter()
-        .progress_with(progress.clone())
-        .map(|index| {
-            let (yaw, point) = (yaws[index / n], grid.point(index % n));
-            if cancel.load(Ordering::Relaxed) {
-                // Skipped: a cancelled run's samples are discarded.
-                return sample(point, yaw, Err(Bound::Body));
-            }
-            let pose = BodyPose::new(point, Vector3::new(0.0, 0.0, yaw));
-            let outcome = if feet_clear {
-                robot_stance(quad, &pose, feet)
-            } else {
-                Err(Bound::Feet {
-                    leg: a.name(),
-                    other: b.name(),
-                })
-            };
-            sample(point, yaw, outcome)
-        })
-        // Into the room reserved: no allocation here.
-        .collect_into_vec(&mut samples);
-    if cancel.load(Ordering::Relaxed) {
-        return Ok(None);
-    }
-    Ok(Some(Workspace {
+    let samples = take_samples(total, progress, cancel, |index| {
+        let (yaw, point) = (yaws[index / n], grid.point(index % n));
+        let pose = BodyPose::new(point, Vector3::new(0.0, 0.0, yaw));
+        let outcome = if feet_clear {
+            robot_stance(quad, &pose, feet)
+        } else {
+            Err(Bound::Feet {
+                leg: a.name(),
+                other: b.name(),
+            })
+        };
+        sample(point, yaw, outcome)
+    })?;
+    Ok(samples.map(|samples| Workspace {
         grid: *grid,
         yaws: yaws.to_vec(),
         samples,
@@ -300,51 +285,37 @@ pub fn leg_workspace_until(
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
     let total = sample_count(grid, 1)?;
-    let mut samples = reserve_samples(total)?;
-    progress.set_length(total as u64);
-    (0..total)
-        .into_par_iter()
-        .progress_with(progress.clone())
-        .map(|index| {
-            let foot_h = grid.point(index);
-            if cancel.load(Ordering::Relaxed) {
-                // Skipped: a cancelled run's samples are discarded.
-                return sample(foot_h, 0.0, Err(Bound::Body));
+    let samples = take_samples(total, progress, cancel, |index| {
+        let foot_h = grid.point(index);
+        let outcome = leg_stance(quad, leg, &pose, &foot_h).and_then(|stance| {
+            let mut feet = nominal_feet;
+            feet[leg.index()] = quad.foot_in_world(leg, &pose, &stance.q);
+            let (separation, (a, b)) = quad.adjacent_feet_distance(&feet);
+            if !(separation >= MIN_FOOT_SEPARATION) {
+                return Err(Bound::Feet {
+                    leg: a.name(),
+                    other: b.name(),
+                });
             }
-            let outcome = leg_stance(quad, leg, &pose, &foot_h).and_then(|stance| {
-                let mut feet = nominal_feet;
-                feet[leg.index()] = quad.foot_in_world(leg, &pose, &stance.q);
-                let (separation, (a, b)) = quad.adjacent_feet_distance(&feet);
-                if !(separation >= MIN_FOOT_SEPARATION) {
-                    return Err(Bound::Feet {
-                        leg: a.name(),
-                        other: b.name(),
-                    });
-                }
-                let name = leg.name();
-                let leg_model = under
-                    .as_ref()
-                    .map_err(|_| Bound::Unreachable { leg: name })?;
-                let at = leg_model.at(&stance.q);
-                // Each requirement is met at its value ("at least").
-                if !(at.velocity_capability(&quad.params().joint_speed_limit) >= REQUIRED_SPEED) {
-                    return Err(Bound::Speed { leg: name });
-                }
-                if !(at.acceleration_capability(&leg_model.params().torque_limit)
-                    >= REQUIRED_ACCELERATION)
-                {
-                    return Err(Bound::Acceleration { leg: name });
-                }
-                Ok((stance.margin, stance.nearest))
-            });
-            sample(foot_h, 0.0, outcome)
-        })
-        // Into the room reserved: no allocation here.
-        .collect_into_vec(&mut samples);
-    if cancel.load(Ordering::Relaxed) {
-        return Ok(None);
-    }
-    Ok(Some(Workspace {
+            let name = leg.name();
+            let leg_model = under
+                .as_ref()
+                .map_err(|_| Bound::Unreachable { leg: name })?;
+            let at = leg_model.at(&stance.q);
+            // Each requirement is met at its value ("at least").
+            if !(at.velocity_capability(&quad.params().joint_speed_limit) >= REQUIRED_SPEED) {
+                return Err(Bound::Speed { leg: name });
+            }
+            if !(at.acceleration_capability(&leg_model.params().torque_limit)
+                >= REQUIRED_ACCELERATION)
+            {
+                return Err(Bound::Acceleration { leg: name });
+            }
+            Ok((stance.margin, stance.nearest))
+        });
+        sample(foot_h, 0.0, outcome)
+    })?;
+    Ok(samples.map(|samples| Workspace {
         grid: *grid,
         yaws: vec![0.0],
         samples,

@@ -11,8 +11,12 @@ pub mod kinematic;
 pub mod requirements;
 pub mod statics;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use indicatif::{ParallelProgressIterator, ProgressBar};
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, Quadruped};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// A regular grid of points: `counts[k]` points from `lower[k]` to `upper[k]` on each axis
@@ -82,6 +86,40 @@ pub fn sample_count(grid: &Grid, yaws: usize) -> Result<usize, SamplesError> {
         _ => Err(SamplesError::TooMany { points, yaws }),
     }
 }
+
+/// `sample(i)` for every `i` in `0..total`, in order, computed in parallel into room
+/// reserved fallibly up front (too little memory is an error before any work, not an abort),
+/// with progress to `progress` (its length set to `total`); `Ok(None)` if `cancel` is set
+/// (by another thread) before the last chunk of [`CANCEL_CHUNK`] samples starts.
+pub(crate) fn take_samples<T: Send>(
+    total: usize,
+    progress: &ProgressBar,
+    cancel: &AtomicBool,
+    sample: impl Fn(usize) -> T + Sync + Send,
+) -> Result<Option<Vec<T>>, SamplesError> {
+    let mut samples = reserve_samples(total)?;
+    progress.set_length(total as u64);
+    let mut start = 0;
+    while start < total {
+        if cancel.load(Ordering::Relaxed) {
+            return Ok(None);
+        }
+        let end = total.min(start.saturating_add(CANCEL_CHUNK));
+        // An indexed iterator extends into the room reserved: no reallocation.
+        samples.par_extend(
+            (start..end)
+                .into_par_iter()
+                .progress_with(progress.clone())
+                .map(&sample),
+        );
+        start = end;
+    }
+    Ok(Some(samples))
+}
+
+/// The samples taken between two looks at a cancel flag: enough to keep both cores busy,
+/// few enough that a cancel waits at most a few milliseconds for the cheap analyses.
+const CANCEL_CHUNK: usize = 1024;
 
 /// An empty vector with room for `samples`, reserved fallibly: too little memory is an
 /// error, not an abort.

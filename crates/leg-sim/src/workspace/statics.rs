@@ -4,16 +4,15 @@
 //! `f_min > 0` it can start above 1 (a weight too light to press every foot down), so a pose
 //! is inside where the actual weight, the factor 1, is in the interval.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
-use indicatif::{ParallelProgressIterator, ProgressBar};
+use indicatif::ProgressBar;
 use leg_dynamics::nalgebra::Vector3;
 use leg_dynamics::{BodyPose, LegId, Quadruped};
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::kinematic::leg_stance;
-use super::{Grid, SamplesError, reserve_samples, sample_count};
+use super::{Grid, SamplesError, sample_count, take_samples};
 use crate::forces::{ConeModel, Load, load_interval, stance_problem};
 
 /// The stance sets of the static workspace: all four feet, then each tripod (the named leg
@@ -84,75 +83,61 @@ pub fn static_workspace_until(
     cancel: &AtomicBool,
 ) -> Result<Option<Vec<StaticSample>>, SamplesError> {
     let total = sample_count(grid, 1)?;
-    let mut samples = reserve_samples(total)?;
-    progress.set_length(total as u64);
-    (0..total)
-        .into_par_iter()
-        .progress_with(progress.clone())
-        .map(|index| {
-            let point = grid.point(index);
-            let pose = BodyPose::level(point);
-            let position = [point.x, point.y, point.z];
-            let unreachable = || StaticSample {
-                position,
-                reachable: false,
-                held: vec![false; STANCES.len()],
-                least_loads: vec![None; STANCES.len()],
-                margins: vec![None; STANCES.len()],
-                least_binding: vec![Vec::new(); STANCES.len()],
-                binding: vec![Vec::new(); STANCES.len()],
-            };
-            if cancel.load(Ordering::Relaxed) {
-                // Skipped: a cancelled run's samples are discarded.
-                return unreachable();
+    take_samples(total, progress, cancel, |index| {
+        let point = grid.point(index);
+        let pose = BodyPose::level(point);
+        let position = [point.x, point.y, point.z];
+        let unreachable = || StaticSample {
+            position,
+            reachable: false,
+            held: vec![false; STANCES.len()],
+            least_loads: vec![None; STANCES.len()],
+            margins: vec![None; STANCES.len()],
+            least_binding: vec![Vec::new(); STANCES.len()],
+            binding: vec![Vec::new(); STANCES.len()],
+        };
+        let mut q = [Vector3::zeros(); 4];
+        for ((leg, foot_w), out) in LegId::ALL.iter().zip(feet).zip(q.iter_mut()) {
+            let foot_h = quad.foot_in_hip(*leg, &pose, foot_w);
+            match leg_stance(quad, *leg, &pose, &foot_h) {
+                Ok(stance) => *out = stance.q,
+                Err(_) => return unreachable(),
             }
-            let mut q = [Vector3::zeros(); 4];
-            for ((leg, foot_w), out) in LegId::ALL.iter().zip(feet).zip(q.iter_mut()) {
-                let foot_h = quad.foot_in_hip(*leg, &pose, foot_w);
-                match leg_stance(quad, *leg, &pose, &foot_h) {
-                    Ok(stance) => *out = stance.q,
-                    Err(_) => return unreachable(),
-                }
-            }
-            let names = |b: &[crate::forces::Binding]| b.iter().map(ToString::to_string).collect();
-            let answers: Vec<StanceAnswer> = STANCES
-                .iter()
-                .map(|(_, stance)| {
-                    stance_problem(quad, &pose, &q, *stance, Load::NONE)
-                        .ok()
-                        .and_then(|problem| load_interval(&problem, cone).ok())
-                        .map_or((false, None, None, Vec::new(), Vec::new()), |i| {
-                            (
-                                i.holds(1.0),
-                                i.least,
-                                i.greatest,
-                                names(&i.least_binding),
-                                names(&i.greatest_binding),
-                            )
-                        })
-                })
-                .collect();
-            let mut sample = StaticSample {
-                position,
-                reachable: true,
-                held: Vec::with_capacity(STANCES.len()),
-                least_loads: Vec::with_capacity(STANCES.len()),
-                margins: Vec::with_capacity(STANCES.len()),
-                least_binding: Vec::with_capacity(STANCES.len()),
-                binding: Vec::with_capacity(STANCES.len()),
-            };
-            for (held, least, margin, least_binding, binding) in answers {
-                sample.held.push(held);
-                sample.least_loads.push(least);
-                sample.margins.push(margin);
-                sample.least_binding.push(least_binding);
-                sample.binding.push(binding);
-            }
-            sample
-        })
-        .collect_into_vec(&mut samples);
-    if cancel.load(Ordering::Relaxed) {
-        return Ok(None);
-    }
-    Ok(Some(samples))
+        }
+        let names = |b: &[crate::forces::Binding]| b.iter().map(ToString::to_string).collect();
+        let answers: Vec<StanceAnswer> = STANCES
+            .iter()
+            .map(|(_, stance)| {
+                stance_problem(quad, &pose, &q, *stance, Load::NONE)
+                    .ok()
+                    .and_then(|problem| load_interval(&problem, cone).ok())
+                    .map_or((false, None, None, Vec::new(), Vec::new()), |i| {
+                        (
+                            i.holds(1.0),
+                            i.least,
+                            i.greatest,
+                            names(&i.least_binding),
+                            names(&i.greatest_binding),
+                        )
+                    })
+            })
+            .collect();
+        let mut sample = StaticSample {
+            position,
+            reachable: true,
+            held: Vec::with_capacity(STANCES.len()),
+            least_loads: Vec::with_capacity(STANCES.len()),
+            margins: Vec::with_capacity(STANCES.len()),
+            least_binding: Vec::with_capacity(STANCES.len()),
+            binding: Vec::with_capacity(STANCES.len()),
+        };
+        for (held, least, margin, least_binding, binding) in answers {
+            sample.held.push(held);
+            sample.least_loads.push(least);
+            sample.margins.push(margin);
+            sample.least_binding.push(least_binding);
+            sample.binding.push(binding);
+        }
+        sample
+    })
 }
