@@ -199,11 +199,11 @@ impl std::fmt::Display for Infeasibility {
             Self::NoLoad => f.write_str("no scale of the load can be held"),
             Self::TooLarge { greatest } => write!(
                 f,
-                "the load exceeds the largest that can be held, {greatest} times it"
+                "the load exceeds the largest that can be held, {greatest:?} times it"
             ),
             Self::TooSmall { least } => write!(
                 f,
-                "the load is below the least that can be held, {least} times it"
+                "the load is below the least that can be held, {least:?} times it"
             ),
         }
     }
@@ -268,6 +268,13 @@ pub enum ForceError {
         /// What, e.g. `"feet[2].position"`.
         what: String,
     },
+    /// A load or moment larger than [`MAX_LOAD`] in some component.
+    TooLarge {
+        /// What, `"load"` or `"moment"`.
+        what: String,
+        /// The component's value.
+        value: f64,
+    },
     /// A pyramid with fewer than three faces.
     TooFewFaces {
         /// The number asked for.
@@ -285,6 +292,10 @@ impl std::fmt::Display for ForceError {
         match self {
             Self::NoStanceFeet => write!(f, "a force distribution needs at least one stance foot"),
             Self::NotFinite { what } => write!(f, "{what} must be finite"),
+            Self::TooLarge { what, value } => write!(
+                f,
+                "{what} must be at most {MAX_LOAD:e} (N or N m) in each component, got {value:?}"
+            ),
             Self::TooFewFaces { faces } => {
                 write!(f, "a friction pyramid needs at least 3 faces, got {faces}")
             }
@@ -294,6 +305,11 @@ impl std::fmt::Display for ForceError {
 }
 
 impl std::error::Error for ForceError {}
+
+/// The largest magnitude of a stance's extra load (N) and moment (N m), per component: a
+/// million tonnes-force, beyond any legged machine, and well within what the conic solver
+/// resolves against the feet's newton-sized bounds (it fails from about 1e100).
+pub const MAX_LOAD: f64 = 1e9;
 
 /// The ground's normal in W, into the ground.
 const GROUND_NORMAL: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -1236,6 +1252,12 @@ fn stance_program(
         if !part.iter().all(|x| x.is_finite()) {
             return Err(StanceError::Force(ForceError::NotFinite {
                 what: what.into(),
+            }));
+        }
+        if let Some(&value) = part.iter().find(|x| x.abs() > MAX_LOAD) {
+            return Err(StanceError::Force(ForceError::TooLarge {
+                what: what.into(),
+                value,
             }));
         }
     }

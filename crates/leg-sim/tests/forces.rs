@@ -348,6 +348,78 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
 }
 
 #[test]
+fn a_load_up_to_the_bound_is_solved_and_one_beyond_it_is_named() {
+    use leg_dynamics::BodyPose;
+    use leg_sim::forces::{MAX_LOAD, StanceError, distribute_stance, margin_stance};
+    let pose = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
+    let quad = leg_dynamics::Quadruped::preset().unwrap();
+    let feet = quad.nominal_feet(&pose);
+    // At the bound, along each axis and either sign, in force and in moment, the solver
+    // concludes: the load is far beyond what the feet hold, and both calls say so.
+    for axis in 0..3 {
+        for sign in [-1.0, 1.0] {
+            let mut big = Vector3::zeros();
+            big[axis] = sign * MAX_LOAD;
+            for load in [
+                Load {
+                    force: big,
+                    moment: Vector3::zeros(),
+                },
+                Load {
+                    force: Vector3::zeros(),
+                    moment: big,
+                },
+            ] {
+                for cone in both() {
+                    let s = distribute_stance(&quad, &pose, &feet, [true; 4], load, cone)
+                        .unwrap_or_else(|e| panic!("{load:?} {cone:?}: {e}"));
+                    assert!(!s.distribution.feasible, "{load:?} {cone:?}");
+                    let m = margin_stance(&quad, &pose, &feet, [true; 4], load, cone)
+                        .unwrap_or_else(|e| panic!("{load:?} {cone:?}: {e}"));
+                    assert!(
+                        m.factor.is_none_or(|f| f < 1e-6),
+                        "{load:?} {cone:?}: {m:?}"
+                    );
+                }
+            }
+        }
+    }
+    // One ulp beyond, in the load or the moment, is an error naming which, with the value.
+    let beyond = MAX_LOAD.next_up();
+    for (what, load) in [
+        (
+            "load",
+            Load {
+                force: Vector3::new(0.0, 0.0, -beyond),
+                moment: Vector3::zeros(),
+            },
+        ),
+        (
+            "moment",
+            Load {
+                force: Vector3::zeros(),
+                moment: Vector3::new(beyond, 0.0, 0.0),
+            },
+        ),
+    ] {
+        let err =
+            distribute_stance(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap_err();
+        assert!(
+            matches!(&err, StanceError::Force(ForceError::TooLarge { what: w, value })
+                if w == what && value.abs() == beyond),
+            "{err}"
+        );
+        assert!(err.to_string().starts_with(what), "{err}");
+        let err =
+            margin_stance(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap_err();
+        assert!(
+            matches!(&err, StanceError::Force(ForceError::TooLarge { .. })),
+            "{err}"
+        );
+    }
+}
+
+#[test]
 fn a_tripod_needs_the_body_over_its_support_triangle() {
     use leg_dynamics::BodyPose;
     use leg_sim::forces::stance_problem;

@@ -5,7 +5,7 @@ use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{BodyPose, FrictionCone, LegError, LegId};
 use leg_sim::forces::{
     self, Binding, ConeModel, Constraint, Distribution, ForceError, ForceProblem, Infeasibility,
-    Load, StanceError, StanceFoot, StanceForces,
+    Load, MAX_LOAD, StanceError, StanceFoot, StanceForces,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -27,6 +27,18 @@ pub fn cone<'a>(obj: &'a Bound<'_, PyAny>) -> PyResult<&'a str> {
 pub fn faces(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     integer("faces", obj, 0, MAX_FACES)
 }
+
+/// `faces` of a cone choice: None (not given) or as [`faces`].
+pub fn pyramid_faces(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        faces(obj).map(Some)
+    }
+}
+
+/// The pyramid's faces when `faces` is not given.
+const DEFAULT_FACES: usize = 4;
 
 /// `stance`: four booleans, FR, FL, HR, HL.
 pub fn stance(obj: &Bound<'_, PyAny>) -> PyResult<[bool; 4]> {
@@ -58,11 +70,17 @@ pub fn stance(obj: &Bound<'_, PyAny>) -> PyResult<[bool; 4]> {
     ])
 }
 
-/// The friction model: `"exact"` (the second-order cone) or `"pyramid"` with `faces` faces.
-pub fn cone_model(name: &str, faces: usize) -> PyResult<ConeModel> {
-    match name {
-        "exact" => Ok(ConeModel::Exact),
-        "pyramid" => Ok(ConeModel::Pyramid(faces)),
+/// The friction model: `"exact"` (the second-order cone) or `"pyramid"` with `faces` faces
+/// (4 if not given); `faces` with the exact cone is refused, as the CLI refuses it, rather
+/// than ignored.
+pub fn cone_model(name: &str, faces: Option<usize>) -> PyResult<ConeModel> {
+    match (name, faces) {
+        ("exact", None) => Ok(ConeModel::Exact),
+        ("exact", Some(n)) => Err(argument_error(
+            "faces",
+            format_args!("applies to cone=\"pyramid\" only, got {n} with cone=\"exact\""),
+        )),
+        ("pyramid", faces) => Ok(ConeModel::Pyramid(faces.unwrap_or(DEFAULT_FACES))),
         _ => Err(argument_error(
             "cone",
             format!("is not valid (\"exact\" or \"pyramid\"), got {name:?}"),
@@ -78,6 +96,13 @@ pub fn force_error(e: &ForceError) -> PyErr {
         ForceError::NotFinite { what } if what == "load" || what == "moment" => {
             argument_error(what, "contains NaN or infinite values")
         }
+        ForceError::TooLarge { what, value } => argument_error(
+            what,
+            format_args!(
+                "must be at most {:e} (N or N m) in each component, got {value:?}",
+                MAX_LOAD
+            ),
+        ),
         _ => value_error(e),
     }
 }

@@ -134,13 +134,19 @@ pub struct QuadrupedParams {
     pub inner: leg_dynamics::QuadrupedParams<f64>,
 }
 
+/// `QuadrupedParams`' keywords, as its constructor's signature lists them.
+const KEYWORDS: &str = "leg, side, thickness, body_mass, mounting_yaw, joint_speed_limit, mu, \
+                        normal_min, normal_max, nominal_stance, gravity, torque_limit, \
+                        joint_lower, joint_upper";
+
 #[pymethods]
 impl QuadrupedParams {
     #[new]
     #[pyo3(signature = (*, leg=None, side=None, thickness=None, body_mass=None, mounting_yaw=None,
                         joint_speed_limit=None, mu=None, normal_min=None, normal_max=None,
                         nominal_stance=None, gravity=None, torque_limit=None, joint_lower=None,
-                        joint_upper=None))]
+                        joint_upper=None, **unknown),
+           text_signature = "(*, leg=None, side=None, thickness=None, body_mass=None, mounting_yaw=None, joint_speed_limit=None, mu=None, normal_min=None, normal_max=None, nominal_stance=None, gravity=None, torque_limit=None, joint_lower=None, joint_upper=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         leg: Option<&Bound<'_, PyAny>>,
@@ -157,7 +163,16 @@ impl QuadrupedParams {
         torque_limit: Option<&Bound<'_, PyAny>>,
         joint_lower: Option<&Bound<'_, PyAny>>,
         joint_upper: Option<&Bound<'_, PyAny>>,
+        unknown: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        // A misspelt keyword is bad input like a bad value: an ArgumentError naming it.
+        if let Some((key, _)) = unknown.and_then(|u| u.iter().next()) {
+            let key = key.str()?;
+            return Err(argument_error(
+                key.to_str()?,
+                format_args!("is not a keyword of QuadrupedParams (keywords: {KEYWORDS})"),
+            ));
+        }
         let mut p = leg_dynamics::QuadrupedParams::<f64>::preset();
         if let Some(leg) = leg {
             let given = instance::<LegParams>("leg", "LegParams", leg)?.get().inner;
@@ -612,12 +627,13 @@ impl Quadruped {
     /// at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
     /// feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
     /// mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every
-    /// foot's torque limits, normal force bounds and friction (docs/model.md §18). `cone`: "exact" (the second-order
-    /// cone) or "pyramid" (the inscribed pyramid of `faces` faces). Angles from stance
+    /// foot's torque limits, normal force bounds and friction (docs/model.md §18). `cone`:
+    /// "exact" (the second-order cone) or "pyramid" (the inscribed pyramid of `faces` faces,
+    /// 4 if None; `faces` with the exact cone is refused). Angles from stance
     /// inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
     /// raises an ArgumentError naming `feet`, the leg and the joint.
-    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
-           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=None, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=None, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
     fn distribute_forces(
         &self,
@@ -628,7 +644,7 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::ForceDistribution> {
         let (pose, feet, load, cone) =
@@ -641,8 +657,8 @@ impl Quadruped {
     /// constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
     /// be held (the centre of mass outside the support polygon, a normal-force floor that
     /// cannot be met). Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`.
-    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
-           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=None, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=None, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
     fn margin_stance(
         &self,
@@ -653,7 +669,7 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::Margin> {
         let (pose, feet, load, cone) =
@@ -663,8 +679,8 @@ impl Quadruped {
 
     /// Deprecated: `margin_stance` (the name of leg-sim's function; its `load_margin` is the
     /// margin of a bare problem). Warns with DeprecationWarning.
-    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=4, moment=None),
-           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=4, moment=(0.0, 0.0, 0.0))")]
+    #[pyo3(signature = (body_position, body_rpy, feet, stance=[true; 4], load=None, cone="exact", faces=None, moment=None),
+           text_signature = "(self, body_position, body_rpy, feet, stance=(True, True, True, True), load=(0.0, 0.0, 0.0), cone='exact', faces=None, moment=(0.0, 0.0, 0.0))")]
     #[allow(clippy::too_many_arguments)]
     fn load_margin(
         &self,
@@ -675,7 +691,7 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::Margin> {
         deprecated(
@@ -762,7 +778,7 @@ impl Quadruped {
     /// weight and the interval of factors on it they hold (least factor to load margin),
     /// the feet on the ground at the nominal stance of the nominal pose. `cone` and `faces`
     /// as `distribute_forces`.
-    #[pyo3(signature = (lower, upper, counts, cone="exact", faces=4))]
+    #[pyo3(signature = (lower, upper, counts, cone="exact", faces=None))]
     fn static_workspace(
         &self,
         py: Python<'_>,
@@ -770,7 +786,7 @@ impl Quadruped {
         upper: &Bound<'_, PyAny>,
         counts: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::faces)] faces: usize,
+        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
     ) -> PyResult<crate::workspace::StaticWorkspace> {
         let grid = crate::workspace::grid(lower, upper, counts)?;
         crate::workspace::static_ws(py, &self.inner, grid, cone, faces)
@@ -786,7 +802,7 @@ impl Quadruped {
         feet: &Bound<'_, PyAny>,
         (load, moment): (Option<&Bound<'_, PyAny>>, Option<&Bound<'_, PyAny>>),
         cone: &str,
-        faces: usize,
+        faces: Option<usize>,
     ) -> PyResult<crate::forces::StanceArgs> {
         let pose = pose(body_position, body_rpy)?;
         let feet = four_rows("feet", feet)?;

@@ -304,7 +304,7 @@ pub fn robot(
     grid: &Grid,
     yaws: &[f64],
 ) -> PyResult<Workspace> {
-    let inner = run_cancellable(py, "kinematic_workspace", |cancel| {
+    let inner = run_cancellable(py, "robot_workspace", |cancel| {
         let feet = quad.nominal_feet(&workspace::nominal_pose(quad));
         kinematic::robot_workspace_until(quad, &feet, grid, yaws, &ProgressBar::hidden(), cancel)
             .transpose()
@@ -464,7 +464,7 @@ pub fn static_ws(
     quad: &leg_dynamics::Quadruped<f64>,
     grid: Grid,
     cone: &str,
-    faces: usize,
+    faces: Option<usize>,
 ) -> PyResult<StaticWorkspace> {
     let model = cone_model(cone, faces)?;
     if let leg_sim::forces::ConeModel::Pyramid(n) = model

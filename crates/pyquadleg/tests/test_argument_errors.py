@@ -322,10 +322,11 @@ FUNCTIONS = {
     "gravity_in_hip": (lambda **kw: QUAD.gravity_in_hip(**kw), {"body_rpy": Z, "leg": "FL"},
                        {"body_rpy": JUNK_ARRAY, "leg": [j for j in JUNK_TEXT if j is not None] + ["fr"]}),
     **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw),
-              {**STAND, "feet": FEET, "stance": (True,) * 4, "load": Z, "cone": "exact", "faces": 4},
+              {**STAND, "feet": FEET, "stance": (True,) * 4, "load": Z, "cone": "pyramid", "faces": 4},
               {"body_position": JUNK_ARRAY, "body_rpy": JUNK_ARRAY, "feet": JUNK_ARRAY + [np.zeros((4, 2)), FEET + [0.3, 0, 0]],
-               "stance": JUNK_STANCE, "load": [a for a in JUNK_ARRAY if a is not None], "cone": JUNK_TEXT,
-               "faces": JUNK_INT + [1025]})
+               "stance": JUNK_STANCE, "load": [a for a in JUNK_ARRAY if a is not None] + [[0, 0, 1e308]],
+               "cone": JUNK_TEXT,
+               "faces": [j for j in JUNK_INT if j is not None] + [1025]})
        for name in ("distribute_forces", "margin_stance")},
     **{name: (lambda name=name, **kw: getattr(QUAD, name)(**kw), {**BOX, extra: value},
               {"lower": JUNK_ARRAY, "upper": JUNK_ARRAY, "counts": JUNK_COUNTS, extra: junk})

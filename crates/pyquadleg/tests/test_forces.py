@@ -323,6 +323,34 @@ def test_bad_arguments_name_themselves():
     names("load", load=(0.0, 0.0))
     names("feet", feet=FEET[:3])
     names("body_rpy", body_rpy=(0.0, np.inf, 0.0))
+    # Faces with the exact cone would be ignored: refused, as the CLI refuses --faces.
+    message = names("faces", faces=8)
+    assert 'cone="pyramid"' in message, message
+    # A load or moment the solver cannot resolve is bad input, named with its value and bound.
+    message = names("load", load=(0.0, 0.0, 1e308))
+    assert "1e308" in message and "1e9" in message, message
+    names("moment", moment=(0.0, -1.5e9, 0.0))
+
+
+def test_the_pyramid_has_four_faces_unless_told_and_the_exact_cone_takes_none():
+    # A side load along x of 50 N against the weight's 127.5 N: beyond a 4-face pyramid's
+    # μ cos(π/4) = 0.354 of the normal force (45 N), within an 8-face one's 0.462 (59 N).
+    args = dict(body_position=NOMINAL, body_rpy=np.zeros(3), feet=FEET, load=(50.0, 0.0, 0.0))
+    default = QUAD.distribute_forces(cone="pyramid", **args)
+    assert not default.feasible
+    assert not QUAD.distribute_forces(cone="pyramid", faces=4, **args).feasible
+    assert QUAD.distribute_forces(cone="pyramid", faces=8, **args).feasible
+    assert np.array_equal(QUAD.distribute_forces(faces=None, **args).forces, QUAD.distribute_forces(**args).forces)
+    with pytest.raises(ql.ArgumentError) as info:
+        QUAD.static_workspace(NOMINAL, NOMINAL, (1, 1, 1), cone="exact", faces=6)
+    assert info.value.argument == "faces"
+
+
+def test_a_misspelt_keyword_of_quadruped_params_is_named():
+    with pytest.raises(ql.ArgumentError) as info:
+        ql.QuadrupedParams(bogus=1)
+    assert info.value.argument == "bogus" and str(info.value).startswith("bogus"), repr(info.value)
+    assert "normal_max" in str(info.value)
 
 
 def test_a_distribution_pickles_and_is_plain_data_as_a_dict():

@@ -333,8 +333,8 @@ class Leg:
         alone exceeds a joint's limit. A float, or an (N,) array."""
     def force_polytope(self, q: _ArrayLike, torque_limit: Optional[_ArrayLike] = None) -> ForcePolytope:
         """The force polytope at the joint angles `q` (rad, (3,)) of the torque limits
-        `torque_limit` (N m, (3,), each positive and finite); the same as
-        `force_polytope(leg, q, torque_limit)`."""
+        `torque_limit` (N m, (3,), each positive and at most 1e8; the leg's own if None); the
+        same as `force_polytope(leg, q, torque_limit)`."""
     def with_gravity(self, gravity: _ArrayLike) -> Leg:
         """The same leg under the gravity `gravity` (m/s², in H, (3,)): a leg of a quadruped
         under a tilted body. Only what depends on gravity is checked again."""
@@ -476,9 +476,18 @@ class Quadruped:
         stance: Sequence[bool] = (True, True, True, True),
         load: _ArrayLike = (0.0, 0.0, 0.0),
         cone: _Cone = "exact",
-        faces: int = 4,
+        faces: Optional[int] = None,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
-    ) -> ForceDistribution: ...
+    ) -> ForceDistribution:
+        """The ground forces (N, W) that hold the robot with its body at the pose and its feet
+        at `feet` (m, (4, 3), W; a swing foot's row places its leg), `stance` saying which
+        feet are down (FR, FL, HR, HL), with an extra force `load` (N, W) at the centre of
+        mass beside the weight and a `moment` (N m, W) about it, of least Σ‖F‖² within every
+        foot's torque limits, normal force bounds and friction (docs/model.md §18). `cone`:
+        "exact" (the second-order cone) or "pyramid" (the inscribed pyramid of `faces` faces,
+        4 if None; `faces` with the exact cone is refused). Angles from stance
+        inverse kinematics (the preset's knee); a foot out of reach or beyond a joint limit
+        raises an ArgumentError naming `feet`, the leg and the joint."""
     def margin_stance(
         self,
         body_position: _ArrayLike,
@@ -487,12 +496,14 @@ class Quadruped:
         stance: Sequence[bool] = (True, True, True, True),
         load: _ArrayLike = (0.0, 0.0, 0.0),
         cone: _Cone = "exact",
-        faces: int = 4,
+        faces: Optional[int] = None,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> Tuple[Optional[float], _Binding]:
-        """The load margin of the stance: the largest factor λ ≥ 0 by which the weight plus
-        `load` could grow and still be held, `(λ, binding)`; `(None, [])` when no scale can be
-        held. Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`."""
+        """The load margin of the stance (docs/model.md §18): the largest factor λ ≥ 0 by which
+        the weight plus `load` could grow and still be held, `(λ, binding)` with the
+        constraints binding at λ as `(leg, constraint)` pairs; `(None, [])` when no scale can
+        be held (the centre of mass outside the support polygon, a normal-force floor that
+        cannot be met). Arguments as `distribute_forces`. leg-sim's `forces::margin_stance`."""
     def load_margin(
         self,
         body_position: _ArrayLike,
@@ -501,34 +512,47 @@ class Quadruped:
         stance: Sequence[bool] = (True, True, True, True),
         load: _ArrayLike = (0.0, 0.0, 0.0),
         cone: _Cone = "exact",
-        faces: int = 4,
+        faces: Optional[int] = None,
         moment: _ArrayLike = (0.0, 0.0, 0.0),
     ) -> Tuple[Optional[float], _Binding]:
-        """Deprecated: `margin_stance`. Warns with DeprecationWarning."""
+        """Deprecated: `margin_stance` (the name of leg-sim's function; its `load_margin` is the
+        margin of a bare problem). Warns with DeprecationWarning."""
     def robot_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
     ) -> Workspace:
-        """The robot's kinematic workspace (Fig. 3): the level body's positions on the grid at
-        which all four legs reach their nominal feet. leg-sim's `kinematic::robot_workspace`."""
+        """The robot's kinematic workspace (Fig. 3, docs/model.md §19): the level body's
+        positions (m, W) on the grid from `lower` to `upper` with `counts` points per axis
+        (x fastest), at each yaw of `yaws` (rad), at which all four legs reach their feet,
+        fixed on the ground at the nominal stance of the nominal pose, within their joint
+        limits and clear of the platform and the ground. leg-sim's
+        `kinematic::robot_workspace`."""
     def kinematic_workspace(
         self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, yaws: _ArrayLike = ...  # (0.0,): inspect reads a 1-tuple default as its item
     ) -> Workspace:
-        """Deprecated: `robot_workspace`. Warns with DeprecationWarning."""
-    def leg_workspace(self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, leg: _LegName = "FR") -> Workspace: ...
+        """Deprecated: `robot_workspace` (the name of leg-sim's function). Warns with
+        DeprecationWarning."""
+    def leg_workspace(self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, leg: _LegName = "FR") -> Workspace:
+        """Leg `leg`'s kinematic workspace (docs/model.md §19): the foot positions (m, in the
+        leg's hip frame H) on the grid that it reaches within its joint limits, the body in
+        the nominal pose and the other feet at the nominal stance, clear of the platform, the
+        ground and the other feet, with a foot speed of 0.3 m/s and an acceleration of
+        3 m/s² in every direction."""
     def static_workspace(
-        self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, cone: _Cone = "exact", faces: int = 4
+        self, lower: _ArrayLike, upper: _ArrayLike, counts: _Counts, cone: _Cone = "exact", faces: Optional[int] = None
     ) -> StaticWorkspace:
         """The static workspace (Fig. 4, docs/model.md §19): per level body position (m, W) on
-        the grid, the load margin of all four feet and of each tripod, the feet on the
-        ground at the nominal stance of the nominal pose. `cone` and `faces` as
-        `distribute_forces`."""
+        the grid, for all four feet and each tripod, whether they hold the robot's actual
+        weight and the interval of factors on it they hold (least factor to load margin),
+        the feet on the ground at the nominal stance of the nominal pose. `cone` and `faces`
+        as `distribute_forces`."""
 
 @final
 class ForceDistribution:
     """The ground forces that hold the quadruped on its stance feet with the least Σ‖F‖²
     (docs/model.md §18), made by `Quadruped.distribute_forces`. Forces in W (N, ground on
     foot, z toward the ground: a supporting force has F_z < 0), torques in N m, angles in rad;
-    per-leg arrays are (4, 3) in the order FR, FL, HR, HL, zero rows for swing feet."""
+    per-leg arrays are (4, 3) in the order FR, FL, HR, HL, zero force rows for swing feet.
+    It pickles (to ship between processes) and `to_dict()` gives it as plain data."""
     @property
     def feasible(self) -> bool:
         """Whether forces within every constraint exist."""
@@ -538,8 +562,9 @@ class ForceDistribution:
         infeasible."""
     @property
     def torques(self) -> _Array:
-        """Each leg's joint torques u = G − Jᵀ F_H (N m), (4, 3): zero for a swing leg, all zero
-        when infeasible."""
+        """Each leg's joint torques (N m), (4, 3): a stance leg's u = G(q) − Jᵀ F_H (zero when
+        infeasible); a swing leg's, the torques that hold it against gravity at its pose,
+        G(q), what its motors must give (feasible or not)."""
     @property
     def q(self) -> _Array:
         """The stance's joint angles from stance inverse kinematics (rad), (4, 3)."""
@@ -560,12 +585,23 @@ class ForceDistribution:
         the closed-form least-norm one of equilibrium, or the support polygon decided."""
     @property
     def infeasibility(self) -> Optional[str]:
-        """Why no distribution exists (None when feasible); `binding` names the constraints there."""
+        """Why no distribution exists, None when feasible: the centre of mass outside the
+        support polygon, no scale of the load held, or the load above the largest (below
+        the least) factor held, with that factor; `binding` names the constraints there."""
     @property
-    def problem(self) -> Dict[str, Any]: ...
+    def problem(self) -> Dict[str, Any]:
+        """The program's data, to re-solve it: a dict with `legs` (the stance feet's names),
+        per stance foot `positions` (k, 3) relative to the centre of mass (m, W),
+        `torque_maps` (k, 3, 3) M_i and `torque_biases` (k, 3) b_i with u_i = b_i − M_i F_i
+        (m and N m), `torque_limits` (k, 3) (N m, inf for none); `force` (3,) and `moment`
+        (3,), the external wrench at the centre of mass, the weight included (N, N m, W), so
+        that Σ F_i + force = 0 and Σ r_i × F_i + moment = 0; `mu`, `normal_min` and
+        `normal_max` (N) of every foot's contact with the ground (normal (0, 0, 1) in W, into
+        the ground: f_n = −F_z)."""
     def to_dict(self) -> Dict[str, Any]:
-        """Everything as plain data: `feasible`, `forces`, `torques`, `q`, `stance`,
-        `objective`, `binding`, `iterations`, `infeasibility` and `problem`."""
+        """Everything as plain data: a dict of `feasible`, `forces`, `torques`, `q` (arrays as
+        above), `stance`, `objective`, `binding` (a list of (leg, constraint) pairs),
+        `iterations`, `infeasibility` and `problem`."""
 
 @final
 class Workspace:
@@ -624,9 +660,11 @@ class Workspace:
 class StaticWorkspace:
     """The static workspace (docs/model.md §19, Fig. 4) over a grid of level body positions in
     W, the feet on the ground at the nominal stance of the nominal pose; made by
-    `Quadruped.static_workspace`. Per sample, the load margin of each stance set of
-    `stances` (all four feet, then each tripod): the largest factor on the robot's weight its
-    feet can hold (≥ 1: inside); NaN where no load can be held or the pose is unreachable."""
+    `Quadruped.static_workspace`. Per sample and stance set of `stances` (all four feet, then
+    each tripod): whether its feet hold the robot's actual weight (`held`: inside), and the
+    interval of factors on the weight they hold, from `least_loads` to `margins` (with a
+    least normal force it can start above 1: a margin ≥ 1 alone is not inside); NaN where no
+    load can be held or the pose is unreachable."""
     @property
     def positions(self) -> _Array:
         """The body positions (m, W), (M, 3), x fastest."""
@@ -635,15 +673,18 @@ class StaticWorkspace:
         """Whether all four legs reach their feet there, (M,) bool."""
     @property
     def margins(self) -> _Array:
-        """The load margins, (M, 5), a column per stance set of `stances`; NaN where none."""
+        """The load margins, (M, 5), a column per stance set of `stances`: the largest factor on
+        the robot's weight its feet hold; NaN where none."""
     @property
     def least_loads(self) -> _Array:
         """The least factors on the robot's weight its feet hold, (M, 5); NaN where none."""
     @property
     def held(self) -> npt.NDArray[np.bool_]:
-        """Whether the feet hold the robot's actual weight, (M, 5): inside the static workspace."""
+        """Whether the feet hold the robot's actual weight, (M, 5) bool: inside the static
+        workspace (`least_loads <= 1 <= margins`)."""
     @property
-    def stances(self) -> List[str]: ...
+    def stances(self) -> List[str]:
+        """The names of the stance sets: ("all", "no FR", "no FL", "no HR", "no HL")."""
     @property
     def binding(self) -> List[List[List[str]]]:
         """Per sample, per stance set, the constraints binding at its margin ("FR torque q2 +",
@@ -652,7 +693,8 @@ class StaticWorkspace:
     def least_binding(self) -> List[List[List[str]]]:
         """Per sample, per stance set, the constraints binding at its least factor."""
     @property
-    def grid_shape(self) -> Tuple[int, int, int]: ...
+    def grid_shape(self) -> Tuple[int, int, int]:
+        """Points per axis (nx, ny, nz)."""
     @property
     def spacing(self) -> _Vec3:
         """The grid's spacing per axis (m)."""
@@ -722,7 +764,8 @@ class FrictionCone:
 
 def force_polytope(leg: Leg, q: _ArrayLike, torque_limit: Optional[_ArrayLike] = None) -> ForcePolytope:
     """The force polytope of `leg` at the joint angles `q` (rad, (3,)) for the torque limits
-    `torque_limit` (N m, (3,), each positive and finite)."""
+    `torque_limit` (N m, (3,), each positive and at most 1e8), the leg's own
+    (`LegParams.torque_limit`) if not given."""
 def bar_inertia(m: float, l: float, t: float) -> _Vec3:
     """Principal moments (Ixx, Iyy, Izz) (kg m²) of a uniform bar of mass `m` (kg), length `l`
     (m) along x and square section `t` × `t` (m), about its centre: a link's inertia."""
@@ -776,16 +819,20 @@ def monte_carlo_raw(
     progress: Union[bool, Callable[[int, int], Any], None] = None,
 ) -> Dict[str, Any]:
     """Monte Carlo over Table 1's tolerances (leg-sim's `montecarlo`): the `montecarlo.json`
-    document as a dict; with `return_samples`, a dict of it (`summary`), every sample's metrics
-    (`samples`, per sample the six steps' metrics) and the legs drawn (`legs`, each a
-    `LegParams`), in sample order."""
+    document as a dict; with `return_samples`, a dict of it (`summary`), every sample's
+    metrics (`samples`, per sample the six steps' metrics) and the legs drawn (`legs`, each
+    a `LegParams`), in sample order. `progress`: True for leg-sim's bar on stderr, a
+    callable `progress(done, total)` (samples) called about every 20 ms and at the end, or
+    None."""
 def controllers_raw(
     leg: Optional[Leg] = None, *, kp: Optional[_ArrayLike] = None, kd: Optional[_ArrayLike] = None,
     computed_torque_kp: Optional[_ArrayLike] = None, computed_torque_kd: Optional[_ArrayLike] = None,
 ) -> Dict[str, Any]:
     """leg-sim's `controllers` comparison on `leg` (the paper's if None): a dict with
     `comparison` (the `controllers.json` document), `timing` (each controller's measured
-    cost per tick, `controllers_timing.json`) and `markdown` (`controllers.md`)."""
+    cost per tick, `controllers_timing.json`) and `markdown` (`controllers.md`). `kp`, `kd`
+    are the PD family's gains (N m/rad, N m s/rad), `computed_torque_kp`, `computed_torque_kd` computed torque's
+    (1/s², 1/s); each kind's default where not given."""
 def force_study_raw(leg: Optional[Leg] = None) -> Dict[str, Any]:
     """leg-sim's `force` on `leg` (the paper's if None): a dict with `study` (the `force.json`
     document: settings, stance, swing, envelope) and `markdown` (`force.md`)."""
