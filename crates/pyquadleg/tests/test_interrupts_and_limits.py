@@ -52,25 +52,40 @@ def _assert_stops_early(name, call, full):
     assert took < 0.6 * full, f"{name}: {took:.2f} s interrupted against {full:.2f} s whole"
 
 
+# Each long call as a function of a size factor k, its work growing with k.
 CANCELLABLE = {
-    "paper_study": ql.paper_study,
-    # Two samples: both run at once, so only stopping inside a sample can end it early.
-    "monte_carlo": lambda: ql.monte_carlo(2, seed=1),
-    "table1_monte_carlo": lambda: ql.table1_monte_carlo(PRESET, samples=400),
-    "static_workspace": lambda: QUAD.static_workspace([-0.1, -0.1, -0.05], [0.1, 0.1, 0.05], (20, 20, 5)),
-    "kinematic_workspace": lambda: QUAD.kinematic_workspace([-0.1, -0.1, -0.1], [0.1, 0.1, 0.1], (40, 40, 40)),
-    "leg_workspace": lambda: QUAD.leg_workspace([-0.3, -0.3, -0.3], [0.3, 0.3, 0.3], (100, 100, 100)),
+    "monte_carlo": lambda k: ql.monte_carlo(2 * k, seed=1),
+    "table1_monte_carlo": lambda k: ql.table1_monte_carlo(PRESET, samples=400 * k),
+    "static_workspace": lambda k: QUAD.static_workspace([-0.1, -0.1, -0.05], [0.1, 0.1, 0.05], (20, 20, 5 * k)),
+    "robot_workspace": lambda k: QUAD.robot_workspace([-0.1, -0.1, -0.1], [0.1, 0.1, 0.1], (40, 40, 40 * k)),
+    "leg_workspace": lambda k: QUAD.leg_workspace([-0.3, -0.3, -0.3], [0.3, 0.3, 0.3], (100, 100, 100 * k)),
 }
+
+# Long enough that a fifth of it is several of the binding's 20 ms polls of Ctrl-C.
+LONG = 0.5
+
+
+def _long_call(make):
+    """`make(k)` with the least power of two k whose call takes at least LONG s, and that
+    duration."""
+    k = 1
+    while True:
+        full, _ = _timed(lambda: make(k))
+        if full >= LONG or k >= 2**12:
+            return (lambda: make(k)), full
+        k *= 2
 
 
 @pytest.mark.parametrize("name", sorted(CANCELLABLE))
 def test_ctrl_c_stops_a_long_call_within_a_tick(name):
-    call = CANCELLABLE[name]
-    full, _ = _timed(call)
+    call, full = _long_call(CANCELLABLE[name])
+    assert full >= LONG, f"{name}: {full:.2f} s at the largest size"
     _assert_stops_early(name, call, full)
 
 
 def test_ctrl_c_stops_the_controllers_comparison(comparison):
+    # The comparison has no size to grow, but lasts several polls on any build. (The paper
+    # study, a few polls at most, is stopped mid-run by the same flag in leg-sim's tests.)
     full, _ = comparison
     _assert_stops_early("compare_controllers", ql.compare_controllers, full)
     _assert_stops_early("controller_costs", ql.controller_costs, full)
