@@ -1,6 +1,6 @@
 //! The force-control study against the dynamics and the simulator it summarises: the stance
 //! forces hold the leg (forward dynamics gives q̈ = 0), the simplified model's error is the
-//! SPEC's `J⁻ᵀ G` (from an LU of Jᵀ, not the study's statics), and the envelope's closed-form
+//! predicted `J⁻ᵀ G` (from an LU of Jᵀ, not the study's statics), and the envelope's closed-form
 //! position error is the sag a simulated leg shows.
 
 use std::process::Command;

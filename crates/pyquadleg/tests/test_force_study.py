@@ -42,7 +42,7 @@ def test_the_stance_forces_are_mujocos(study):
     no-slip solver)
     under the impedance law of the study, written here from the leg's kinematics, for 1 s at
     1 kHz. The ground force it measures is the study's within 2 % for both internal models,
-    and the simplified model's excess is the SPEC's J⁻ᵀ G within 3 %: MuJoCo's contact
+    and the simplified model's excess is the predicted J⁻ᵀ G within 3 %: MuJoCo's contact
     sinks the foot by about 0.3 mm, which the impedance spring turns into 0.6 N."""
     mujoco = pytest.importorskip("mujoco")
     result, _ = study

@@ -88,7 +88,7 @@ def test_simulating_a_reference_object_is_simulating_its_samples():
 
 
 def test_a_python_law_runs_as_the_built_in_law_it_writes_out():
-    """PD plus gravity written in Python (the SPEC's law: u = Kp e + Kd ė + G(q)) gives the
+    """PD plus gravity written in Python (the law u = Kp e + Kd ė + G(q)) gives the
     built-in law's run, to rounding."""
     seen = []
 

@@ -60,7 +60,7 @@ pub struct ForceSettings {
     pub stiffness: [f64; 3],
     /// Foot damping `B_c` (N s/m, diagonal in H).
     pub damping: [f64; 3],
-    /// The stance pose (rad): the SPEC's nominal stance, `q = (0, 0, 90°)`.
+    /// The stance pose (rad): the preset's nominal stance, `q = (0, 0, 90°)`.
     pub stance_q: [f64; 3],
     /// The envelope's force tolerance, as a share of 4.5 g N.
     pub force_tolerance: f64,
@@ -107,7 +107,7 @@ pub struct StanceResult {
     pub full_error_pct: f64,
     /// `|F − F_d| / |F_d|` with the simplified model (%).
     pub simplified_error_pct: f64,
-    /// The SPEC's prediction of the simplified model's error, `J⁻ᵀ G` (N).
+    /// The predicted error of the simplified model, `J⁻ᵀ G` (N).
     pub predicted_error_n: [f64; 3],
 }
 

@@ -423,7 +423,7 @@ def force_study(leg: Optional[Leg] = None) -> Tuple[ForceStudy, str]:
 
     The study has ``settings``; ``stance``, per Table 1 load, the ground force asked for
     (``demand_n``), the one holding the leg at rest with each model (``full_n``,
-    ``simplified_n``, N in H) and the SPEC's prediction of the simplified error
+    ``simplified_n``, N in H) and the predicted simplified error
     (``predicted_error_n``, ``J⁻ᵀ G``); ``swing``, per model, the foot's RMS and peak error
     (mm) along the 0.10 m lift; ``envelope``, per foot position ``(x, z)`` of the sagittal
     plane, the simplified model's force (% of 4.5 g N) and position (mm) errors at rest and
