@@ -306,8 +306,10 @@ pub fn simulate_raw<'py>(
             |k, t| {
                 let law = guarded.law();
                 law.t.set(t);
+                // The last tick's report is the one after the run, once.
                 if let Some(p) = progress
                     && k % every == 0
+                    && k < ticks
                     && law.error.borrow().is_none()
                     && let Err(e) = p.call1((k, ticks))
                 {
@@ -331,9 +333,12 @@ pub fn simulate_raw<'py>(
             .build(leg, internal, &gains)
             .map_err(|e| leg_error(&e, "kp"))?; // names kp[j] or kd[j]
         let done = AtomicUsize::new(0);
+        // The last tick's report is the one after the run, once.
         let report = || match progress {
-            Some(p) => p.call1((done.load(Ordering::Relaxed), ticks)).map(drop),
-            None => Ok(()),
+            Some(p) if done.load(Ordering::Relaxed) < ticks => {
+                p.call1((done.load(Ordering::Relaxed), ticks)).map(drop)
+            }
+            _ => Ok(()),
         };
         // On a worker thread, so that Ctrl-C (polled here every 20 ms) stops it at a tick.
         crate::interrupt::run_interruptibly_reporting(py, report, |cancel| {

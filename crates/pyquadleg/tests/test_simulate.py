@@ -144,6 +144,8 @@ def test_progress_counts_ticks_up_to_the_total(controller):
     done = [d for d, _ in reports]
     assert all(total == len(run.t) - 1 for _, total in reports)
     assert done == sorted(done) and done[-1] == len(run.t) - 1
+    # The total is reported once, at the end.
+    assert done.count(done[-1]) == 1, done[-3:]
 
     def stop(done, total):
         raise KeyboardInterrupt
