@@ -186,7 +186,7 @@ pub fn robot_workspace_until(
     let feet_clear = separation >= MIN_FOOT_SEPARATION;
     let n = grid.len();
     let total = sample_count(grid, yaws.len())?;
-    let samples = take_samples(total, progress, cancel, |index| {
+    let samples = take_samples(total, KINEMATIC_CHUNK, progress, cancel, |index| {
         let (yaw, point) = (yaws[index / n], grid.point(index % n));
         let pose = BodyPose::new(point, Vector3::new(0.0, 0.0, yaw));
         let outcome = if feet_clear {
@@ -205,6 +205,9 @@ pub fn robot_workspace_until(
         samples,
     }))
 }
+
+/// Kinematic samples between two looks at the cancel flag: about a microsecond each.
+const KINEMATIC_CHUNK: usize = 1024;
 
 /// The least margin over the four legs standing on `feet` (W) under `pose`, or the first
 /// violated bound.
@@ -285,7 +288,7 @@ pub fn leg_workspace_until(
     let nominal_feet = quad.nominal_feet(&pose);
     let under = quad.leg_under(leg, &pose);
     let total = sample_count(grid, 1)?;
-    let samples = take_samples(total, progress, cancel, |index| {
+    let samples = take_samples(total, KINEMATIC_CHUNK, progress, cancel, |index| {
         let foot_h = grid.point(index);
         let outcome = leg_stance(quad, leg, &pose, &foot_h).and_then(|stance| {
             let mut feet = nominal_feet;

@@ -90,9 +90,11 @@ pub fn sample_count(grid: &Grid, yaws: usize) -> Result<usize, SamplesError> {
 /// `sample(i)` for every `i` in `0..total`, in order, computed in parallel into room
 /// reserved fallibly up front (too little memory is an error before any work, not an abort),
 /// with progress to `progress` (its length set to `total`); `Ok(None)` if `cancel` is set
-/// (by another thread) before the last chunk of [`CANCEL_CHUNK`] samples starts.
+/// (by another thread) before the last chunk of `chunk` samples starts: a chunk should last a
+/// few milliseconds.
 pub(crate) fn take_samples<T: Send>(
     total: usize,
+    chunk: usize,
     progress: &ProgressBar,
     cancel: &AtomicBool,
     sample: impl Fn(usize) -> T + Sync + Send,
@@ -104,7 +106,7 @@ pub(crate) fn take_samples<T: Send>(
         if cancel.load(Ordering::Relaxed) {
             return Ok(None);
         }
-        let end = total.min(start.saturating_add(CANCEL_CHUNK));
+        let end = total.min(start.saturating_add(chunk.max(1)));
         // An indexed iterator extends into the room reserved: no reallocation.
         samples.par_extend(
             (start..end)
@@ -116,10 +118,6 @@ pub(crate) fn take_samples<T: Send>(
     }
     Ok(Some(samples))
 }
-
-/// The samples taken between two looks at a cancel flag: enough to keep both cores busy,
-/// few enough that a cancel waits at most a few milliseconds for the cheap analyses.
-const CANCEL_CHUNK: usize = 1024;
 
 /// An empty vector with room for `samples`, reserved fallibly: too little memory is an
 /// error, not an abort.

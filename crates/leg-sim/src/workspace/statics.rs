@@ -51,6 +51,10 @@ pub struct StaticSample {
 /// One stance set's answer: held, least factor, margin, and the bindings at each.
 type StanceAnswer = (bool, Option<f64>, Option<f64>, Vec<String>, Vec<String>);
 
+/// Static samples between two looks at the cancel flag: each solves up to ten conic
+/// programs, about half a millisecond.
+const STATIC_CHUNK: usize = 16;
+
 /// The static workspace over `grid` (body positions, level, in W), feet fixed at `feet` (W).
 ///
 /// # Errors
@@ -83,7 +87,7 @@ pub fn static_workspace_until(
     cancel: &AtomicBool,
 ) -> Result<Option<Vec<StaticSample>>, SamplesError> {
     let total = sample_count(grid, 1)?;
-    take_samples(total, progress, cancel, |index| {
+    take_samples(total, STATIC_CHUNK, progress, cancel, |index| {
         let point = grid.point(index);
         let pose = BodyPose::level(point);
         let position = [point.x, point.y, point.z];
