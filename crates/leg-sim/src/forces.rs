@@ -268,12 +268,15 @@ pub enum ForceError {
         /// What, e.g. `"feet[2].position"`.
         what: String,
     },
-    /// A load or moment larger than [`MAX_LOAD`] in some component.
+    /// A stance's load or moment beyond [`MAX_LOAD`], or a problem's external force or moment
+    /// beyond [`MAX_WRENCH`], in some component.
     TooLarge {
-        /// What, `"load"` or `"moment"`.
+        /// What: `"load"`, `"moment"` or `"force"`.
         what: String,
         /// The component's value.
         value: f64,
+        /// The bound it exceeds.
+        limit: f64,
     },
     /// A pyramid with fewer than three faces.
     TooFewFaces {
@@ -292,9 +295,9 @@ impl std::fmt::Display for ForceError {
         match self {
             Self::NoStanceFeet => write!(f, "a force distribution needs at least one stance foot"),
             Self::NotFinite { what } => write!(f, "{what} must be finite"),
-            Self::TooLarge { what, value } => write!(
+            Self::TooLarge { what, value, limit } => write!(
                 f,
-                "{what} must be at most {MAX_LOAD:e} (N or N m) in each component, got {value:?}"
+                "{what} must be at most {limit:e} (N or N m) in each component, got {value:?}"
             ),
             Self::TooFewFaces { faces } => {
                 write!(f, "a friction pyramid needs at least 3 faces, got {faces}")
@@ -310,6 +313,10 @@ impl std::error::Error for ForceError {}
 /// million tonnes-force, beyond any legged machine, and well within what the conic solver
 /// resolves against the feet's newton-sized bounds (it fails from about 1e100).
 pub const MAX_LOAD: f64 = 1e9;
+
+/// The largest magnitude of a force problem's external force (N) and moment (N m) about the
+/// centre of mass, per component: a load within [`MAX_LOAD`] and the weight of any robot.
+pub const MAX_WRENCH: f64 = 2.0 * MAX_LOAD;
 
 /// The ground's normal in W, into the ground.
 const GROUND_NORMAL: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
@@ -517,6 +524,15 @@ fn check(problem: &ForceProblem, cone: ConeModel) -> Result<(), ForceError> {
     }
     finite("force".into(), all_finite(problem.force.iter()))?;
     finite("moment".into(), all_finite(problem.moment.iter()))?;
+    for (what, part) in [("force", &problem.force), ("moment", &problem.moment)] {
+        if let Some(&value) = part.iter().find(|x| x.abs() > MAX_WRENCH) {
+            return Err(ForceError::TooLarge {
+                what: what.into(),
+                value,
+                limit: MAX_WRENCH,
+            });
+        }
+    }
     if let ConeModel::Pyramid(faces) = cone
         && faces < 3
     {
@@ -1030,7 +1046,7 @@ thread_local! {
 ///
 /// # Errors
 /// [`LegError::NonFinitePose`] for a pose that is not finite; the contact errors of
-/// [`FrictionCone::new`] for a quadruped whose `normal_max` is infinite.
+/// [`FrictionCone::new`], which a validated quadruped's contact never has.
 pub fn stance_problem(
     quad: &Quadruped<f64>,
     pose: &BodyPose<f64>,
@@ -1192,7 +1208,7 @@ impl std::error::Error for StanceError {}
 /// # Errors
 /// [`StanceError::Leg`] when a foot is out of reach or beyond a joint limit;
 /// [`StanceError::Force`] as [`distribute`].
-pub fn distribute_stance(
+pub fn distribute_forces(
     quad: &Quadruped<f64>,
     pose: &BodyPose<f64>,
     feet: &[Vector3<f64>; 4],
@@ -1220,10 +1236,10 @@ pub fn distribute_stance(
 }
 
 /// The [`load_margin`] of `quad` standing with its body at `pose` on the feet `feet`
-/// (arguments as [`distribute_stance`]).
+/// (arguments as [`distribute_forces`]).
 ///
 /// # Errors
-/// As [`distribute_stance`].
+/// As [`distribute_forces`].
 pub fn margin_stance(
     quad: &Quadruped<f64>,
     pose: &BodyPose<f64>,
@@ -1258,6 +1274,7 @@ fn stance_program(
             return Err(StanceError::Force(ForceError::TooLarge {
                 what: what.into(),
                 value,
+                limit: MAX_LOAD,
             }));
         }
     }

@@ -297,7 +297,7 @@ fn the_preset_standing_level_carries_its_13_kg_equally_on_four_vertical_feet() {
 #[test]
 fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
     use leg_dynamics::BodyPose;
-    use leg_sim::forces::{StanceError, distribute_stance};
+    use leg_sim::forces::{StanceError, distribute_forces};
     // Level and centred, the feet sit at the corners of a square about the centre of mass's
     // vertical. A moment M about z_W is held by four equal tangential forces, each at right
     // angles to its foot's radius r in the ground's plane, |F| = M / (4 r): the least Σ‖F‖²
@@ -310,7 +310,7 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
         force: Vector3::zeros(),
         moment: Vector3::new(0.0, 0.0, moment),
     };
-    let s = distribute_stance(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap();
+    let s = distribute_forces(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap();
     assert!(s.distribution.feasible);
     for (foot, f) in feet.iter().zip(s.forces()) {
         let r = (foot - pose.position).xy();
@@ -324,7 +324,7 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
         force: Vector3::new(3.0, -1.0, 0.5),
         moment: Vector3::new(0.4, -0.3, moment),
     };
-    let s = distribute_stance(&quad, &pose, &feet, [true; 4], both, ConeModel::Exact).unwrap();
+    let s = distribute_forces(&quad, &pose, &feet, [true; 4], both, ConeModel::Exact).unwrap();
     let (rf, rm) = residual(&s.problem, &s.distribution.forces);
     assert!(rf <= 1e-9 && rm <= 1e-9, "{rf} {rm}");
     assert_eq!(s.problem.moment, both.moment);
@@ -340,7 +340,7 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
         force: Vector3::zeros(),
         moment: Vector3::new(0.0, f64::NAN, 0.0),
     };
-    let err = distribute_stance(&quad, &pose, &feet, [true; 4], bad, ConeModel::Exact).unwrap_err();
+    let err = distribute_forces(&quad, &pose, &feet, [true; 4], bad, ConeModel::Exact).unwrap_err();
     assert!(
         matches!(&err, StanceError::Force(ForceError::NotFinite { what }) if what == "moment"),
         "{err}"
@@ -350,7 +350,9 @@ fn a_yaw_moment_on_the_level_stance_turns_into_a_ring_of_tangential_forces() {
 #[test]
 fn a_load_up_to_the_bound_is_solved_and_one_beyond_it_is_named() {
     use leg_dynamics::BodyPose;
-    use leg_sim::forces::{MAX_LOAD, StanceError, distribute_stance, margin_stance};
+    use leg_sim::forces::{
+        MAX_LOAD, MAX_WRENCH, StanceError, distribute_forces, margin_stance, stance_problem,
+    };
     let pose = BodyPose::level(Vector3::new(0.0, 0.0, -0.11));
     let quad = leg_dynamics::Quadruped::preset().unwrap();
     let feet = quad.nominal_feet(&pose);
@@ -371,7 +373,7 @@ fn a_load_up_to_the_bound_is_solved_and_one_beyond_it_is_named() {
                 },
             ] {
                 for cone in both() {
-                    let s = distribute_stance(&quad, &pose, &feet, [true; 4], load, cone)
+                    let s = distribute_forces(&quad, &pose, &feet, [true; 4], load, cone)
                         .unwrap_or_else(|e| panic!("{load:?} {cone:?}: {e}"));
                     assert!(!s.distribution.feasible, "{load:?} {cone:?}");
                     let m = margin_stance(&quad, &pose, &feet, [true; 4], load, cone)
@@ -403,10 +405,10 @@ fn a_load_up_to_the_bound_is_solved_and_one_beyond_it_is_named() {
         ),
     ] {
         let err =
-            distribute_stance(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap_err();
+            distribute_forces(&quad, &pose, &feet, [true; 4], load, ConeModel::Exact).unwrap_err();
         assert!(
-            matches!(&err, StanceError::Force(ForceError::TooLarge { what: w, value })
-                if w == what && value.abs() == beyond),
+            matches!(&err, StanceError::Force(ForceError::TooLarge { what: w, value, limit })
+                if w == what && value.abs() == beyond && *limit == MAX_LOAD),
             "{err}"
         );
         assert!(err.to_string().starts_with(what), "{err}");
@@ -416,6 +418,30 @@ fn a_load_up_to_the_bound_is_solved_and_one_beyond_it_is_named() {
             matches!(&err, StanceError::Force(ForceError::TooLarge { .. })),
             "{err}"
         );
+    }
+    // A bare problem's wrench is bounded too, with room for the weight beside the load.
+    let q = quad
+        .stance_ik(&pose, &feet, leg_dynamics::KneeBend::Positive)
+        .unwrap();
+    let problem = stance_problem(&quad, &pose, &q, [true; 4], Load::NONE).unwrap();
+    for what in ["force", "moment"] {
+        let mut p = problem.clone();
+        if what == "force" {
+            p.force.x = MAX_WRENCH.next_up();
+        } else {
+            p.moment.z = -MAX_WRENCH.next_up();
+        }
+        let errors = [
+            distribute(&p, ConeModel::Exact).map(drop).unwrap_err(),
+            load_margin(&p, ConeModel::Exact).map(drop).unwrap_err(),
+        ];
+        for err in errors {
+            assert!(
+                matches!(&err, ForceError::TooLarge { what: w, limit, .. }
+                    if w == what && *limit == MAX_WRENCH),
+                "{err}"
+            );
+        }
     }
 }
 
@@ -450,12 +476,12 @@ fn a_tripod_needs_the_body_over_its_support_triangle() {
 #[test]
 fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
     use leg_dynamics::{BodyPose, Quadruped};
-    use leg_sim::forces::{StanceError, distribute_stance};
+    use leg_sim::forces::{StanceError, distribute_forces};
     let quad = Quadruped::preset().unwrap();
     let feet = quad.nominal_feet(&BodyPose::level(Vector3::new(0.0, 0.0, -0.11)));
     let pose = BodyPose::level(Vector3::new(0.03, 0.03, -0.11));
     let stance = [true, true, true, false];
-    let s = distribute_stance(&quad, &pose, &feet, stance, Load::NONE, ConeModel::Exact).unwrap();
+    let s = distribute_forces(&quad, &pose, &feet, stance, Load::NONE, ConeModel::Exact).unwrap();
     assert!(s.distribution.feasible);
     let per_leg = s.forces();
     assert_eq!(per_leg[3], Vector3::zeros());
@@ -491,7 +517,7 @@ fn a_stance_reports_its_forces_per_leg_with_zero_for_the_swing_foot() {
     let mut far = feet;
     far[1].y -= 0.5;
     let err =
-        distribute_stance(&quad, &pose, &far, stance, Load::NONE, ConeModel::Exact).unwrap_err();
+        distribute_forces(&quad, &pose, &far, stance, Load::NONE, ConeModel::Exact).unwrap_err();
     assert!(
         matches!(
             err,

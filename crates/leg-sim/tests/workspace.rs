@@ -192,12 +192,12 @@ fn standing_level_the_four_feet_can_carry_the_weight_until_each_reaches_f_max() 
 }
 
 /// On Fig. 4's 49 × 49 grid (± 0.1 m around the nominal pose) a pose is inside the static workspace exactly where
-/// `distribute_stance` finds forces for the actual weight. A margin of at least 1 is not
+/// `distribute_forces` finds forces for the actual weight. A margin of at least 1 is not
 /// enough: with the preset's 1 N least normal force, near a tripod's edge one foot would
 /// carry less than 1 N unless the load were larger, so the factors held start above 1.
 #[test]
 fn a_pose_is_statically_inside_exactly_where_its_feet_hold_the_actual_weight() {
-    use leg_sim::forces::{Infeasibility, Load, distribute_stance};
+    use leg_sim::forces::{Infeasibility, Load, distribute_forces};
     let quad = preset();
     let pose = nominal_pose(&quad);
     let feet = quad.nominal_feet(&pose);
@@ -220,7 +220,7 @@ fn a_pose_is_statically_inside_exactly_where_its_feet_hold_the_actual_weight() {
             if near_one(s.least_loads[k]) || near_one(s.margins[k]) {
                 continue;
             }
-            let d = distribute_stance(&quad, &pose, &feet, *stance, Load::NONE, ConeModel::Exact)
+            let d = distribute_forces(&quad, &pose, &feet, *stance, Load::NONE, ConeModel::Exact)
                 .unwrap()
                 .distribution;
             let at = format!("{name} at {:?}: {s:?}", s.position);

@@ -5,7 +5,7 @@ use leg_dynamics::nalgebra::{Matrix3, Vector3};
 use leg_dynamics::{BodyPose, FrictionCone, LegError, LegId};
 use leg_sim::forces::{
     self, Binding, ConeModel, Constraint, Distribution, ForceError, ForceProblem, Infeasibility,
-    Load, MAX_LOAD, StanceError, StanceFoot, StanceForces,
+    Load, StanceError, StanceFoot, StanceForces,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -29,7 +29,7 @@ pub fn faces(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 }
 
 /// `faces` of a cone choice: None (not given) or as [`faces`].
-pub fn pyramid_faces(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+pub fn optional_faces(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
     if obj.is_none() {
         Ok(None)
     } else {
@@ -96,13 +96,14 @@ pub fn force_error(e: &ForceError) -> PyErr {
         ForceError::NotFinite { what } if what == "load" || what == "moment" => {
             argument_error(what, "contains NaN or infinite values")
         }
-        ForceError::TooLarge { what, value } => argument_error(
-            what,
-            format_args!(
-                "must be at most {:e} (N or N m) in each component, got {value:?}",
-                MAX_LOAD
-            ),
-        ),
+        ForceError::TooLarge { what, value, limit } if what == "load" || what == "moment" => {
+            argument_error(
+                what,
+                format_args!(
+                    "must be at most {limit:e} (N or N m) in each component, got {value:?}"
+                ),
+            )
+        }
         _ => value_error(e),
     }
 }
@@ -142,7 +143,7 @@ pub fn distribute(
     cone: ConeModel,
 ) -> PyResult<ForceDistribution> {
     let inner = py
-        .detach(|| forces::distribute_stance(quad, pose, feet, stance, load, cone))
+        .detach(|| forces::distribute_forces(quad, pose, feet, stance, load, cone))
         .map_err(|e| stance_error(&e))?;
     Ok(ForceDistribution { inner })
 }
@@ -462,11 +463,9 @@ fn from_state(state: State) -> PyResult<StanceForces> {
     let (q, stance, (feet, (mu, normal_min, normal_max), force, moment), solution, gravity) = state;
     let (feasible, forces, torques, objective, binding, iterations, (why, factor)) = solution;
     let leg_name = |name: &str| {
-        LegId::ALL
-            .iter()
-            .map(|l| l.name())
-            .find(|n| *n == name)
-            .ok_or_else(|| bad_state(format_args!("no leg is named {name:?}")))
+        crate::workspace::leg_id(name)
+            .map(LegId::name)
+            .map_err(|_| bad_state(format_args!("no leg is named {name:?}")))
     };
     let feet = feet
         .into_iter()
@@ -483,6 +482,9 @@ fn from_state(state: State) -> PyResult<StanceForces> {
     let k = feet.len();
     if forces.len() != k || torques.len() != k {
         return Err(bad_state("forces and torques need a row per stance foot"));
+    }
+    if stance.iter().filter(|s| **s).count() != k {
+        return Err(bad_state("stance needs a foot down per stance foot"));
     }
     let binding = binding
         .into_iter()

@@ -644,7 +644,7 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
+        #[pyo3(from_py_with = crate::forces::optional_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::ForceDistribution> {
         let (pose, feet, load, cone) =
@@ -669,7 +669,7 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
+        #[pyo3(from_py_with = crate::forces::optional_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::Margin> {
         let (pose, feet, load, cone) =
@@ -691,13 +691,10 @@ impl Quadruped {
         #[pyo3(from_py_with = crate::forces::stance)] stance: [bool; 4],
         load: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
+        #[pyo3(from_py_with = crate::forces::optional_faces)] faces: Option<usize>,
         moment: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::forces::Margin> {
-        deprecated(
-            py,
-            c"Quadruped.load_margin is deprecated: use Quadruped.margin_stance",
-        )?;
+        crate::deprecated::warn(py, "Quadruped.load_margin", "Quadruped.margin_stance")?;
         self.margin_stance(
             py,
             body_position,
@@ -747,9 +744,10 @@ impl Quadruped {
         counts: &Bound<'_, PyAny>,
         yaws: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::workspace::Workspace> {
-        deprecated(
+        crate::deprecated::warn(
             py,
-            c"Quadruped.kinematic_workspace is deprecated: use Quadruped.robot_workspace",
+            "Quadruped.kinematic_workspace",
+            "Quadruped.robot_workspace",
         )?;
         self.robot_workspace(py, lower, upper, counts, yaws)
     }
@@ -786,7 +784,7 @@ impl Quadruped {
         upper: &Bound<'_, PyAny>,
         counts: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = crate::forces::cone)] cone: &str,
-        #[pyo3(from_py_with = crate::forces::pyramid_faces)] faces: Option<usize>,
+        #[pyo3(from_py_with = crate::forces::optional_faces)] faces: Option<usize>,
     ) -> PyResult<crate::workspace::StaticWorkspace> {
         let grid = crate::workspace::grid(lower, upper, counts)?;
         crate::workspace::static_ws(py, &self.inner, grid, cone, faces)
@@ -816,10 +814,4 @@ impl Quadruped {
         let cone = crate::forces::cone_model(cone, faces)?;
         Ok((pose, feet, load, cone))
     }
-}
-
-/// Warns with DeprecationWarning at the caller's line (an error if warnings are errors).
-fn deprecated(py: Python<'_>, message: &std::ffi::CStr) -> PyResult<()> {
-    let category = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
-    PyErr::warn(py, &category, message, 1)
 }

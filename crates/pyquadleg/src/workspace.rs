@@ -108,7 +108,7 @@ pub fn yaws(obj: &Bound<'_, PyAny>, grid: &Grid) -> PyResult<Vec<f64>> {
     if view.iter().any(|y| !y.is_finite()) {
         return Err(argument_error("yaws", "contains NaN or infinite values"));
     }
-    if grid.len().saturating_mul(view.len()) > MAX_GRID_POINTS {
+    if workspace::sample_count(grid, view.len()).is_err() {
         return Err(argument_error(
             "yaws",
             format!(
@@ -121,7 +121,7 @@ pub fn yaws(obj: &Bound<'_, PyAny>, grid: &Grid) -> PyResult<Vec<f64>> {
 }
 
 /// A kinematic workspace over a grid (docs/model.md §19): the robot's (body positions in W,
-/// at each yaw) from `Quadruped.kinematic_workspace`, or a leg's (foot positions in its hip
+/// at each yaw) from `Quadruped.robot_workspace`, or a leg's (foot positions in its hip
 /// frame H) from `Quadruped.leg_workspace`. Sample m is grid point `m % N` (N points, x
 /// fastest: `positions.reshape(len(yaws), nz, ny, nx, 3)`) at yaw number `m // N`. Inside,
 /// `margin` is Eq. 27's least joint-limit margin (rad) and `bound` the nearest joint limit;

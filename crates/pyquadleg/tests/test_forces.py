@@ -395,7 +395,7 @@ def test_a_swing_leg_is_held_against_gravity_at_its_pose():
         res = QUAD.distribute_forces(position, rpy, FEET, stance=stance, load=load)
         # Its gravity torque under the pose's gravity in its hip frame: the slope of its
         # potential energy, by central differences.
-        leg = ql.Leg(QP.leg.replace(gravity=tuple(QUAD.gravity_in_hips(rpy)[3])))
+        leg = ql.Leg(QP.leg.replace(gravity=tuple(QUAD.gravity_in_hip(rpy)[3])))
 
         def energy(q):
             return leg.energy(q, np.zeros(3))[1]

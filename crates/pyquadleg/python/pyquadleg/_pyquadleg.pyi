@@ -606,7 +606,7 @@ class ForceDistribution:
 @final
 class Workspace:
     """A kinematic workspace over a grid (docs/model.md §19): the robot's (body positions in W,
-    at each yaw) from `Quadruped.kinematic_workspace`, or a leg's (foot positions in its hip
+    at each yaw) from `Quadruped.robot_workspace`, or a leg's (foot positions in its hip
     frame H) from `Quadruped.leg_workspace`. Sample m is grid point `m % N` (N points, x
     fastest: `positions.reshape(len(yaws), nz, ny, nx, 3)`) at yaw number `m // N`. Inside,
     `margin` is Eq. 27's least joint-limit margin (rad) and `bound` the nearest joint limit;
