@@ -56,7 +56,7 @@ pub const MAX_GRAVITY_TORQUE: f64 = 1e8;
 /// The largest torque limit of a force polytope's torque box (N m), as large as any G(q)
 /// ([`MAX_GRAVITY_TORQUE`]): far beyond any actuator, and small enough that the vertices
 /// `J⁻ᵀ (G ± τ)` stay finite (a limit of 10³⁰⁸ overflows to ∞ − ∞ = NaN).
-pub const MAX_TORQUE_BOX: f64 = 1e8;
+pub const MAX_TORQUE_BOX: f64 = MAX_GRAVITY_TORQUE;
 
 /// The largest accepted viscous friction coefficient of any joint (N m s/rad).
 pub const MAX_VISCOUS: f64 = 1e6;

@@ -86,7 +86,7 @@ pub fn settle_lanes<C: Controller<f64>, const N: usize>(
 ) -> [State; N] {
     let never = AtomicBool::new(false);
     settle_lanes_until(plants, controller, q_d, start, config, &never)
-        .unwrap_or(start.map(State::at_rest))
+        .unwrap_or_else(|| unreachable!("never cancelled"))
 }
 
 /// [`settle_lanes`], giving `None` if `cancel` is set (by another thread) before the plants

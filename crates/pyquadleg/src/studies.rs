@@ -89,7 +89,6 @@ pub fn monte_carlo_raw<'py>(
     #[pyo3(from_py_with = crate::args::return_samples)] return_samples: bool,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let with_samples = return_samples;
     // leg-sim's limit, the CLI's too: each sample runs the whole study.
     let samples: usize = integer("samples", samples, 1, montecarlo::MAX_SAMPLES)?;
     // The CLI's range: any u64.
@@ -129,7 +128,7 @@ pub fn monte_carlo_raw<'py>(
     .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("monte_carlo cancelled"))?;
     report(samples as u64)?;
     let summary = pythonize(py, &mc.summary()).map_err(value_error)?;
-    if !with_samples {
+    if !return_samples {
         return Ok(summary);
     }
     let legs = (0..mc.samples.len() as u64)

@@ -187,13 +187,14 @@ pub fn paper_study(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> 
 /// The six steps of the paper's study.
 ///
 /// The three manoeuvres on the two plants are six independent runs, advanced in lockstep
-/// ([`simulate_lanes`]) in two groups: manoeuvres 1 and 2 (four lanes, one AVX register of
-/// `f64`, two of SSE2) and manoeuvre 3 (two lanes). Lane `2m` of a group is a manoeuvre on the
-/// full plant, lane `2m + 1` on the simplified one. Each run is what
+/// ([`simulate_lanes`](crate::simulate::simulate_lanes)) in two groups: manoeuvres 1 and 2
+/// (four lanes, one AVX register of `f64`, two of SSE2) and manoeuvre 3 (two lanes). Lane
+/// `2m` of a group is a manoeuvre on the full plant, lane `2m + 1` on the simplified one.
+/// Each run is what
 /// [`simulate`](crate::simulate::simulate) gives it alone.
 pub fn study_steps(leg: &Leg<f64>, gains: &PdGains<f64>, config: LoopConfig) -> Vec<StepResult> {
     let never = AtomicBool::new(false);
-    study_steps_until(leg, gains, config, &never).unwrap_or_default()
+    study_steps_until(leg, gains, config, &never).unwrap_or_else(|| unreachable!("never cancelled"))
 }
 
 /// [`study_steps`], giving `None` if `cancel` is set (by another thread) before the last
