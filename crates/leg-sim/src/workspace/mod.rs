@@ -101,20 +101,18 @@ pub(crate) fn take_samples<T: Send>(
 ) -> Result<Option<Vec<T>>, SamplesError> {
     let mut samples = reserve_samples(total)?;
     progress.set_length(total as u64);
-    let mut start = 0;
-    while start < total {
+    let chunk = chunk.max(1);
+    for start in (0..total).step_by(chunk) {
         if cancel.load(Ordering::Relaxed) {
             return Ok(None);
         }
-        let end = total.min(start.saturating_add(chunk.max(1)));
         // An indexed iterator extends into the room reserved: no reallocation.
         samples.par_extend(
-            (start..end)
+            (start..total.min(start.saturating_add(chunk)))
                 .into_par_iter()
                 .progress_with(progress.clone())
                 .map(&sample),
         );
-        start = end;
     }
     Ok(Some(samples))
 }
