@@ -379,7 +379,7 @@ pub fn simulate_until<C: Controller<f64>>(
     config: LoopConfig,
     cancel: &AtomicBool,
 ) -> Trajectory {
-    let [run] = lanes_until(
+    let [run] = simulate_lanes_until(
         [*plant],
         controller,
         |k, t| [reference(k, t)],
@@ -402,7 +402,7 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
     ticks: usize,
     config: LoopConfig,
 ) -> [Trajectory; N] {
-    lanes_until(
+    simulate_lanes_until(
         plants,
         controller,
         reference,
@@ -416,20 +416,6 @@ pub fn simulate_lanes<C: Controller<f64>, const N: usize>(
 /// [`simulate_lanes`], stopping every lane with [`Stop::Cancelled`] at the first tick after
 /// `cancel` is set (by another thread).
 pub fn simulate_lanes_until<C: Controller<f64>, const N: usize>(
-    plants: [Plant<'_>; N],
-    controller: &C,
-    reference: impl Fn(usize, f64) -> [JointReference<f64>; N],
-    initial: [State; N],
-    ticks: usize,
-    config: LoopConfig,
-    cancel: &AtomicBool,
-) -> [Trajectory; N] {
-    lanes_until(
-        plants, controller, reference, initial, ticks, config, cancel,
-    )
-}
-
-fn lanes_until<C: Controller<f64>, const N: usize>(
     plants: [Plant<'_>; N],
     controller: &C,
     reference: impl Fn(usize, f64) -> [JointReference<f64>; N],
